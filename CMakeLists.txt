@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.20)
+project(vorotet VERSION 0.1.0 DESCRIPTION "Voronoi diagrams of triangles in 3D" LANGUAGES CXX)
+
+option(VOROTET_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(VOROTET_BUILD_BENCH "Build the benchmark programs (need OpenVDB, Embree)" ON)
+option(VOROTET_BUILD_APPS "Build the vorotet command-line program" ON)
+option(VOROTET_SANITIZE "Build every Vorotet target with ASan+UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(VorotetTargets)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(CGAL REQUIRED)
+include(CGAL_Eigen3_support)
+
+add_subdirectory(libvoronoi)
+add_subdirectory(libmedial)
+if(VOROTET_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(VOROTET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Exported package: find_package(vorotet) gives vorotet::voronoi and vorotet::medial.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS voronoi medial EXPORT vorotetTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY libvoronoi/include/voronoi libmedial/include/medial
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT vorotetTargets NAMESPACE vorotet::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vorotet)
+configure_package_config_file(cmake/vorotetConfig.cmake.in
+        ${CMAKE_CURRENT_BINARY_DIR}/vorotetConfig.cmake
+        INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vorotet)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vorotetConfigVersion.cmake
+        COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vorotetConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/vorotetConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/vorotet)

@@ -1,0 +1,187 @@
+// Helpers shared by the benchmark programs: timing, medians, the machine description, peak
+// memory, and rewriting one marked section of docs/BENCHMARKS.md while keeping the rest.
+#pragma once
+
+#include <sys/resource.h>
+#include <sys/utsname.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vorotet_bench {
+
+/// Wall-clock stopwatch (steady clock), started on construction.
+class Stopwatch {
+ public:
+  Stopwatch() : start_(std::chrono::steady_clock::now()) {}
+  void restart() { start_ = std::chrono::steady_clock::now(); }
+  /// Seconds since construction or the last restart.
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+/// Median of the values (mean of the two middle ones for an even count); 0 for none.
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Peak resident set size of this process so far, in bytes (getrusage ru_maxrss).
+inline std::uint64_t peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<std::uint64_t>(u.ru_maxrss) * 1024u;  // Linux reports KiB
+}
+
+/// Number of CPUs this process may run on (what `nproc` prints).
+inline int available_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return CPU_COUNT(&set);
+  return static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
+}
+
+/// One line naming the machine: CPU model (from /proc/cpuinfo), logical CPUs in /proc/cpuinfo,
+/// CPUs available to this process (nproc), memory, kernel and compiler.
+inline std::string machine_description() {
+  std::string model = "unknown CPU";
+  int logical = 0;
+  {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("model name", 0) == 0) {
+        ++logical;
+        if (const auto colon = line.find(':'); colon != std::string::npos && logical == 1) {
+          model = line.substr(line.find_first_not_of(" \t", colon + 1));
+        }
+      }
+    }
+  }
+  std::string mem;
+  {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    std::uint64_t kib = 0;
+    while (in >> key >> kib) {
+      if (key == "MemTotal:") {
+        std::ostringstream s;
+        s.precision(3);
+        s << double(kib) / (1024.0 * 1024.0) << " GiB RAM";
+        mem = s.str();
+        break;
+      }
+      in.ignore(1 << 20, '\n');
+    }
+  }
+  utsname u{};
+  uname(&u);
+  std::ostringstream out;
+  out << model << ", " << logical << " logical CPUs in /proc/cpuinfo, nproc " << available_cpus();
+  if (!mem.empty()) out << ", " << mem;
+  out << ", " << u.sysname << " " << u.release;
+#if defined(__clang__)
+  out << ", clang " << __clang_major__ << "." << __clang_minor__;
+#elif defined(__GNUC__)
+  out << ", gcc " << __GNUC__ << "." << __GNUC_MINOR__;
+#endif
+  return out.str();
+}
+
+/// Today's date in UTC, YYYY-MM-DD.
+inline std::string today_utc() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[16];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d", &tm);
+  return buf;
+}
+
+/// The command line as a shell would need it typed (arguments with odd characters quoted).
+inline std::string command_line(int argc, char** argv) {
+  std::string out;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
+                                                         "KLMNOPQRSTUVWXYZ0123456789-_./=,:+@") ==
+                                         std::string::npos;
+    if (!out.empty()) out += ' ';
+    if (plain) {
+      out += a;
+    } else {
+      out += '\'';
+      for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      out += '\'';
+    }
+  }
+  return out;
+}
+
+/// Replaces what lies between the lines `<!-- NAME:begin -->` and `<!-- NAME:end -->` of the
+/// markdown file at `path` with `body`, keeping every other byte. A missing file is created; a
+/// file without the markers gets the section appended. Writes a temporary file and renames it,
+/// so a failure never leaves a half-written file. Returns an empty string or an error message.
+inline std::string update_markdown_section(const std::filesystem::path& path,
+                                           std::string_view name, std::string_view body) {
+  std::string text;
+  if (std::filesystem::exists(path)) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return "cannot read " + path.string();
+    std::ostringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  const std::string begin = "<!-- " + std::string(name) + ":begin -->";
+  const std::string end = "<!-- " + std::string(name) + ":end -->";
+  std::string section = begin + "\n" + std::string(body);
+  if (section.back() != '\n') section += '\n';
+  section += end;
+  const auto b = text.find(begin);
+  const auto e = b == std::string::npos ? std::string::npos : text.find(end, b);
+  if (b != std::string::npos && e != std::string::npos) {
+    text.replace(b, e + end.size() - b, section);
+  } else if (b != std::string::npos || text.find(end) != std::string::npos) {
+    return path.string() + ": marker " + (b == std::string::npos ? begin : end) + " is missing";
+  } else {
+    if (!text.empty() && text.back() != '\n') text += '\n';
+    if (!text.empty()) text += '\n';
+    text += section + "\n";
+  }
+  std::filesystem::path tmp = path;
+  tmp += ".tmp" + std::to_string(getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return "cannot write " + tmp.string();
+    out << text;
+    if (!out.flush()) {
+      std::filesystem::remove(tmp);
+      return "cannot write " + tmp.string();
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp);
+    return "cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message();
+  }
+  return {};
+}
+
+}  // namespace vorotet_bench

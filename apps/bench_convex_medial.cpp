@@ -1,0 +1,162 @@
+// bench_convex_medial: time medial::convex_medial_axis on random convex polytopes of 10, 100 and
+// 1000 facets (convex hulls of random points on a sphere), one thread, median of several runs.
+// Rewrites its own section of docs/BENCHMARKS.md (between the bench_convex_medial markers).
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_3.h>
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include "bench_common.h"
+#include "medial/convex_medial_axis.h"
+#include "voronoi/scene.h"
+
+namespace {
+
+using Eigen::Vector3d;
+
+// The convex hull of n random points on the unit sphere: all are vertices, the facets are
+// triangles (2n - 4 of them).
+voronoi::Scene sphere_polytope(int n, std::uint64_t seed) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Mesh = CGAL::Surface_mesh<K::Point_3>;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<K::Point_3> pts;
+  for (int i = 0; i < n; ++i) {
+    const Vector3d p = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    pts.emplace_back(p.x(), p.y(), p.z());
+  }
+  Mesh mesh;
+  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
+  voronoi::Scene s;
+  s.files = {"sphere_" + std::to_string(n) + ".off"};
+  std::map<Mesh::Vertex_index, std::uint32_t> id;
+  for (Mesh::Vertex_index v : mesh.vertices()) {
+    id[v] = static_cast<std::uint32_t>(s.vertices.size());
+    const K::Point_3& p = mesh.point(v);
+    s.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (Mesh::Face_index f : mesh.faces()) {
+    std::vector<std::uint32_t> c;
+    for (Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      c.push_back(id[v]);
+    }
+    for (std::size_t k = 1; k + 1 < c.size(); ++k) s.triangles.push_back({c[0], c[k], c[k + 1]});
+  }
+  voronoi::Object o;
+  o.name = s.files[0];
+  o.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
+  s.objects = {o};
+  s.triangle_object.assign(s.triangles.size(), 0);
+  s.triangle_source.resize(s.triangles.size());
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) s.triangle_source[t].face = std::int64_t(t);
+  return s;
+}
+
+struct Row {
+  int target_facets = 0;
+  medial::ConvexMedialAxisStats stats;  // of the last run (counts are the same every run)
+  std::size_t medial_vertices = 0;
+  double total = 0, check = 0, hull = 0, faces = 0;  // medians, seconds
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Benchmark of the exact convex medial axis (4D hull) on random polytopes"};
+  std::vector<int> facets{10, 100, 1000};
+  int runs = 7;
+  std::uint64_t seed = 1;
+  std::string doc =
+      (std::filesystem::path(__FILE__).parent_path().parent_path() / "docs" / "BENCHMARKS.md")
+          .string();
+  bool no_doc = false;
+  app.add_option("--facets", facets, "Facet counts of the random polytopes (even, >= 4)");
+  app.add_option("--runs", runs, "Runs per size; the median is reported")->check(CLI::Range(1, 1000));
+  app.add_option("--seed", seed, "Seed of the random points");
+  app.add_option("--doc", doc, "Markdown file whose bench_convex_medial section is rewritten");
+  app.add_flag("--no-doc", no_doc, "Print the table only; do not touch the markdown file");
+  CLI11_PARSE(app, argc, argv);
+
+  tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+  std::vector<Row> rows;
+  for (int f : facets) {
+    if (f < 4 || f % 2 != 0) {
+      std::fprintf(stderr, "bench_convex_medial: facet counts must be even and >= 4 (got %d)\n", f);
+      return 2;
+    }
+    const voronoi::Scene scene = sphere_polytope(f / 2 + 2, seed + static_cast<std::uint64_t>(f));
+    Row row;
+    row.target_facets = f;
+    std::vector<double> total, check, hull, faces;
+    for (int r = 0; r < runs; ++r) {
+      const medial::ConvexMedialAxisResult res = medial::convex_medial_axis(scene);
+      if (!res.error.ok()) {
+        std::fprintf(stderr, "bench_convex_medial: %s\n", res.error.describe().c_str());
+        return 1;
+      }
+      total.push_back(res.stats.seconds_total);
+      check.push_back(res.stats.seconds_check);
+      hull.push_back(res.stats.seconds_hull);
+      faces.push_back(res.stats.seconds_faces);
+      row.stats = res.stats;
+      row.medial_vertices = res.vertices.size();
+    }
+    row.total = vorotet_bench::median(total);
+    row.check = vorotet_bench::median(check);
+    row.hull = vorotet_bench::median(hull);
+    row.faces = vorotet_bench::median(faces);
+    std::fprintf(stderr, "facets %llu: median %.4f s over %d runs\n",
+                 static_cast<unsigned long long>(row.stats.facets), row.total, runs);
+    rows.push_back(row);
+  }
+
+  std::ostringstream md;
+  md << "## Exact convex medial axis (`bench_convex_medial`)\n\n";
+  md << "`medial::convex_medial_axis` on the convex hull of n random points on the unit sphere "
+        "(all triangular facets, 2n - 4 of them), 1 thread, median of "
+     << runs << " runs per size; the time covers the whole call (exact convexity test and facet "
+        "merging, the 4D hull of the dual points, face extraction). Target: 1 s at 1,000 "
+        "facets.\n\n";
+  md << "- Command: `" << vorotet_bench::command_line(argc, argv) << "`\n";
+  md << "- Machine: " << vorotet_bench::machine_description() << "\n";
+  md << "- Date: " << vorotet_bench::today_utc() << "\n\n";
+  md << "| facets | triangles | medial vertices | sheets | seams | junctions | hull simplices | "
+        "check [s] | hull [s] | faces [s] | **total [s]** |\n";
+  md << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  char buf[512];
+  for (const Row& r : rows) {
+    std::snprintf(buf, sizeof buf,
+                  "| %llu | %llu | %zu | %llu | %llu | %llu | %llu | %.4f | %.4f | %.4f | "
+                  "**%.4f** |\n",
+                  static_cast<unsigned long long>(r.stats.facets),
+                  static_cast<unsigned long long>(r.stats.input_triangles), r.medial_vertices,
+                  static_cast<unsigned long long>(r.stats.sheets),
+                  static_cast<unsigned long long>(r.stats.seams),
+                  static_cast<unsigned long long>(r.stats.junctions),
+                  static_cast<unsigned long long>(r.stats.hull_boundary_simplices), r.check,
+                  r.hull, r.faces, r.total);
+    md << buf;
+  }
+  const std::string table = md.str();
+  std::fwrite(table.data(), 1, table.size(), stdout);
+  if (!no_doc) {
+    const std::string err =
+        vorotet_bench::update_markdown_section(doc, "bench_convex_medial", table);
+    if (!err.empty()) {
+      std::fprintf(stderr, "bench_convex_medial: %s\n", err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "updated %s\n", doc.c_str());
+  }
+  return 0;
+}

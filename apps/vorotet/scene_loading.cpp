@@ -1,0 +1,25 @@
+#include "scene_loading.h"
+
+namespace vorotet_cli {
+
+void add_scene_input(CLI::App& sub, SceneInput& in) {
+  sub.add_option("files", in.files, "Mesh files (OFF, OBJ, STL, PLY); one object per file or "
+                                    "per OBJ group")
+      ->required();
+  sub.add_option("--weld-tolerance", in.weld_tolerance,
+                 "Weld vertices closer than this, relative to the bbox diagonal L "
+                 "(default 0: exact duplicates only)");
+}
+
+std::optional<voronoi::ReadResult> load_scene(const SceneInput& in, Global& g) {
+  voronoi::ReadOptions options;
+  options.weld_tolerance = in.weld_tolerance;
+  voronoi::ReadResult r = voronoi::read_scene(in.files, options);
+  if (!r.error.ok()) {
+    g.exit_code = report(r.error);
+    return std::nullopt;
+  }
+  return r;
+}
+
+}  // namespace vorotet_cli

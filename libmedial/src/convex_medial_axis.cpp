@@ -1,0 +1,864 @@
+// The exact medial axis of a convex polytope (docs/convex-medial-axis.md). This is the only
+// translation unit that includes CGAL's dD headers (they cost ~20 s of compile time each).
+#include "medial/convex_medial_axis.h"
+
+#include <gmpxx.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <type_traits>
+#include <unordered_map>
+#include <utility>
+
+#include <CGAL/Epeck_d.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_d.h>
+#include <CGAL/Triangulation.h>
+#include <CGAL/property_map.h>
+#include <CGAL/spatial_sort.h>
+
+namespace medial {
+
+namespace {
+
+using voronoi::Error;
+using voronoi::Scene;
+using voronoi::Status;
+using voronoi::Vec3;
+
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = Epick::Point_3;
+
+// The dual hull lives in an exact 4D kernel: Epeck_d stores every coordinate as a lazy exact
+// rational (interval filter first, mpq_class when the filter cannot decide), so orientation
+// tests, and with them the hull and the coplanarity merging of its simplices, are exact. Epick_d
+// would be exact only for double coordinates, and the dual points (n, s) / d are quotients.
+using K4 = CGAL::Epeck_d<CGAL::Dimension_tag<4>>;
+using HullVertex = CGAL::Triangulation_vertex<K4, std::uint32_t>;    // data: hyperplane id
+using HullCell = CGAL::Triangulation_full_cell<K4, std::uint32_t>;   // data: boundary cell id
+using HullTds = CGAL::Triangulation_data_structure<CGAL::Dimension_tag<4>, HullVertex, HullCell>;
+using Hull = CGAL::Triangulation<K4, HullTds>;
+
+using Q = mpq_class;
+using Z = mpz_class;
+
+static_assert(std::is_same_v<CGAL::internal::Exact_field_selector<double>::Type, mpq_class>,
+              "convex_medial_axis builds K4::FT from mpq_class: CGAL must be configured with "
+              "CGAL_USE_GMPXX");
+
+constexpr std::uint32_t kNone = 0xffffffffu;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Errors naming the input.
+
+std::string scene_files(const Scene& scene) {
+  std::string out;
+  for (const std::string& f : scene.files) out += (out.empty() ? "" : ", ") + f;
+  return out;
+}
+
+Error scene_error(const Scene& scene, Status status, std::string message) {
+  Error e;
+  e.status = status;
+  e.file = scene_files(scene);
+  e.message = std::move(message);
+  return e;
+}
+
+// An error located at scene triangle t: file, line and face index of its source.
+Error triangle_error(const Scene& scene, Status status, std::uint32_t t, std::string message) {
+  Error e = scene_error(scene, status, std::move(message));
+  if (t < scene.triangle_source.size()) {
+    const voronoi::TriangleSource& src = scene.triangle_source[t];
+    if (src.file < scene.files.size()) e.file = scene.files[src.file];
+    e.line = src.line;
+    e.element = src.face;
+    e.element_kind = "face";
+  } else {
+    e.element = t;
+    e.element_kind = "triangle";
+  }
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Union-find with path halving; roots are the smallest member so numbering is deterministic.
+
+struct UnionFind {
+  std::vector<std::uint32_t> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  std::uint32_t find(std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(std::uint32_t a, std::uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent[a] = b;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// The polytope: validation, exact facet merging, exact convexity test.
+
+struct Polytope {
+  std::vector<std::uint32_t> triangle_facet;
+  std::vector<std::uint32_t> facet_triangle;  // one representative triangle per facet
+  std::uint32_t inside_vertex = kNone;        // a vertex strictly below facet 0's plane
+};
+
+std::uint64_t edge_key(std::uint32_t u, std::uint32_t v) {
+  return (static_cast<std::uint64_t>(u) << 32) | v;
+}
+
+Error build_polytope(const Scene& scene, Polytope& poly) {
+  const std::size_t nt = scene.triangles.size();
+  const std::size_t nv = scene.vertices.size();
+  if (nt == 0) return scene_error(scene, Status::kNoTriangles, "the input has no triangles");
+  if (nt >= kNone / 4 || nv >= kNone) {
+    return scene_error(scene, Status::kInvalidArgument, "too many triangles");
+  }
+  std::vector<Point3> pts(nv);
+  std::vector<char> used(nv, 0);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const voronoi::Tri& tri = scene.triangles[t];
+    for (std::uint32_t v : tri) {
+      if (v >= nv) {
+        return triangle_error(scene, Status::kBadIndex, t,
+                              "vertex index " + std::to_string(v) + " out of range [0, " +
+                                  std::to_string(nv) + ")");
+      }
+      used[v] = 1;
+    }
+  }
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (!scene.vertices[v].allFinite()) {
+      Error e = scene_error(scene, Status::kNonFiniteCoordinate, "non-finite coordinate");
+      e.element = v;
+      e.element_kind = "vertex";
+      return e;
+    }
+    pts[v] = Point3(scene.vertices[v].x(), scene.vertices[v].y(), scene.vertices[v].z());
+  }
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const voronoi::Tri& tri = scene.triangles[t];
+    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
+        CGAL::collinear(pts[tri[0]], pts[tri[1]], pts[tri[2]])) {
+      return triangle_error(scene, Status::kNotConvex, t,
+                            "degenerate triangle (zero area): not the boundary of a convex "
+                            "polytope");
+    }
+  }
+
+  // Closed, consistently oriented, edge-manifold: every directed edge once, its reverse once.
+  std::unordered_map<std::uint64_t, std::uint32_t> directed;
+  directed.reserve(3 * nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const voronoi::Tri& tri = scene.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = tri[k], v = tri[(k + 1) % 3];
+      auto [it, inserted] = directed.emplace(edge_key(u, v), t);
+      if (!inserted) {
+        return triangle_error(scene, Status::kNotConvex, t,
+                              "edge (" + std::to_string(u) + ", " + std::to_string(v) +
+                                  ") is used twice in the same direction (also by " +
+                                  scene.describe_triangle(it->second) +
+                                  "): the surface is non-manifold or inconsistently oriented");
+      }
+    }
+  }
+  std::vector<std::array<std::uint32_t, 3>> neighbor(nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const voronoi::Tri& tri = scene.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = tri[k], v = tri[(k + 1) % 3];
+      auto it = directed.find(edge_key(v, u));
+      if (it == directed.end()) {
+        return triangle_error(scene, Status::kNotConvex, t,
+                              "edge (" + std::to_string(u) + ", " + std::to_string(v) +
+                                  ") has no opposite triangle: the surface is not closed (or not "
+                                  "consistently oriented)");
+      }
+      neighbor[t][k] = it->second;
+    }
+  }
+
+  // One component.
+  {
+    std::vector<char> seen(nt, 0);
+    std::vector<std::uint32_t> stack{0};
+    seen[0] = 1;
+    std::size_t reached = 1;
+    while (!stack.empty()) {
+      const std::uint32_t t = stack.back();
+      stack.pop_back();
+      for (std::uint32_t n : neighbor[t]) {
+        if (!seen[n]) {
+          seen[n] = 1;
+          ++reached;
+          stack.push_back(n);
+        }
+      }
+    }
+    if (reached != nt) {
+      for (std::uint32_t t = 0; t < nt; ++t) {
+        if (!seen[t]) {
+          return triangle_error(scene, Status::kNotConvex, t,
+                                "the surface has more than one edge-connected component (this "
+                                "face is not connected to the first one)");
+        }
+      }
+    }
+  }
+
+  // Exact facet merging: edge-adjacent, exactly coplanar, not folded onto each other.
+  UnionFind uf(nt);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const voronoi::Tri& tri = scene.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t n = neighbor[t][k];
+      if (n <= t) continue;
+      const voronoi::Tri& ntri = scene.triangles[n];
+      std::uint32_t d = ntri[0];
+      for (std::uint32_t w : ntri) {
+        if (w != tri[k] && w != tri[(k + 1) % 3]) d = w;
+      }
+      const Point3& a = pts[tri[k]];
+      const Point3& b = pts[tri[(k + 1) % 3]];
+      const Point3& c = pts[tri[(k + 2) % 3]];
+      if (CGAL::orientation(a, b, c, pts[d]) != CGAL::COPLANAR) continue;
+      if (CGAL::coplanar_orientation(a, b, c, pts[d]) != CGAL::NEGATIVE) {
+        return triangle_error(scene, Status::kNotConvex, t,
+                              "this face and " + scene.describe_triangle(n) +
+                                  " are coplanar and folded onto each other");
+      }
+      uf.unite(t, n);
+    }
+  }
+  poly.triangle_facet.assign(nt, kNone);
+  poly.facet_triangle.clear();
+  std::vector<std::uint32_t> root_facet(nt, kNone);
+  for (std::uint32_t t = 0; t < nt; ++t) {
+    const std::uint32_t r = uf.find(t);
+    if (root_facet[r] == kNone) {
+      root_facet[r] = static_cast<std::uint32_t>(poly.facet_triangle.size());
+      poly.facet_triangle.push_back(t);
+    }
+    poly.triangle_facet[t] = root_facet[r];
+  }
+
+  // Convexity, exactly: every vertex on or below every facet plane (one representative triangle
+  // per facet: the facet's triangles are exactly coplanar and equally oriented).
+  std::vector<std::uint32_t> used_vertices;
+  for (std::uint32_t v = 0; v < nv; ++v) {
+    if (used[v]) used_vertices.push_back(v);
+  }
+  for (std::uint32_t f = 0; f < poly.facet_triangle.size(); ++f) {
+    const std::uint32_t t = poly.facet_triangle[f];
+    const voronoi::Tri& tri = scene.triangles[t];
+    const Point3& a = pts[tri[0]];
+    const Point3& b = pts[tri[1]];
+    const Point3& c = pts[tri[2]];
+    for (std::uint32_t v : used_vertices) {
+      const CGAL::Orientation o = CGAL::orientation(a, b, c, pts[v]);
+      if (o == CGAL::POSITIVE) {
+        return triangle_error(scene, Status::kNotConvex, t,
+                              "vertex " + std::to_string(v) +
+                                  " lies above the plane of this face: the surface is not convex "
+                                  "(or its faces are oriented inwards)");
+      }
+      if (f == 0 && o == CGAL::NEGATIVE && poly.inside_vertex == kNone) poly.inside_vertex = v;
+    }
+  }
+  if (poly.inside_vertex == kNone) {
+    return scene_error(scene, Status::kNotConvex,
+                       "all vertices lie in one plane: the surface bounds no volume");
+  }
+
+  // Wrapping number around an interior point (sum of solid angles / 4 pi). Every triangle faces
+  // the point, so each solid angle is in [0, 2 pi] and the sum is 4 pi times the number of times
+  // the surface wraps the polytope; closed, manifold and locally supporting surfaces that wrap
+  // twice (a branched double cover) exist and must be refused.
+  {
+    const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[0]];
+    const Vec3 x0 = (scene.vertices[tri[0]] + scene.vertices[tri[1]] + scene.vertices[tri[2]] +
+                     scene.vertices[poly.inside_vertex]) /
+                    4.0;
+    double total = 0.0;
+    for (const voronoi::Tri& t : scene.triangles) {
+      const Vec3 a = scene.vertices[t[0]] - x0;
+      const Vec3 b = scene.vertices[t[1]] - x0;
+      const Vec3 c = scene.vertices[t[2]] - x0;
+      const double la = a.norm(), lb = b.norm(), lc = c.norm();
+      const double num = a.dot(b.cross(c));
+      const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+      total += 2.0 * std::atan2(num, den);
+    }
+    const double wraps = total / (4.0 * std::numbers::pi);
+    if (!(std::abs(wraps - 1.0) < 0.25)) {
+      return scene_error(scene, Status::kNotConvex,
+                         "the surface wraps around its interior " + std::to_string(wraps) +
+                             " times instead of once: not the boundary of a convex polytope");
+    }
+  }
+  return Error{};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Exact facet planes and the square root of |n|^2 (docs/convex-medial-axis.md, "The square
+// root").
+
+struct Hyperplane {
+  std::array<Q, 4> c;  // a . (x, t) <= b
+  Q b;
+};
+
+// Square-class fingerprint of a positive integer m: for each of the first odd primes p, the
+// parity of v_p(m) and the Legendre symbol of m / p^v_p(m) modulo p, plus the parity of v_2(m).
+// Two integers whose product is a perfect square have equal fingerprints.
+std::pair<std::uint64_t, unsigned> square_class_fingerprint(const Z& m) {
+  static constexpr unsigned kPrimes[] = {3,  5,  7,  11, 13, 17, 19, 23, 29, 31,  37,
+                                         41, 43, 47, 53, 59, 61, 67, 71, 73, 79,  83,
+                                         89, 97, 101, 103, 107, 109, 113, 127, 131, 137};
+  std::uint64_t key = 0;
+  Z unit;
+  for (unsigned p : kPrimes) {
+    unsigned bits = 0;
+    if (mpz_fdiv_ui(m.get_mpz_t(), p) != 0) {
+      bits = mpz_kronecker_ui(m.get_mpz_t(), p) == 1 ? 1u : 0u;
+    } else {
+      Z prime(p);
+      const mp_bitcnt_t v = mpz_remove(unit.get_mpz_t(), m.get_mpz_t(), prime.get_mpz_t());
+      bits = ((v & 1u) << 1) | (mpz_kronecker_ui(unit.get_mpz_t(), p) == 1 ? 1u : 0u);
+    }
+    key = (key << 2) | bits;
+  }
+  const unsigned v2 = static_cast<unsigned>(mpz_scan1(m.get_mpz_t(), 0) & 1u);
+  return {key, v2};
+}
+
+struct FacetPlanes {
+  std::vector<Hyperplane> planes;  // #F facet hyperplanes, then t >= 0 as -t <= 0
+  std::vector<Eigen::Vector3d> unit_normal;
+  std::vector<double> offset;
+  std::size_t square_classes = 0;
+};
+
+void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
+  const std::size_t nf = poly.facet_triangle.size();
+  out.planes.resize(nf + 1);
+  out.unit_normal.resize(nf);
+  out.offset.resize(nf);
+
+  struct SquareClass {
+    Q r;       // |n|^2 of the representative
+    Z m;       // numerator * denominator of r
+    Q sigma;   // the rounded square root of r (a double, as a rational)
+  };
+  std::vector<SquareClass> classes;
+  std::map<std::pair<std::uint64_t, unsigned>, std::vector<std::size_t>> by_fingerprint;
+
+  for (std::size_t f = 0; f < nf; ++f) {
+    const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[f]];
+    std::array<Q, 3> a, ab, ac;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = scene.vertices[tri[0]][k];
+      ab[k] = Q(scene.vertices[tri[1]][k]) - a[k];
+      ac[k] = Q(scene.vertices[tri[2]][k]) - a[k];
+    }
+    std::array<Q, 3> n = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
+                          ab[0] * ac[1] - ab[1] * ac[0]};
+    // Canonical scale: the largest component has magnitude 1, so the normal (and r below)
+    // depends only on the facet's direction, not on the triangle that represents it.
+    int big = 0;
+    for (int k = 1; k < 3; ++k) {
+      if (abs(n[k]) > abs(n[big])) big = k;
+    }
+    const Q scale = abs(n[big]);
+    for (Q& x : n) x /= scale;
+    const Q r = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
+    const Q b = n[0] * a[0] + n[1] * a[1] + n[2] * a[2];
+
+    // s ~ sqrt(r), exact ratio within a square class (see the docs).
+    const Z m = r.get_num() * r.get_den();
+    const auto fp = square_class_fingerprint(m);
+    std::vector<std::size_t>& candidates = by_fingerprint[fp];
+    Q s;
+    bool found = false;
+    for (std::size_t ci : candidates) {
+      const SquareClass& sc = classes[ci];
+      if (sc.r == r) {
+        s = sc.sigma;
+        found = true;
+        break;
+      }
+      const Z prod = m * sc.m;
+      if (mpz_perfect_square_p(prod.get_mpz_t())) {
+        const Q ratio = r / sc.r;  // a rational square
+        Z num, den;
+        mpz_sqrt(num.get_mpz_t(), ratio.get_num_mpz_t());
+        mpz_sqrt(den.get_mpz_t(), ratio.get_den_mpz_t());
+        s = sc.sigma * Q(num, den);
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      SquareClass sc;
+      sc.r = r;
+      sc.m = m;
+      sc.sigma = Q(std::sqrt(r.get_d()));
+      s = sc.sigma;
+      candidates.push_back(classes.size());
+      classes.push_back(std::move(sc));
+    }
+    out.planes[f].c = {n[0], n[1], n[2], s};
+    out.planes[f].b = b;
+    const double len = std::sqrt(r.get_d());
+    out.unit_normal[f] = Eigen::Vector3d(n[0].get_d(), n[1].get_d(), n[2].get_d()) / len;
+    out.offset[f] = b.get_d() / len;
+  }
+  out.planes[nf].c = {Q(0), Q(0), Q(0), Q(-1)};
+  out.planes[nf].b = Q(0);
+  out.square_classes = classes.size();
+}
+
+// Solves the 4x4 system rows[i] . y = rhs[i] exactly; false when singular.
+bool solve4(std::array<std::array<Q, 5>, 4> m, std::array<Q, 4>& y) {
+  for (int col = 0; col < 4; ++col) {
+    int piv = -1;
+    for (int r = col; r < 4; ++r) {
+      if (sgn(m[r][col]) != 0) {
+        piv = r;
+        break;
+      }
+    }
+    if (piv < 0) return false;
+    std::swap(m[col], m[piv]);
+    for (int r = col + 1; r < 4; ++r) {
+      if (sgn(m[r][col]) == 0) continue;
+      const Q factor = m[r][col] / m[col][col];
+      for (int k = col; k < 5; ++k) m[r][k] -= factor * m[col][k];
+    }
+  }
+  for (int r = 3; r >= 0; --r) {
+    Q acc = m[r][4];
+    for (int k = r + 1; k < 4; ++k) acc -= m[r][k] * y[k];
+    y[r] = acc / m[r][r];
+  }
+  return true;
+}
+
+std::vector<std::uint32_t> sorted_intersection(const std::vector<std::uint32_t>& a,
+                                               const std::vector<std::uint32_t>& b) {
+  std::vector<std::uint32_t> out;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+namespace {
+
+ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ConvexMedialAxisResult res;
+  ConvexMedialAxisStats& st = res.stats;
+  st.input_triangles = scene.triangles.size();
+  auto fail = [&](Error e) {
+    ConvexMedialAxisResult failed;
+    failed.error = std::move(e);
+    failed.stats = st;
+    failed.stats.seconds_total = seconds_since(start);
+    return failed;
+  };
+  auto report = [&](double fraction) {
+    return !options.progress || options.progress(std::min(1.0, std::max(0.0, fraction)));
+  };
+  auto cancelled = [&] {
+    return fail(scene_error(scene, Status::kCancelled, "cancelled by the progress callback"));
+  };
+
+  // 1. The polytope: checks, facets, planes.
+  Polytope poly;
+  if (Error e = build_polytope(scene, poly); !e.ok()) return fail(std::move(e));
+  FacetPlanes fp;
+  build_planes(scene, poly, fp);
+  const std::uint32_t nf = static_cast<std::uint32_t>(poly.facet_triangle.size());
+  const std::uint32_t t_plane = nf;  // id of the hyperplane t >= 0
+  st.facets = nf;
+  st.square_root_classes = fp.square_classes;
+  st.seconds_check = seconds_since(start);
+  if (!report(0.1)) return cancelled();
+
+  // 2. The dual points. Translate an interior point (x0, t0) of Q to the origin; a halfspace
+  //    c . y <= d with d > 0 then has the dual point c / d, and the facets of the hull of the
+  //    dual points are the vertices of Q.
+  const auto hull_start = std::chrono::steady_clock::now();
+  std::array<Q, 3> x0;
+  {
+    const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[0]];
+    for (int k = 0; k < 3; ++k) {
+      x0[k] = (Q(scene.vertices[tri[0]][k]) + Q(scene.vertices[tri[1]][k]) +
+               Q(scene.vertices[tri[2]][k]) + Q(scene.vertices[poly.inside_vertex][k])) /
+              4;
+    }
+  }
+  std::vector<Q> slack(nf);
+  Q t0;
+  for (std::uint32_t f = 0; f < nf; ++f) {
+    const Hyperplane& h = fp.planes[f];
+    slack[f] = h.b - (h.c[0] * x0[0] + h.c[1] * x0[1] + h.c[2] * x0[2]);
+    if (sgn(slack[f]) <= 0) {
+      return fail(scene_error(scene, Status::kInternal, "interior point is not interior"));
+    }
+    const Q depth = slack[f] / h.c[3];
+    if (f == 0 || depth < t0) t0 = depth;
+  }
+  t0 /= 2;
+  std::vector<K4::Point_d> dual(nf + 1);
+  for (std::uint32_t f = 0; f <= nf; ++f) {
+    const Hyperplane& h = fp.planes[f];
+    const Q d = f < nf ? slack[f] - h.c[3] * t0 : t0;
+    std::array<K4::FT, 4> z;
+    for (int k = 0; k < 4; ++k) z[k] = K4::FT(Q(h.c[k] / d));
+    dual[f] = K4::Point_d(z.begin(), z.end());
+  }
+
+  std::vector<std::size_t> order(nf + 1);  // size_t: the key type of the point map
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  {
+    using PointMap = CGAL::Pointer_property_map<K4::Point_d>::type;
+    CGAL::Spatial_sort_traits_adapter_d<K4, PointMap> sort_traits(CGAL::make_property_map(dual));
+    CGAL::spatial_sort(order.begin(), order.end(), sort_traits);
+  }
+  Hull hull(4);
+  Hull::Full_cell_handle hint;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Hull::Vertex_handle v = hull.insert(dual[order[i]], hint);
+    v->data() = static_cast<std::uint32_t>(order[i]);
+    hint = v->full_cell();
+    if ((i & 63) == 63 && !report(0.1 + 0.7 * static_cast<double>(i) / order.size())) {
+      return cancelled();
+    }
+  }
+  if (hull.current_dimension() != 4 || hull.number_of_vertices() != nf + 1) {
+    return fail(scene_error(scene, Status::kInternal,
+                            "the dual hull has dimension " +
+                                std::to_string(hull.current_dimension()) + " and " +
+                                std::to_string(hull.number_of_vertices()) + " vertices for " +
+                                std::to_string(nf + 1) + " points"));
+  }
+  st.seconds_hull = seconds_since(hull_start);
+  if (!report(0.8)) return cancelled();
+
+  // 3. Boundary simplices (the infinite cells) and their merging into true facets of the dual
+  //    hull by exact coplanarity: one merged facet per vertex of Q.
+  const auto faces_start = std::chrono::steady_clock::now();
+  std::vector<Hull::Full_cell_handle> cells;
+  std::vector<std::array<std::uint32_t, 4>> cell_ids;  // hyperplane ids of the finite vertices
+  for (auto c = hull.full_cells_begin(); c != hull.full_cells_end(); ++c) {
+    if (!hull.is_infinite(c)) continue;
+    c->data() = static_cast<std::uint32_t>(cells.size());
+    cells.push_back(c);
+    std::array<std::uint32_t, 4> ids{};
+    int k = 0;
+    for (int i = 0; i <= 4; ++i) {
+      if (!hull.is_infinite(c->vertex(i))) ids[k++] = c->vertex(i)->data();
+    }
+    cell_ids.push_back(ids);
+  }
+  const std::size_t nc = cells.size();
+  st.hull_boundary_simplices = nc;
+  UnionFind cell_uf(nc);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ridge_pairs;  // adjacent boundary cells
+  const K4::Orientation_d orientation = K4().orientation_d_object();
+  for (std::uint32_t ci = 0; ci < nc; ++ci) {
+    const Hull::Full_cell_handle c = cells[ci];
+    for (int i = 0; i <= 4; ++i) {
+      if (hull.is_infinite(c->vertex(i))) continue;
+      const Hull::Full_cell_handle n = c->neighbor(i);
+      const std::uint32_t ni = n->data();
+      if (ni <= ci) continue;  // each pair once (n is infinite: it shares the infinite vertex)
+      ridge_pairs.emplace_back(ci, ni);
+      std::array<K4::Point_d, 5> five;
+      int k = 0;
+      for (int j = 0; j <= 4; ++j) {
+        if (!hull.is_infinite(c->vertex(j))) five[k++] = c->vertex(j)->point();
+      }
+      five[4] = n->vertex(c->mirror_index(i))->point();
+      if (orientation(five.begin(), five.end()) == CGAL::ZERO) cell_uf.unite(ci, ni);
+    }
+  }
+
+  // Groups = vertices of Q, with their tight sets I(v) (hyperplanes through the vertex).
+  std::vector<std::uint32_t> cell_group(nc, kNone);
+  std::vector<std::uint32_t> group_cell;  // first cell of each group
+  std::vector<std::vector<std::uint32_t>> tight;
+  for (std::uint32_t ci = 0; ci < nc; ++ci) {
+    const std::uint32_t r = cell_uf.find(ci);
+    if (cell_group[r] == kNone) {
+      cell_group[r] = static_cast<std::uint32_t>(group_cell.size());
+      group_cell.push_back(ci);
+      tight.emplace_back();
+    }
+    cell_group[ci] = cell_group[r];
+    auto& set = tight[cell_group[ci]];
+    set.insert(set.end(), cell_ids[ci].begin(), cell_ids[ci].end());
+  }
+  for (auto& set : tight) {
+    std::sort(set.begin(), set.end());
+    set.erase(std::unique(set.begin(), set.end()), set.end());
+  }
+  // Canonical numbering: vertices sorted by tight set (independent of CGAL's cell order).
+  const std::size_t ng = group_cell.size();
+  std::vector<std::uint32_t> by_tight(ng);
+  std::iota(by_tight.begin(), by_tight.end(), 0u);
+  std::sort(by_tight.begin(), by_tight.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return tight[a] < tight[b]; });
+  std::vector<std::uint32_t> vertex_of_group(ng);
+  for (std::uint32_t i = 0; i < ng; ++i) vertex_of_group[by_tight[i]] = i;
+
+  // Vertex positions: solve four independent tight hyperplanes exactly, then round.
+  res.vertices.resize(ng);
+  res.radius.resize(ng);
+  res.vertex_facets.resize(ng);
+  for (std::uint32_t g = 0; g < ng; ++g) {
+    const std::array<std::uint32_t, 4>& ids = cell_ids[group_cell[g]];
+    std::array<std::array<Q, 5>, 4> m;
+    for (int r = 0; r < 4; ++r) {
+      const Hyperplane& h = fp.planes[ids[r]];
+      for (int k = 0; k < 4; ++k) m[r][k] = h.c[k];
+      m[r][4] = h.b;
+    }
+    std::array<Q, 4> y;
+    if (!solve4(m, y)) {
+      return fail(scene_error(scene, Status::kInternal, "a boundary simplex of the dual hull is "
+                                                        "degenerate"));
+    }
+    const std::uint32_t v = vertex_of_group[g];
+    res.vertices[v] = Eigen::Vector3d(y[0].get_d(), y[1].get_d(), y[2].get_d());
+    res.radius[v] = y[3].get_d();
+    for (std::uint32_t h : tight[g]) {
+      if (h != t_plane) res.vertex_facets[v].push_back(h);
+    }
+    if (std::binary_search(tight[g].begin(), tight[g].end(), t_plane)) {
+      if (sgn(y[3]) != 0) {
+        return fail(scene_error(scene, Status::kInternal, "a vertex on t = 0 has t != 0"));
+      }
+      ++st.polytope_vertices;
+    } else {
+      res.junctions.push_back(v);
+      if (tight[g].size() > 4) ++st.degenerate_junctions;
+    }
+  }
+  std::sort(res.junctions.begin(), res.junctions.end());
+  st.junctions = res.junctions.size();
+  if (!report(0.9)) return cancelled();
+
+  // Edges of Q: pairs of merged facets of the dual hull that share a boundary triangle.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> qedges;
+  for (const auto& [a, b] : ridge_pairs) {
+    std::uint32_t ga = vertex_of_group[cell_group[a]], gb = vertex_of_group[cell_group[b]];
+    if (ga == gb) continue;
+    if (ga > gb) std::swap(ga, gb);
+    qedges.emplace_back(ga, gb);
+  }
+  std::sort(qedges.begin(), qedges.end());
+  qedges.erase(std::unique(qedges.begin(), qedges.end()), qedges.end());
+  std::vector<std::vector<std::uint32_t>> tight_v(ng);  // tight sets by vertex number
+  for (std::uint32_t g = 0; g < ng; ++g) tight_v[vertex_of_group[g]] = tight[g];
+  for (const auto& [a, b] : qedges) {
+    std::vector<std::uint32_t> common = sorted_intersection(tight_v[a], tight_v[b]);
+    if (std::binary_search(common.begin(), common.end(), t_plane)) {
+      ++st.polytope_edges;
+      continue;
+    }
+    ConvexMedialSeam seam;
+    seam.v0 = a;
+    seam.v1 = b;
+    seam.facets = std::move(common);
+    res.seams.push_back(std::move(seam));
+  }
+  st.seams = res.seams.size();
+
+  // 2-faces of Q off t = 0: pairs {i, j} of facets that form an edge of the dual hull. Every
+  // true edge is an edge of some boundary simplex; it is a true edge iff the tight sets of the
+  // vertices of Q on both hyperplanes have exactly {i, j} in common.
+  std::vector<std::array<std::uint32_t, 3>> pair_vertex;  // (i, j, vertex of Q)
+  for (std::uint32_t ci = 0; ci < nc; ++ci) {
+    const auto& ids = cell_ids[ci];
+    const std::uint32_t v = vertex_of_group[cell_group[ci]];
+    for (int p = 0; p < 4; ++p) {
+      for (int q = p + 1; q < 4; ++q) {
+        std::uint32_t i = ids[p], j = ids[q];
+        if (i == t_plane || j == t_plane) continue;
+        if (i > j) std::swap(i, j);
+        pair_vertex.push_back({i, j, v});
+      }
+    }
+  }
+  std::sort(pair_vertex.begin(), pair_vertex.end());
+  pair_vertex.erase(std::unique(pair_vertex.begin(), pair_vertex.end()), pair_vertex.end());
+  auto is_qedge = [&](std::uint32_t a, std::uint32_t b) {
+    if (a > b) std::swap(a, b);
+    return std::binary_search(qedges.begin(), qedges.end(), std::make_pair(a, b));
+  };
+  for (std::size_t lo = 0; lo < pair_vertex.size();) {
+    std::size_t hi = lo;
+    while (hi < pair_vertex.size() && pair_vertex[hi][0] == pair_vertex[lo][0] &&
+           pair_vertex[hi][1] == pair_vertex[lo][1]) {
+      ++hi;
+    }
+    const std::uint32_t fa = pair_vertex[lo][0], fb = pair_vertex[lo][1];
+    std::vector<std::uint32_t> common = tight_v[pair_vertex[lo][2]];
+    for (std::size_t k = lo + 1; k < hi && common.size() > 2; ++k) {
+      common = sorted_intersection(common, tight_v[pair_vertex[k][2]]);
+    }
+    if (common.size() == 2) {
+      std::vector<std::uint32_t> verts;
+      for (std::size_t k = lo; k < hi; ++k) verts.push_back(pair_vertex[k][2]);
+      // Cyclic order: consecutive corners are joined by an edge of Q.
+      const std::size_t nvp = verts.size();
+      bool ok = nvp >= 3;
+      std::vector<std::uint32_t> cycle;
+      if (ok) {
+        std::vector<char> used(nvp, 0);
+        std::size_t cur = 0;  // verts is sorted: starts at the smallest index
+        cycle.push_back(verts[0]);
+        used[0] = 1;
+        std::size_t prev = kNone;
+        while (ok && cycle.size() < nvp) {
+          std::size_t next = kNone;
+          for (std::size_t k = 0; k < nvp; ++k) {
+            if (!used[k] && k != prev && is_qedge(verts[cur], verts[k])) {
+              next = k;
+              break;
+            }
+          }
+          if (next == kNone) {
+            ok = false;
+            break;
+          }
+          used[next] = 1;
+          cycle.push_back(verts[next]);
+          prev = cur;
+          cur = next;
+        }
+        ok = ok && is_qedge(cycle.back(), cycle.front());
+      }
+      if (!ok) {
+        return fail(scene_error(scene, Status::kInternal,
+                                "the 2-face of Q between facets " + std::to_string(fa) + " and " +
+                                    std::to_string(fb) + " is not a cycle"));
+      }
+      // Orientation: normal along u_b - u_a (Newell's normal of the rounded corners).
+      Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+      for (std::size_t k = 0; k < nvp; ++k) {
+        const Eigen::Vector3d& p = res.vertices[cycle[k]];
+        const Eigen::Vector3d& q = res.vertices[cycle[(k + 1) % nvp]];
+        normal += p.cross(q);
+      }
+      if (normal.dot(fp.unit_normal[fb] - fp.unit_normal[fa]) < 0) {
+        std::reverse(cycle.begin() + 1, cycle.end());
+      }
+      ConvexMedialSheet sheet;
+      sheet.facet_a = fa;
+      sheet.facet_b = fb;
+      sheet.corners = std::move(cycle);
+      res.sheets.push_back(std::move(sheet));
+    }
+    lo = hi;
+  }
+  st.sheets = res.sheets.size();
+
+  res.triangle_facet = std::move(poly.triangle_facet);
+  res.facet_normal = std::move(fp.unit_normal);
+  res.facet_offset = std::move(fp.offset);
+  st.seconds_faces = seconds_since(faces_start);
+  st.seconds_total = seconds_since(start);
+  report(1.0);
+  return res;
+}
+
+}  // namespace
+
+ConvexMedialAxisResult convex_medial_axis(const Scene& scene,
+                                          const ConvexMedialAxisOptions& options) {
+  // No exception leaves the library: allocation failures and CGAL's own checks become kInternal.
+  try {
+    return compute(scene, options);
+  } catch (const std::exception& ex) {
+    ConvexMedialAxisResult failed;
+    failed.error = scene_error(scene, Status::kInternal, std::string("exception: ") + ex.what());
+    return failed;
+  } catch (...) {
+    ConvexMedialAxisResult failed;
+    failed.error = scene_error(scene, Status::kInternal, "unknown exception");
+    return failed;
+  }
+}
+
+voronoi::PlySoup sheets_to_ply(const ConvexMedialAxisResult& result) {
+  voronoi::PlySoup soup;
+  soup.comments.push_back("vorotet convex-medial: medial sheets of a convex polytope");
+  soup.comments.push_back("radius = distance to the nearest facet; facet_a/facet_b = the facets");
+  soup.vertices = result.vertices;
+  std::vector<std::int32_t> junction(result.vertices.size(), 0);
+  for (std::uint32_t j : result.junctions) junction[j] = 1;
+  soup.vertex_properties.push_back({"radius", result.radius});
+  soup.vertex_properties.push_back({"junction", std::move(junction)});
+  std::vector<std::uint32_t> fa, fb, id;
+  soup.face_offsets.push_back(0);
+  for (std::size_t s = 0; s < result.sheets.size(); ++s) {
+    soup.add_face(result.sheets[s].corners);
+    fa.push_back(result.sheets[s].facet_a);
+    fb.push_back(result.sheets[s].facet_b);
+    id.push_back(static_cast<std::uint32_t>(s));
+  }
+  soup.face_properties.push_back({"facet_a", std::move(fa)});
+  soup.face_properties.push_back({"facet_b", std::move(fb)});
+  soup.face_properties.push_back({"sheet", std::move(id)});
+  return soup;
+}
+
+voronoi::PlySoup seams_to_ply(const ConvexMedialAxisResult& result) {
+  voronoi::PlySoup soup;
+  soup.comments.push_back("vorotet convex-medial: medial seams of a convex polytope");
+  soup.comments.push_back("facet_0..2 = the three lowest of the facet_count equidistant facets");
+  soup.vertices = result.vertices;
+  std::vector<std::int32_t> junction(result.vertices.size(), 0);
+  for (std::uint32_t j : result.junctions) junction[j] = 1;
+  soup.vertex_properties.push_back({"radius", result.radius});
+  soup.vertex_properties.push_back({"junction", std::move(junction)});
+  std::vector<std::uint32_t> id, count, f0, f1, f2;
+  for (std::size_t s = 0; s < result.seams.size(); ++s) {
+    const ConvexMedialSeam& seam = result.seams[s];
+    soup.edges.push_back({seam.v0, seam.v1});
+    id.push_back(static_cast<std::uint32_t>(s));
+    count.push_back(static_cast<std::uint32_t>(seam.facets.size()));
+    f0.push_back(seam.facets.size() > 0 ? seam.facets[0] : kNone);
+    f1.push_back(seam.facets.size() > 1 ? seam.facets[1] : kNone);
+    f2.push_back(seam.facets.size() > 2 ? seam.facets[2] : kNone);
+  }
+  soup.edge_properties.push_back({"seam", std::move(id)});
+  soup.edge_properties.push_back({"facet_count", std::move(count)});
+  soup.edge_properties.push_back({"facet_0", std::move(f0)});
+  soup.edge_properties.push_back({"facet_1", std::move(f1)});
+  soup.edge_properties.push_back({"facet_2", std::move(f2)});
+  return soup;
+}
+
+}  // namespace medial

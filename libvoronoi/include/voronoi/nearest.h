@@ -1,0 +1,65 @@
+// Exact nearest feature queries: which site is nearest to a point, how far, and on which side.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "voronoi/defects.h"
+#include "voronoi/scene.h"
+#include "voronoi/sites.h"
+
+namespace voronoi {
+
+/// The answer for one query point p.
+struct Nearest {
+  double distance = 0.0;         ///< Euclidean distance from p to the union of the triangles
+  double signed_distance = 0.0;  ///< negative inside (see SignMethod); == distance when unsigned
+  Vec3 closest = Vec3::Zero();   ///< closest point of the union
+  SiteId site = kNoSite;         ///< the site whose relative interior holds `closest`
+  SiteKind kind = SiteKind::kVertex;
+  std::uint32_t triangle = 0;    ///< lowest-index scene triangle holding the site
+  std::uint32_t object = 0;      ///< owner object of the site
+};
+
+/// Reference answer by scanning every site: O(number of sites) per point. The oracle of tests.
+/// Same kernel and tie-break as NearestQuery, so answers agree bit for bit.
+Nearest nearest_brute_force(const SiteSet& sites, const Vec3& p);
+
+/// Generalized winding number of p with respect to the face sites (1 inside a closed outward
+/// surface, 0 outside, fractional near holes). Direct sum: O(faces) per point.
+double winding_number_brute_force(const SiteSet& sites, const Vec3& p);
+
+/// Nearest-site queries on a bounding volume hierarchy over the sites. Thread-safe for
+/// concurrent queries once built. The sites (and the scene they reference) must outlive it.
+class NearestQuery {
+ public:
+  /// Builds the hierarchy over `sites`: O(n log n). `sign` chooses how signed_distance gets its
+  /// sign (DefectReport::sign_method picks the sound one for a scene).
+  NearestQuery(const SiteSet& sites, SignMethod sign);
+  ~NearestQuery();
+  NearestQuery(NearestQuery&&) noexcept;
+  NearestQuery& operator=(NearestQuery&&) noexcept;
+
+  /// The nearest site of p, with its distance and signed distance. Precondition: finite p and
+  /// at least one site.
+  Nearest nearest(const Vec3& p) const;
+  /// Unsigned part only (cheaper: no sign evaluation).
+  Nearest nearest_unsigned(const Vec3& p) const;
+  /// Signed answers for many points, in parallel (TBB); out[i] answers points[i]. The result
+  /// does not depend on the thread count.
+  std::vector<Nearest> nearest(std::span<const Vec3> points) const;
+  /// Sign of p: -1 inside, +1 outside, 0 on the surface, given its nearest answer.
+  int side(const Vec3& p, const Nearest& n) const;
+
+  SignMethod sign_method() const { return sign_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  const SiteSet* sites_;
+  SignMethod sign_;
+};
+
+}  // namespace voronoi

@@ -1,0 +1,279 @@
+// Dense and banded exact distance fields: a recursive split of the sample grid into boxes,
+// each box's label set filtered from its parent's (the hierarchical labeler), each leaf's
+// samples evaluated against its (short) set only. Soundness: docs/labeling.md.
+#include "voronoi/distance_field.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include <tbb/combinable.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
+
+#include "voronoi/labeler.h"
+#include "voronoi/nearest.h"
+
+namespace voronoi {
+
+GridSpec grid_for(const Scene& scene, int resolution, double spacing, double margin) {
+  GridSpec g;
+  if (scene.vertices.empty() || !(margin >= 0.0) || !std::isfinite(margin)) return g;
+  const auto b = scene.bbox();
+  const double L = scene.diagonal();
+  const Vec3 lo = b.min() - Vec3::Constant(margin * L);
+  const Vec3 hi = b.max() + Vec3::Constant(margin * L);
+  const Vec3 ext = hi - lo;
+  if (spacing > 0.0 && std::isfinite(spacing)) {
+    g.spacing = spacing;
+  } else if (resolution >= 2) {
+    g.spacing = ext.maxCoeff() / (resolution - 1);
+  } else {
+    return g;
+  }
+  if (!(g.spacing > 0.0)) return g;
+  for (int k = 0; k < 3; ++k) {
+    const double n = std::floor(ext[k] / g.spacing + 1e-9) + 1;
+    if (n > 1 << 20) return GridSpec{};
+    g.dims[k] = std::max(1, static_cast<int>(n));
+  }
+  g.origin = lo;
+  return g;
+}
+
+namespace {
+
+constexpr int kLeafSamples = 2;       // DESIGN.md: leaves of at most 2 samples
+constexpr std::size_t kParallelSamples = 1 << 14;
+
+struct IBox {
+  int lo[3], hi[3];  // half-open sample index ranges
+  std::size_t count() const {
+    return std::size_t(hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+  }
+};
+
+struct Context {
+  const SiteSet& sites;
+  const Labeler& labeler;
+  const DistanceFieldOptions& opt;
+  const NearestQuery* sign_query;  // for the winding-number side test
+  DistanceFieldResult& out;
+  double band_length;  // band * spacing, or +inf for dense
+  tbb::combinable<FieldStats> stats;
+  tbb::combinable<std::uint64_t> sum_list;
+  tbb::combinable<std::uint64_t> exact_leaves;
+};
+
+// Nearest site of p among `list` (which holds its label): same kernel and tie-break as the
+// brute force, hence the same answer bit for bit.
+struct Best {
+  double sq = std::numeric_limits<double>::infinity();
+  SiteId site = kNoSite;
+  SiteKind kind = SiteKind::kFace;
+  Vec3 point = Vec3::Zero();
+};
+Best nearest_in(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p) {
+  Best b;
+  for (SiteId id : list) {
+    double s;
+    Vec3 q;
+    if (!sites.candidate(id, p, s, q)) continue;
+    const SiteKind k = sites.kind(id);
+    if (b.site == kNoSite || label_less(s, k, id, b.sq, b.kind, b.site)) b = {s, id, k, q};
+  }
+  return b;
+}
+
+// -1 inside, +1 outside.
+int side_of(const Context& cx, const Vec3& p, const Best& b) {
+  if (cx.opt.sign == SignMethod::kPseudonormal) {
+    return (p - b.point).dot(cx.sites.pseudonormal(b.site)) < 0.0 ? -1 : 1;
+  }
+  Nearest n;
+  n.distance = std::sqrt(b.sq);
+  n.closest = b.point;
+  n.site = b.site;
+  return cx.sign_query->side(p, n);
+}
+
+void corners_of(const GridSpec& g, const IBox& b, Vec3 (&c)[8]) {
+  const Vec3 lo = g.point(b.lo[0], b.lo[1], b.lo[2]);
+  const Vec3 hi = g.point(b.hi[0] - 1, b.hi[1] - 1, b.hi[2] - 1);
+  for (int i = 0; i < 8; ++i) {
+    c[i] = Vec3(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  }
+}
+
+void fill_background(Context& cx, const IBox& b, const Vec3& probe, std::span<const SiteId> list) {
+  float v = cx.out.background;
+  if (cx.opt.signed_field) {
+    const Best best = nearest_in(cx.sites, list, probe);
+    if (side_of(cx, probe, best) < 0) v = -v;
+  }
+  const auto& d = cx.out.grid.dims;
+  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      const std::size_t row = (std::size_t(k) * d[1] + j) * d[0];
+      std::fill(cx.out.values.begin() + row + b.lo[0], cx.out.values.begin() + row + b.hi[0], v);
+    }
+  }
+}
+
+void evaluate_leaf(Context& cx, const IBox& b, std::span<const SiteId> list) {
+  const GridSpec& g = cx.out.grid;
+  SiteId labels[kLeafSamples * 8];
+  int nlabels = 0;
+  for (int k = b.lo[2]; k < b.hi[2]; ++k) {
+    for (int j = b.lo[1]; j < b.hi[1]; ++j) {
+      for (int i = b.lo[0]; i < b.hi[0]; ++i) {
+        const Vec3 p = g.point(i, j, k);
+        const Best best = nearest_in(cx.sites, list, p);
+        const std::size_t idx = (std::size_t(k) * g.dims[1] + j) * g.dims[0] + i;
+        double d = std::sqrt(best.sq);
+        if (d > cx.band_length) {
+          d = cx.out.background;
+        }
+        if (cx.opt.signed_field && best.sq > 0.0 && side_of(cx, p, best) < 0) d = -d;
+        cx.out.values[idx] = static_cast<float>(d);
+        if (cx.opt.closest_site) {
+          cx.out.sites[idx] = std::sqrt(best.sq) > cx.band_length ? kNoSite : best.site;
+        }
+        if (nlabels < kLeafSamples * 8 &&
+            std::find(labels, labels + nlabels, best.site) == labels + nlabels) {
+          labels[nlabels++] = best.site;
+        }
+      }
+    }
+  }
+  FieldStats& st = cx.stats.local();
+  ++st.leaves;
+  st.max_label_set = std::max<std::uint64_t>(st.max_label_set, list.size());
+  cx.sum_list.local() += list.size();
+  if (static_cast<std::size_t>(nlabels) == list.size()) ++cx.exact_leaves.local();
+}
+
+void process(Context& cx, const IBox& b, std::span<const SiteId> parent) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  Vec3 corners[8];
+  corners_of(cx.out.grid, b, corners);
+  std::vector<SiteId> list;
+  double lower = 0.0;
+  cx.labeler.filter(corners, parent, list, nullptr, &lower);
+  const auto t1 = clock::now();
+  cx.stats.local().seconds_labeling += std::chrono::duration<double>(t1 - t0).count();
+  if (list.empty()) return;  // no sites at all (cannot happen with a non-empty scene)
+  if (lower > cx.band_length) {
+    fill_background(cx, b, corners[0], list);
+    return;
+  }
+  const std::size_t n = b.count();
+  if (n <= kLeafSamples) {
+    evaluate_leaf(cx, b, list);
+    cx.stats.local().seconds_evaluation +=
+        std::chrono::duration<double>(clock::now() - t1).count();
+    return;
+  }
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (b.hi[k] - b.lo[k] > b.hi[axis] - b.lo[axis]) axis = k;
+  }
+  const int mid = (b.lo[axis] + b.hi[axis]) / 2;
+  IBox left = b, right = b;
+  left.hi[axis] = mid;
+  right.lo[axis] = mid;
+  if (n >= kParallelSamples) {
+    tbb::parallel_invoke([&] { process(cx, left, list); }, [&] { process(cx, right, list); });
+  } else {
+    process(cx, left, list);
+    process(cx, right, list);
+  }
+}
+
+}  // namespace
+
+DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
+                                   const DistanceFieldOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  DistanceFieldResult r;
+  r.grid = options.grid;
+  const GridSpec& g = r.grid;
+  if (sites.size() == 0 || g.dims[0] <= 0 || g.dims[1] <= 0 || g.dims[2] <= 0 ||
+      !(g.spacing > 0.0) || !g.origin.allFinite()) {
+    r.error = {Status::kInvalidArgument, "", 0, -1, "", "empty scene or empty sample grid"};
+    return r;
+  }
+  if (g.size() > (std::size_t(1) << 31)) {
+    r.error = {Status::kInvalidArgument, "", 0, -1, "",
+               "sample grid of " + std::to_string(g.size()) + " samples is too large"};
+    return r;
+  }
+  if (options.band < 0.0 || !std::isfinite(options.band)) {
+    r.error = {Status::kInvalidArgument, "", 0, -1, "", "band must be >= 0"};
+    return r;
+  }
+  const double band_length =
+      options.band > 0.0 ? options.band * g.spacing : std::numeric_limits<double>::infinity();
+  r.background = options.band > 0.0 ? static_cast<float>(band_length) : 0.0f;
+  r.values.assign(g.size(), r.background);
+  if (options.closest_site) r.sites.assign(g.size(), kNoSite);
+
+  const Labeler labeler(sites);
+  std::unique_ptr<NearestQuery> sign_query;
+  if (options.signed_field && options.sign == SignMethod::kWindingNumber) {
+    sign_query = std::make_unique<NearestQuery>(sites, SignMethod::kWindingNumber);
+  }
+  Context cx{sites, labeler, options, sign_query.get(), r, band_length, {}, {}, {}};
+
+  // Top level: slabs of z so that progress can be reported and cancelling honoured.
+  const std::vector<SiteId> root = labeler.all_sites();
+  const int slabs = std::min(g.dims[2], 64);
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex progress_mutex;
+  auto body = [&] {
+    tbb::parallel_for(0, slabs, [&](int s) {
+      if (cancelled.load()) return;
+      IBox b{{0, 0, g.dims[2] * s / slabs}, {g.dims[0], g.dims[1], g.dims[2] * (s + 1) / slabs}};
+      if (b.lo[2] < b.hi[2]) process(cx, b, root);
+      const int d = ++done;
+      if (options.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        if (!options.progress(double(d) / slabs)) cancelled = true;
+      }
+    });
+  };
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(body);
+  } else {
+    body();
+  }
+  if (cancelled) {
+    r.values.clear();
+    r.sites.clear();
+    r.error = {Status::kCancelled, "", 0, -1, "", "cancelled"};
+    return r;
+  }
+  FieldStats st;
+  cx.stats.combine_each([&](const FieldStats& s) {
+    st.leaves += s.leaves;
+    st.max_label_set = std::max(st.max_label_set, s.max_label_set);
+    st.seconds_labeling += s.seconds_labeling;
+    st.seconds_evaluation += s.seconds_evaluation;
+  });
+  const std::uint64_t sum = cx.sum_list.combine(std::plus<>());
+  const std::uint64_t exact = cx.exact_leaves.combine(std::plus<>());
+  st.mean_label_set = st.leaves ? double(sum) / st.leaves : 0.0;
+  st.exact_share = st.leaves ? double(exact) / st.leaves : 0.0;
+  st.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.stats = st;
+  return r;
+}
+
+}  // namespace voronoi

@@ -1,0 +1,175 @@
+// Ear clipping of input polygons in the plane of their Newell normal, with a fan fallback.
+#include <algorithm>
+#include <cmath>
+
+#include "detail/io_mesh.h"
+
+namespace voronoi::detail {
+namespace {
+
+struct P2 {
+  double x, y;
+};
+
+double orient(const P2& a, const P2& b, const P2& c) {
+  return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+// c lies in the bounding box of segment ab (used once c is known to be collinear with ab).
+bool in_box(const P2& a, const P2& b, const P2& c) {
+  return std::min(a.x, b.x) <= c.x && c.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= c.y &&
+         c.y <= std::max(a.y, b.y);
+}
+
+// Closed segments ab and cd share a point.
+bool segments_meet(const P2& a, const P2& b, const P2& c, const P2& d) {
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b);
+  const double d3 = orient(a, b, c), d4 = orient(a, b, d);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) {
+    return true;
+  }
+  return (d1 == 0 && in_box(c, d, a)) || (d2 == 0 && in_box(c, d, b)) ||
+         (d3 == 0 && in_box(a, b, c)) || (d4 == 0 && in_box(a, b, d));
+}
+
+// Simple polygon: no zero-length edge, adjacent edges do not fold back onto each other, and
+// non-adjacent edges do not meet.
+bool is_simple(const std::vector<P2>& q) {
+  const std::size_t k = q.size();
+  for (std::size_t i = 0; i < k; ++i) {
+    const P2& a = q[i];
+    const P2& b = q[(i + 1) % k];
+    const P2& c = q[(i + 2) % k];
+    if (a.x == b.x && a.y == b.y) return false;
+    // b's two edges overlap when a, b, c are collinear and c goes back towards a.
+    if (orient(a, b, c) == 0 && (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) < 0) {
+      return false;
+    }
+  }
+  for (std::size_t i = 0; i < k; ++i) {
+    const P2& a = q[i];
+    const P2& b = q[(i + 1) % k];
+    // Edges i and j are adjacent when j == i + 1 or (i == 0 and j == k - 1).
+    for (std::size_t j = i + 2; j < k; ++j) {
+      if (i == 0 && j == k - 1) continue;
+      if (segments_meet(a, b, q[j], q[(j + 1) % k])) return false;
+    }
+  }
+  return true;
+}
+
+// p in the closed triangle abc (abc counter-clockwise).
+bool in_triangle(const P2& a, const P2& b, const P2& c, const P2& p) {
+  return orient(a, b, p) >= 0 && orient(b, c, p) >= 0 && orient(c, a, p) >= 0;
+}
+
+void fan(std::span<const std::uint32_t> corners, std::vector<Tri>& out) {
+  for (std::size_t i = 1; i + 1 < corners.size(); ++i) {
+    out.push_back({corners[0], corners[i], corners[i + 1]});
+  }
+}
+
+}  // namespace
+
+bool triangulate_polygon(std::span<const Vec3> points, std::span<const std::uint32_t> corners,
+                         std::vector<Tri>& out) {
+  const std::size_t k = corners.size();
+  if (k < 3) return false;
+  if (k == 3) {
+    out.push_back({corners[0], corners[1], corners[2]});
+    return true;
+  }
+  if (k > kMaxEarClippingCorners) {
+    fan(corners, out);
+    return false;
+  }
+  // Newell normal, relative to the first corner to limit cancellation.
+  const Vec3 o = points[corners[0]];
+  Vec3 n = Vec3::Zero();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Vec3 a = points[corners[i]] - o;
+    const Vec3 b = points[corners[(i + 1) % k]] - o;
+    n.x() += (a.y() - b.y()) * (a.z() + b.z());
+    n.y() += (a.z() - b.z()) * (a.x() + b.x());
+    n.z() += (a.x() - b.x()) * (a.y() + b.y());
+  }
+  const double len = n.norm();
+  if (!(len > 0) || !std::isfinite(len)) {
+    fan(corners, out);
+    return false;
+  }
+  n /= len;
+  // Right-handed basis (u, v, n): the polygon is counter-clockwise in (u, v).
+  const Vec3 axis = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = axis.cross(n).normalized();
+  const Vec3 v = n.cross(u);
+  std::vector<P2> q(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    const Vec3 d = points[corners[i]] - o;
+    q[i] = {d.dot(u), d.dot(v)};
+  }
+  if (!is_simple(q)) {
+    fan(corners, out);
+    return false;
+  }
+
+  // Ear clipping over a circular doubly linked list. The search for an ear starts at corner 1
+  // and stays on the next corner after each cut, so a convex polygon gives the fan from 0.
+  std::vector<std::uint32_t> prev(k), next(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    prev[i] = static_cast<std::uint32_t>((i + k - 1) % k);
+    next[i] = static_cast<std::uint32_t>((i + 1) % k);
+  }
+  std::vector<char> reflex(k), removed(k, 0);
+  std::vector<std::uint32_t> reflex_list;
+  auto convex = [&](std::uint32_t i) { return orient(q[prev[i]], q[i], q[next[i]]) > 0; };
+  for (std::uint32_t i = 0; i < k; ++i) {
+    reflex[i] = !convex(i);
+    if (reflex[i]) reflex_list.push_back(i);
+  }
+  const std::size_t first = out.size();
+  // Work budget (point-in-triangle tests): ear clipping is cubic at worst; beyond this, fan.
+  const std::uint64_t budget = 64ull * k * k + 4096;
+  std::uint64_t work = 0;
+  std::size_t remaining = k;
+  std::uint32_t cur = 1;
+  std::size_t misses = 0;  // consecutive corners that were not ears
+  while (remaining > 3) {
+    bool ear = !reflex[cur];
+    if (ear) {
+      const std::uint32_t a = prev[cur], c = next[cur];
+      for (std::uint32_t r : reflex_list) {
+        ++work;
+        if (removed[r] || !reflex[r] || r == a || r == cur || r == c) continue;
+        if (in_triangle(q[a], q[cur], q[c], q[r])) {
+          ear = false;
+          break;
+        }
+      }
+    }
+    if (ear) {
+      const std::uint32_t a = prev[cur], c = next[cur];
+      out.push_back({corners[a], corners[cur], corners[c]});
+      removed[cur] = 1;
+      next[a] = c;
+      prev[c] = a;
+      --remaining;
+      // Cutting an ear can only make its neighbours convex.
+      if (reflex[a] && convex(a)) reflex[a] = 0;
+      if (reflex[c] && convex(c)) reflex[c] = 0;
+      cur = c;
+      misses = 0;
+    } else {
+      cur = next[cur];
+      if (++misses > remaining || work > budget) {
+        out.resize(first);
+        fan(corners, out);
+        return false;
+      }
+    }
+  }
+  out.push_back({corners[prev[cur]], corners[cur], corners[next[cur]]});
+  return true;
+}
+
+}  // namespace voronoi::detail

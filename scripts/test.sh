@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# README command 2: set up a fresh Debian 12 machine, build in Release and run every test that
+# CI runs: the unit and regression suites, the exported-package check, and the same suites
+# under ASan+UBSan. `slow` tests are run by hand: ctest --test-dir build -L slow.
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+bash scripts/setup.sh
+start=$(date +%s)
+
+echo "== Release build and tests"
+bash scripts/build.sh build
+ctest --test-dir build -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 900
+
+echo "== Exported package: install, then find_package(vorotet) from a consumer project"
+prefix="$(mktemp -d)"
+trap 'rm -rf "$prefix"' EXIT
+cmake --install build --prefix "$prefix/install" >/dev/null
+cmake -S tests/install -B "$prefix/consumer" -DCMAKE_PREFIX_PATH="$prefix/install" \
+  -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$prefix/consumer" -j"$(nproc)" >/dev/null
+"$prefix/consumer/consumer" data/l_bracket.off
+
+echo "== ASan+UBSan build and tests"
+bash scripts/build.sh build-asan -DVOROTET_SANITIZE=ON -DVOROTET_BUILD_BENCH=OFF \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 1800
+
+echo "== all tests passed in $(( $(date +%s) - start )) s"

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared validators and fixtures (tests/common/).
+file(GLOB test_common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(vorotet_test_common STATIC ${test_common_sources})
+vorotet_target_defaults(vorotet_test_common)
+target_include_directories(vorotet_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vorotet_test_common PUBLIC vorotet::voronoi vorotet::medial GTest::gtest)
+target_compile_definitions(vorotet_test_common PUBLIC
+  VOROTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  VOROTET_DATA="${PROJECT_SOURCE_DIR}/data"
+  VOROTET_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# vorotet_test(NAME LABEL unit|regression|slow SOURCES ... [LIBS ...])
+function(vorotet_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  vorotet_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE vorotet_test_common GTest::gtest_main ${T_LIBS})
+  # Test suites named *Slow are labelled `slow` (run by hand before closing an issue).
+  gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${T_LABEL}
+                       DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "*Slow.*" PROPERTIES LABELS slow
+                       DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# One line per suite; suites mirror the libraries.
+vorotet_test(test_geometry LABEL unit SOURCES voronoi/test_geometry.cpp)
+vorotet_test(test_sites LABEL unit SOURCES voronoi/test_sites.cpp)
+vorotet_test(test_nearest LABEL unit SOURCES voronoi/test_nearest.cpp)
+vorotet_test(test_defects LABEL unit SOURCES voronoi/test_defects.cpp)
+vorotet_test(test_labeler LABEL unit SOURCES voronoi/test_labeler.cpp)
+vorotet_test(test_distance_field LABEL unit SOURCES voronoi/test_distance_field.cpp)
+vorotet_test(test_convex_medial_axis LABEL unit SOURCES medial/test_convex_medial_axis.cpp LIBS CGAL::CGAL CGAL::Eigen3_support)
+vorotet_test(test_winding_number LABEL unit SOURCES voronoi/test_winding_number.cpp)
+vorotet_test(test_nrrd LABEL unit SOURCES voronoi/test_nrrd.cpp)
+vorotet_test(test_read_scene LABEL unit SOURCES voronoi/test_read_scene.cpp LIBS CGAL::CGAL)

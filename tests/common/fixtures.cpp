@@ -1,0 +1,160 @@
+#include "common/fixtures.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+
+namespace vorotet_test {
+
+Scene make_scene(std::vector<Vec3> vertices, std::vector<Tri> triangles, const std::string& name) {
+  Scene s;
+  s.files = {name + ".generated"};
+  s.vertices = std::move(vertices);
+  s.triangles = std::move(triangles);
+  s.objects = {{name, 0, 0, static_cast<std::uint32_t>(s.triangles.size())}};
+  s.triangle_object.assign(s.triangles.size(), 0);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    s.triangle_source.push_back({0, static_cast<std::int64_t>(t), 0});
+  }
+  return s;
+}
+
+Scene combine(const std::vector<Scene>& parts) {
+  Scene out;
+  for (const Scene& p : parts) {
+    const auto voff = static_cast<std::uint32_t>(out.vertices.size());
+    const auto toff = static_cast<std::uint32_t>(out.triangles.size());
+    const auto ooff = static_cast<std::uint32_t>(out.objects.size());
+    const auto foff = static_cast<std::uint32_t>(out.files.size());
+    out.files.insert(out.files.end(), p.files.begin(), p.files.end());
+    out.vertices.insert(out.vertices.end(), p.vertices.begin(), p.vertices.end());
+    for (Tri t : p.triangles) out.triangles.push_back({t[0] + voff, t[1] + voff, t[2] + voff});
+    for (auto o : p.triangle_object) out.triangle_object.push_back(o + ooff);
+    for (auto src : p.triangle_source) {
+      src.file += foff;
+      out.triangle_source.push_back(src);
+    }
+    for (auto o : p.objects) {
+      o.first_triangle += toff;
+      o.file += foff;
+      out.objects.push_back(o);
+    }
+  }
+  return out;
+}
+
+Scene box(const Vec3& lo, const Vec3& hi) { return subdivided_box(lo, hi, 1); }
+
+Scene subdivided_box(const Vec3& lo, const Vec3& hi, int n) {
+  std::vector<Vec3> V;
+  std::vector<Tri> T;
+  // Each face: fixed axis k at side lo/hi; (u, v) axes chosen so that u x v points outward.
+  auto index = [&](const Vec3& p) -> std::uint32_t {
+    for (std::uint32_t i = 0; i < V.size(); ++i) {
+      if (V[i] == p) return i;
+    }
+    V.push_back(p);
+    return static_cast<std::uint32_t>(V.size() - 1);
+  };
+  for (int k = 0; k < 3; ++k) {
+    for (int side = 0; side < 2; ++side) {
+      int u = (k + 1) % 3, v = (k + 2) % 3;
+      if (side == 0) std::swap(u, v);  // outward normal -e_k
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) {
+          auto P = [&](int a, int b) {
+            Vec3 p;
+            p[k] = side ? hi[k] : lo[k];
+            p[u] = lo[u] + (hi[u] - lo[u]) * a / n;
+            p[v] = lo[v] + (hi[v] - lo[v]) * b / n;
+            return index(p);
+          };
+          const auto a = P(i, j), b = P(i + 1, j), c = P(i + 1, j + 1), d = P(i, j + 1);
+          T.push_back({a, b, c});
+          T.push_back({a, c, d});
+        }
+      }
+    }
+  }
+  return make_scene(std::move(V), std::move(T), "box");
+}
+
+Scene tetrahedron() {
+  std::vector<Vec3> V = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  std::vector<Tri> T = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  return make_scene(std::move(V), std::move(T), "tetrahedron");
+}
+
+Scene uv_sphere(const Vec3& c, double r, int stacks, int slices) {
+  std::vector<Vec3> V;
+  std::vector<Tri> T;
+  V.push_back(c + Vec3(0, 0, r));
+  for (int i = 1; i < stacks; ++i) {
+    const double th = std::numbers::pi * i / stacks;
+    for (int j = 0; j < slices; ++j) {
+      const double ph = 2 * std::numbers::pi * j / slices;
+      V.push_back(c + r * Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph),
+                               std::cos(th)));
+    }
+  }
+  V.push_back(c + Vec3(0, 0, -r));
+  const auto south = static_cast<std::uint32_t>(V.size() - 1);
+  auto ring = [&](int i, int j) { return static_cast<std::uint32_t>(1 + (i - 1) * slices + (j % slices)); };
+  for (int j = 0; j < slices; ++j) T.push_back({0, ring(1, j), ring(1, j + 1)});
+  for (int i = 1; i + 1 < stacks; ++i) {
+    for (int j = 0; j < slices; ++j) {
+      T.push_back({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1)});
+      T.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    }
+  }
+  for (int j = 0; j < slices; ++j) T.push_back({south, ring(stacks - 1, j + 1), ring(stacks - 1, j)});
+  return make_scene(std::move(V), std::move(T), "sphere");
+}
+
+Scene open_grid(int n, double size) {
+  std::vector<Vec3> V;
+  std::vector<Tri> T;
+  for (int j = 0; j <= n; ++j) {
+    for (int i = 0; i <= n; ++i) V.push_back({size * i / n, size * j / n, 0.0});
+  }
+  auto id = [&](int i, int j) { return static_cast<std::uint32_t>(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      T.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      T.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  }
+  return make_scene(std::move(V), std::move(T), "grid");
+}
+
+std::vector<std::string> demo_meshes(const std::vector<std::string>& names) {
+  std::vector<std::string> out;
+  for (const auto& n : names) {
+    const std::string path = std::string(VOROTET_DATA) + "/cgal/" + n + ".off";
+    if (std::filesystem::exists(path)) out.push_back(path);
+  }
+  return out;
+}
+
+std::uint64_t seed_for(const std::string& test_name, std::uint64_t fallback) {
+  std::uint64_t seed = fallback;
+  if (const char* s = std::getenv("VOROTET_SEED")) seed = std::strtoull(s, nullptr, 10);
+  std::cout << "[seed] " << test_name << " VOROTET_SEED=" << seed << std::endl;
+  return seed;
+}
+
+std::vector<Vec3> random_points(const Scene& s, std::size_t n, double margin, std::mt19937_64& rng) {
+  const auto b = s.bbox();
+  const double pad = margin * s.diagonal();
+  const Vec3 lo = b.min() - Vec3::Constant(pad), hi = b.max() + Vec3::Constant(pad);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> pts(n);
+  for (auto& p : pts) {
+    for (int k = 0; k < 3; ++k) p[k] = lo[k] + (hi[k] - lo[k]) * u(rng);
+  }
+  return pts;
+}
+
+}  // namespace vorotet_test

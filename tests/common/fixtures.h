@@ -1,0 +1,43 @@
+// Shapes generated in code, demo-mesh paths and seeds, shared by every test suite.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "voronoi/scene.h"
+
+namespace vorotet_test {
+
+using voronoi::Scene;
+using voronoi::Tri;
+using voronoi::Vec3;
+
+/// A one-object scene from raw arrays (no welding; vertices must all be used).
+Scene make_scene(std::vector<Vec3> vertices, std::vector<Tri> triangles,
+                 const std::string& name = "object");
+/// Concatenates scenes; each input object stays its own object.
+Scene combine(const std::vector<Scene>& parts);
+
+/// Axis-aligned box [lo, hi], 12 outward-oriented triangles.
+Scene box(const Vec3& lo, const Vec3& hi);
+/// Box with each face split into n x n quads (2 n^2 triangles per face), outward oriented.
+Scene subdivided_box(const Vec3& lo, const Vec3& hi, int n);
+/// Regular-ish tetrahedron, outward oriented.
+Scene tetrahedron();
+/// UV sphere of radius r around c (closed, outward oriented).
+Scene uv_sphere(const Vec3& c, double r, int stacks, int slices);
+/// Open square patch of n x n quads in the plane z = 0 (a flat fan-free grid).
+Scene open_grid(int n, double size);
+
+/// Absolute paths of the CGAL demo meshes that are present (data/cgal/NAME.off), in order.
+std::vector<std::string> demo_meshes(const std::vector<std::string>& names);
+
+/// Seed for a random test: $VOROTET_SEED if set, else a fixed default; printed to stdout.
+std::uint64_t seed_for(const std::string& test_name, std::uint64_t fallback = 20261213);
+
+/// Random points in the box grown by `margin` times its diagonal.
+std::vector<Vec3> random_points(const Scene& s, std::size_t n, double margin, std::mt19937_64& rng);
+
+}  // namespace vorotet_test

@@ -1,0 +1,97 @@
+// Site ids, kinds, owners, incidence, degenerate and duplicated faces.
+#include <gtest/gtest.h>
+
+#include "common/fixtures.h"
+#include "voronoi/sites.h"
+
+using namespace voronoi;
+using vorotet_test::make_scene;
+
+TEST(Sites, BoxCountsAndIncidence) {
+  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 2, 3));
+  const SiteSet sites(s);
+  // Euler: V - E + F = 2 for the triangulated box: 8 - 18 + 12.
+  EXPECT_EQ(sites.num_vertices(), 8u);
+  EXPECT_EQ(sites.num_edges(), 18u);
+  EXPECT_EQ(sites.num_faces(), 12u);
+  EXPECT_EQ(sites.size(), 38u);
+  // Ids: vertices, then edges, then faces.
+  for (SiteId id = 0; id < sites.size(); ++id) {
+    const SiteKind expect = id < 8 ? SiteKind::kVertex : (id < 26 ? SiteKind::kEdge : SiteKind::kFace);
+    EXPECT_EQ(sites.kind(id), expect);
+  }
+  // Every edge bounds two faces on a closed mesh; every face lists it back.
+  for (SiteId e = sites.first_edge(); e < sites.first_face(); ++e) {
+    ASSERT_EQ(sites.edge_faces(e).size(), 2u);
+    for (SiteId f : sites.edge_faces(e)) {
+      const auto& fv = sites.site(f).v;
+      int hits = 0;
+      for (auto v : fv) hits += v == sites.site(e).v[0] || v == sites.site(e).v[1];
+      EXPECT_EQ(hits, 2);
+    }
+  }
+  // Incidence sums: each edge has two endpoints, each face three corners.
+  std::size_t ve = 0, vf = 0;
+  for (SiteId v = 0; v < sites.num_vertices(); ++v) {
+    ve += sites.vertex_edges(v).size();
+    vf += sites.vertex_faces(v).size();
+  }
+  EXPECT_EQ(ve, 2u * sites.num_edges());
+  EXPECT_EQ(vf, 3u * sites.num_faces());
+  // Triangle -> sites: the face site of triangle t is t (no degenerate, no duplicate).
+  for (std::uint32_t t = 0; t < s.triangles.size(); ++t) {
+    EXPECT_EQ(sites.triangle_sites(t)[6], sites.first_face() + t);
+    EXPECT_EQ(sites.site(sites.first_face() + t).triangle, t);
+  }
+}
+
+TEST(Sites, DegenerateFaceContributesNoFaceSite) {
+  // Triangle 1 is collinear (zero area), triangle 2 has a repeated corner.
+  Scene s = make_scene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}},
+                       {{0, 1, 2}, {0, 1, 3}, {2, 2, 0}});
+  const SiteSet sites(s);
+  EXPECT_EQ(sites.num_faces(), 1u);
+  EXPECT_TRUE(sites.triangle_degenerate(1));
+  EXPECT_TRUE(sites.triangle_degenerate(2));
+  EXPECT_FALSE(sites.triangle_degenerate(0));
+  // Edges: 01, 02, 12, 03, 13 (the repeated-corner triangle adds none new).
+  EXPECT_EQ(sites.num_edges(), 5u);
+  EXPECT_EQ(sites.triangle_sites(2)[3], kNoSite);  // edge (2,2)
+}
+
+TEST(Sites, DuplicatedFaceContributesOneSite) {
+  Scene s = make_scene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}, {2, 1, 0}, {1, 2, 0}});
+  const SiteSet sites(s);
+  EXPECT_EQ(sites.num_faces(), 1u);
+  EXPECT_EQ(sites.triangle_sites(1)[6], sites.triangle_sites(0)[6]);
+  EXPECT_EQ(sites.triangle_sites(2)[6], sites.triangle_sites(0)[6]);
+  EXPECT_EQ(sites.site(sites.first_face()).triangle, 0u);
+}
+
+TEST(Sites, OwnersFollowObjects) {
+  const Scene s = vorotet_test::combine({vorotet_test::tetrahedron(),
+                                         vorotet_test::box(Vec3(3, 0, 0), Vec3(4, 1, 1))});
+  const SiteSet sites(s);
+  EXPECT_EQ(sites.num_vertices(), 12u);
+  for (SiteId id = 0; id < sites.size(); ++id) {
+    const auto& site = sites.site(id);
+    EXPECT_EQ(site.object, s.triangle_object[site.triangle]);
+    const bool in_box = sites.point(site.v[0]).x() > 2;
+    EXPECT_EQ(site.object, in_box ? 1u : 0u);
+  }
+}
+
+TEST(Sites, PseudonormalsOfBoxPointOutward) {
+  const Scene s = vorotet_test::box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const SiteSet sites(s);
+  for (SiteId v = 0; v < sites.num_vertices(); ++v) {
+    // A cube corner's angle-weighted pseudonormal is the diagonal direction.
+    const Vec3 expect = sites.point(v).normalized();
+    EXPECT_NEAR((sites.pseudonormal(v) - expect).norm(), 0.0, 1e-12);
+  }
+  for (SiteId f = sites.first_face(); f < sites.size(); ++f) {
+    const auto& v = sites.site(f).v;
+    const Vec3 centroid = (sites.point(v[0]) + sites.point(v[1]) + sites.point(v[2])) / 3;
+    EXPECT_GT(sites.pseudonormal(f).dot(centroid), 0.0);
+  }
+}
