@@ -104,6 +104,13 @@ inline std::string machine_description() {
   return out.str();
 }
 
+/// The 1-minute load average from /proc/loadavg ("?" when unreadable): how busy the machine was.
+inline std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one;
+  return in >> one ? one : std::string("?");
+}
+
 /// Today's date in UTC, YYYY-MM-DD.
 inline std::string today_utc() {
   const std::time_t t = std::time(nullptr);

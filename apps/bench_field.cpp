@@ -563,6 +563,7 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
   // whose reported closest feature (our site, OpenVDB's polygon) is not at the exact distance.
   const double tol = 1e-6 * L;
   std::uint64_t in_band = 0, missing = 0, wrong_value = 0, wrong_closest = 0, computed = 0;
+  double max_err = 0.0;
   for (std::size_t s = 0; s < check.size(); ++s) {
     const std::size_t i = check[s];
     const Vec3 p = point_of(g, i);
@@ -593,6 +594,7 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
       continue;
     }
     if (!have) continue;
+    max_err = std::max(max_err, std::abs(v - d));
     if (std::abs(v - d) > tol) ++wrong_value;
     if (!(std::abs(closest - d) <= tol)) ++wrong_closest;
   }
@@ -602,6 +604,7 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
   rec["wrong_value"] = std::to_string(wrong_value);
   rec["wrong_closest"] = std::to_string(wrong_closest);
   rec["outside_grid"] = std::to_string(outside_grid);
+  rec["max_err_rel"] = num(max_err / L, 3);
 
   // The reference itself against brute force.
   std::vector<std::size_t> sub;
@@ -794,6 +797,12 @@ std::string ratio(double num_, double den, int digits = 3) {
   return num(num_ / den, digits) + "×";
 }
 
+/// "wall× / cpu×": speedup of b over a by wall-clock and by CPU seconds.
+std::string speedups(const Record& peer, const Record& ours) {
+  return ratio(get(peer, "seconds"), get(ours, "seconds")) + " / " +
+         ratio(get(peer, "cpu_seconds"), get(ours, "cpu_seconds"));
+}
+
 std::string mib(double bytes) { return std::isnan(bytes) ? "—" : num(bytes / (1024.0 * 1024.0), 4); }
 
 struct Results {
@@ -813,18 +822,22 @@ struct Results {
 };
 
 std::string report(const Options& o, const Results& R, const std::string& command,
-                   const std::vector<std::string>& mesh_info) {
+                   const std::vector<std::string>& mesh_info, const std::string& load_start) {
   std::ostringstream md;
   const int T = o.threads;
   const int top = *std::max_element(o.resolutions.begin(), o.resolutions.end());
   md << "## bench_field: exact distance fields and nearest queries\n\n";
   md << "- Command (from the repository root, Release build): `" << command << "`\n";
   md << "- Machine: " << vorotet_bench::machine_description() << "\n";
-  md << "- Date: " << vorotet_bench::today_utc() << "\n";
+  md << "- Date: " << vorotet_bench::today_utc() << "; load average (1 min) at start "
+     << load_start << ", at end " << vorotet_bench::load_average() << "\n";
   md << "- Medians of " << o.repeats << " runs; every configuration runs in a fresh child "
         "process (peak memory = its ru_maxrss, including the loaded scene and the libraries). "
         "Peers' times include building their trees; ours starts from a built SiteSet. Grids: "
-        "`voronoi::grid_for(scene, N, 0, 0.05)` (N samples along the longest axis, margin 0.05 L).\n";
+        "`voronoi::grid_for(scene, N, 0, 0.05)` (N samples along the longest axis, margin 0.05 L). "
+        "Times \"s\" are wall-clock seconds; speedups are given by wall clock and by CPU seconds "
+        "(user + system of the child), the latter being less disturbed when other work shares the "
+        "machine.\n";
   md << "- Exactness: max |d - d_bf| / L over " << o.check_samples
      << " random grid samples (seed " << o.seed
      << "), d_bf = `nearest_brute_force`. Ours: the stored float32 value; peers: their double "
@@ -839,8 +852,8 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   md << "\n";
 
   md << "### Dense unsigned field, " << T << " threads\n\n";
-  md << "| mesh | N | samples | ours s | CGAL s | Embree s | speedup vs CGAL | speedup vs Embree | "
-        "err ours | ≠float | err CGAL | err Embree |\n";
+  md << "| mesh | N | samples | ours s | CGAL s | Embree s | speedup vs CGAL wall / cpu | "
+        "speedup vs Embree wall / cpu | err ours | ≠float | err CGAL | err Embree |\n";
   md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& m : o.meshes) {
     for (int n : o.resolutions) {
@@ -849,8 +862,7 @@ std::string report(const Options& o, const Results& R, const std::string& comman
       const Record& e = R.at("dense", m, "embree", n, T);
       md << "| " << m << " | " << n << " | " << cell(a, "samples", 9) << " | "
          << cell(a, "seconds") << " | " << cell(c, "seconds") << " | " << cell(e, "seconds")
-         << " | " << ratio(get(c, "seconds"), get(a, "seconds")) << " | "
-         << ratio(get(e, "seconds"), get(a, "seconds")) << " | " << cell(a, "max_err_rel", 2)
+         << " | " << speedups(c, a) << " | " << speedups(e, a) << " | " << cell(a, "max_err_rel", 2)
          << " | " << cell(a, "not_float_exact", 6) << " | " << cell(c, "max_err_rel", 2) << " | "
          << cell(e, "max_err_rel", 2) << " |\n";
     }
@@ -865,9 +877,10 @@ std::string report(const Options& o, const Results& R, const std::string& comman
         "closest triangle/site distance differs from the exact one by more than tol = 1e-6 L. "
         "Exact = Embree-double reference over every candidate sample (checked against brute force: "
         "column \"ref err\").\n\n";
-  md << "| mesh | band samples | ours s | OpenVDB s | speedup | ours wrong (missing/value/closest) "
-        "| OpenVDB wrong (missing/value/closest) | ref err |\n";
-  md << "|---|---:|---:|---:|---:|---|---|---:|\n";
+  md << "| mesh | band samples | ours s | OpenVDB s | speedup wall / cpu | ours wrong "
+        "(missing/value/closest) | OpenVDB wrong (missing/value/closest) | max err ours | "
+        "max err OpenVDB | ref err |\n";
+  md << "|---|---:|---:|---:|---:|---|---|---:|---:|---:|\n";
   for (const auto& m : o.meshes) {
     const Record& a = R.at("band", m, "ours", top, T);
     const Record& v = R.at("band", m, "openvdb", top, T);
@@ -877,8 +890,9 @@ std::string report(const Options& o, const Results& R, const std::string& comman
     };
     md << "| " << m << " | " << cell(a.empty() ? v : a, "band_samples", 9) << " | "
        << cell(a, "seconds") << " | " << cell(v, "seconds") << " | "
-       << ratio(get(v, "seconds"), get(a, "seconds")) << " | " << wrong(a) << " | " << wrong(v)
-       << " | " << cell(a.empty() ? v : a, "reference_err_rel", 2) << " |\n";
+       << speedups(v, a) << " | " << wrong(a) << " | " << wrong(v) << " | "
+       << cell(a, "max_err_rel", 2) << " | " << cell(v, "max_err_rel", 2) << " | "
+       << cell(a.empty() ? v : a, "reference_err_rel", 2) << " |\n";
   }
   md << "\n";
 
@@ -900,7 +914,7 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   md << "\n";
 
   md << "### Ours: thread scaling, memory and label sets (dense, N = " << top << ")\n\n";
-  md << "| mesh | 1 thread s | " << T << " threads s | scaling | peak MiB | field MiB | "
+  md << "| mesh | 1 thread s | " << T << " threads s | scaling (wall) | peak MiB | field MiB | "
         "peak÷field | leaves | mean set | max set | exact share | labeling s | evaluation s |\n";
   md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& m : o.meshes) {
@@ -1000,6 +1014,7 @@ std::string report(const Options& o, const Results& R, const std::string& comman
 }
 
 int run_parent(const Options& o, const std::string& command) {
+  const std::string load_start = vorotet_bench::load_average();
   Results R;
   std::vector<std::string> mesh_info;
   for (const auto& m : o.meshes) {
@@ -1048,7 +1063,7 @@ int run_parent(const Options& o, const std::string& command) {
       for (const char* method : {"ours", "embree", "cgal"}) run("query", m, method, 0, 1);
     }
   }
-  const std::string md = report(o, R, command, mesh_info);
+  const std::string md = report(o, R, command, mesh_info, load_start);
   std::cout << md;
   if (!o.no_doc && !o.doc.empty()) {
     const std::string err = vorotet_bench::update_markdown_section(o.doc, "bench_field", md);

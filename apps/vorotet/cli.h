@@ -66,6 +66,7 @@ class Json {
 // Subcommand registration: one function per file.
 void register_info(CLI::App& app, Global& g);
 void register_nearest(CLI::App& app, Global& g);
+void register_distance(CLI::App& app, Global& g);
 void register_convex_medial(CLI::App&, Global&);
 
 }  // namespace vorotet_cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   Global g;
   register_info(app, g);
   register_nearest(app, g);
+  register_distance(app, g);
   register_convex_medial(app, g);
   try {
     app.parse(argc, argv);

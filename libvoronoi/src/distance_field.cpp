@@ -16,7 +16,7 @@
 #include <tbb/task_arena.h>
 
 #include "voronoi/labeler.h"
-#include "voronoi/nearest.h"
+#include "voronoi/winding_number.h"
 
 namespace voronoi {
 
@@ -61,7 +61,7 @@ struct Context {
   const SiteSet& sites;
   const Labeler& labeler;
   const DistanceFieldOptions& opt;
-  const NearestQuery* sign_query;  // for the winding-number side test
+  const WindingNumber* winding;  // for SignMethod::kWindingNumber
   DistanceFieldResult& out;
   double band_length;  // band * spacing, or +inf for dense
   tbb::combinable<FieldStats> stats;
@@ -94,11 +94,7 @@ int side_of(const Context& cx, const Vec3& p, const Best& b) {
   if (cx.opt.sign == SignMethod::kPseudonormal) {
     return (p - b.point).dot(cx.sites.pseudonormal(b.site)) < 0.0 ? -1 : 1;
   }
-  Nearest n;
-  n.distance = std::sqrt(b.sq);
-  n.closest = b.point;
-  n.site = b.site;
-  return cx.sign_query->side(p, n);
+  return cx.winding->inside(p) ? -1 : 1;
 }
 
 void corners_of(const GridSpec& g, const IBox& b, Vec3 (&c)[8]) {
@@ -224,11 +220,11 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
   if (options.closest_site) r.sites.assign(g.size(), kNoSite);
 
   const Labeler labeler(sites);
-  std::unique_ptr<NearestQuery> sign_query;
+  std::unique_ptr<WindingNumber> winding;
   if (options.signed_field && options.sign == SignMethod::kWindingNumber) {
-    sign_query = std::make_unique<NearestQuery>(sites, SignMethod::kWindingNumber);
+    winding = std::make_unique<WindingNumber>(sites);
   }
-  Context cx{sites, labeler, options, sign_query.get(), r, band_length, {}, {}, {}};
+  Context cx{sites, labeler, options, winding.get(), r, band_length, {}, {}, {}};
 
   // Top level: slabs of z so that progress can be reported and cancelling honoured.
   const std::vector<SiteId> root = labeler.all_sites();

@@ -6,6 +6,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "voronoi/winding_number.h"
+
 namespace voronoi {
 
 namespace {
@@ -68,6 +70,7 @@ struct NearestQuery::Impl {
   };
   std::vector<Node> nodes;
   std::vector<SiteId> order;
+  std::unique_ptr<WindingNumber> winding;  // when signs come from the winding number
   static constexpr std::uint32_t kLeafSize = 4;
 
   static double box_sq(const Eigen::AlignedBox3d& b, const Vec3& p) {
@@ -154,6 +157,7 @@ struct NearestQuery::Impl {
 NearestQuery::NearestQuery(const SiteSet& sites, SignMethod sign)
     : impl_(std::make_unique<Impl>()), sites_(&sites), sign_(sign) {
   impl_->build(sites);
+  if (sign == SignMethod::kWindingNumber) impl_->winding = std::make_unique<WindingNumber>(sites);
 }
 NearestQuery::~NearestQuery() = default;
 NearestQuery::NearestQuery(NearestQuery&&) noexcept = default;
@@ -169,7 +173,7 @@ int NearestQuery::side(const Vec3& p, const Nearest& n) const {
     const double s = (p - n.closest).dot(sites_->pseudonormal(n.site));
     return s < 0.0 ? -1 : 1;
   }
-  return winding_number_brute_force(*sites_, p) >= 0.5 ? -1 : 1;
+  return impl_->winding->inside(p) ? -1 : 1;
 }
 
 Nearest NearestQuery::nearest(const Vec3& p) const {

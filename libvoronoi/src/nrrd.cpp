@@ -49,8 +49,7 @@ Error check_grid(const std::string& path, const GridSpec& grid, std::size_t coun
   }
   if (!one_line(options.content)) return invalid(path, "content must be one line");
   for (const auto& [key, value] : options.key_values) {
-    if (key.empty() || key.find(":=") != std::string::npos || !one_line(key) ||
-        !one_line(value)) {
+    if (key.empty() || key.find(":=") != std::string::npos || !one_line(key) || !one_line(value)) {
       return invalid(path, "bad key/value '" + key + "'");
     }
   }
@@ -213,10 +212,13 @@ NrrdReadResult read_nrrd_from_memory(const std::string& name, std::string_view b
   Vec3 origin = Vec3::Zero();
   double spacing = 0.0;
   static const char* const kUnsupported[] = {
-      "space", "spacings", "thicknesses", "axis mins", "axismins", "axis maxs", "axismaxs",
-      "centers", "centerings", "labels", "units", "space units", "min", "max", "old min",
-      "oldmin", "old max", "oldmax", "data file", "datafile", "line skip", "lineskip",
-      "byte skip", "byteskip", "number", "sample units", "sampleunits", "measurement frame",
+      "space",      "spacings",     "thicknesses", "axis mins",
+      "axismins",   "axis maxs",    "axismaxs",    "centers",
+      "centerings", "labels",       "units",       "space units",
+      "min",        "max",          "old min",     "oldmin",
+      "old max",    "oldmax",       "data file",   "datafile",
+      "line skip",  "lineskip",     "byte skip",   "byteskip",
+      "number",     "sample units", "sampleunits", "measurement frame",
       "block size", "blocksize"};
 
   bool ended = false;
@@ -226,8 +228,8 @@ NrrdReadResult read_nrrd_from_memory(const std::string& name, std::string_view b
       break;
     }
     if (line.front() == '#') continue;
-    if (const std::size_t kv = line.find(":="); kv != std::string_view::npos &&
-                                                 line.find(": ") > kv) {
+    if (const std::size_t kv = line.find(":=");
+        kv != std::string_view::npos && line.find(": ") > kv) {
       if (kv == 0) {
         p.fail(Status::kBadHeader, line_no, "key/value line with an empty key");
         return result;
@@ -394,11 +396,14 @@ NrrdReadResult read_nrrd_from_memory(const std::string& name, std::string_view b
     p.fail(Status::kTruncated, line_no, "the header does not end (no blank line)");
     return result;
   }
-  const std::pair<bool, const char*> required[] = {
-      {have_type, "type"},         {have_dimension, "dimension"},
-      {have_space_dimension, "space dimension"}, {have_sizes, "sizes"},
-      {have_directions, "space directions"},     {have_origin, "space origin"},
-      {have_endian, "endian"},     {have_encoding, "encoding"}};
+  const std::pair<bool, const char*> required[] = {{have_type, "type"},
+                                                   {have_dimension, "dimension"},
+                                                   {have_space_dimension, "space dimension"},
+                                                   {have_sizes, "sizes"},
+                                                   {have_directions, "space directions"},
+                                                   {have_origin, "space origin"},
+                                                   {have_endian, "endian"},
+                                                   {have_encoding, "encoding"}};
   for (const auto& [have, what] : required) {
     if (!have) {
       p.fail(Status::kBadHeader, line_no, std::string("missing field '") + what + "'");
@@ -409,14 +414,14 @@ NrrdReadResult read_nrrd_from_memory(const std::string& name, std::string_view b
   // Data: exactly n samples of 4 bytes. Sizes are <= INT_MAX each, so n fits in 128 bits; compare
   // against the byte count before allocating anything.
   const std::size_t available = bytes.size() - pos;
-  const unsigned __int128 n =
-      static_cast<unsigned __int128>(sizes[0]) * sizes[1] * static_cast<unsigned __int128>(sizes[2]);
+  const unsigned __int128 n = static_cast<unsigned __int128>(sizes[0]) * sizes[1] *
+                              static_cast<unsigned __int128>(sizes[2]);
   const unsigned __int128 expected = n * 4;
   if (expected > available) {
     p.fail(Status::kTruncated, line_no,
            "data part holds " + std::to_string(available) + " bytes, the header needs " +
-               std::to_string(static_cast<unsigned long long>(
-                   std::min<unsigned __int128>(expected, ~0ULL))));
+               std::to_string(
+                   static_cast<unsigned long long>(std::min<unsigned __int128>(expected, ~0ULL))));
     return result;
   }
   if (expected < available) {

@@ -22,10 +22,15 @@
 //                    <= l (l + 1) |d|^(2l-2) / rho^(2l+2).
 // Truncating f after degree k leaves sum_{l >= k+2} grad phi_l, so with |d| <= r (the node
 // radius) and t = r / rho < 1 the node's error in Omega is at most
-//   (A / rho^2) S(k + 2, t),  S(m, t) = sum_{l >= m} (l + 1/2) t^(l-1)
-//                                     = (m t^(m-1) (1 - t) + t^m) / (1 - t)^2 + t^(m-1) / (2 (1 - t))
-// (A the unsigned area of its faces, sqrt(l (l + 1)) < l + 1/2). Summed over the expanded
-// nodes this bounds |value - w| in exact arithmetic.
+//   (A / rho^2) S(k + 2, t),
+//   S(m, t) = sum_{l >= m} (l + 1/2) t^(l-1)
+//           = (m t^(m-1) (1 - t) + t^m) / (1 - t)^2 + t^(m-1) / (2 (1 - t))
+// (A the unsigned area of its faces, sqrt(l (l + 1)) < l + 1/2). Sharper: for l >= m,
+// integral |d|^(l-1) dA <= r^(l-m) integral |d|^(m-1) dA <= r^(l-m) sum_faces a max_v |d_v|^(m-1)
+// (|d|^(m-1) is convex, so its maximum on a face is at a corner), so A may be replaced by
+// A' = sum_faces a (max_v |d_v| / r)^(m-1) <= A: 2.5 to 4 times smaller for nodes whose area is
+// spread over their ball. Summed over the expanded nodes (divided by 4 pi) this bounds
+// |value - w| in exact arithmetic.
 #include "voronoi/winding_number.h"
 
 #include <algorithm>
@@ -73,8 +78,9 @@ WindingNumber::WindingNumber(const SiteSet& sites, const WindingNumberOptions& o
   if (!(options_.beta > 1.0) || !std::isfinite(options_.beta) || options_.order < 0 ||
       options_.order > 2 || options_.leaf_size < 1) {
     error_.status = Status::kInvalidArgument;
-    error_.message = "winding number options out of range (need beta > 1, order 0..2, "
-                     "leaf_size >= 1); using the defaults";
+    error_.message =
+        "winding number options out of range (need beta > 1, order 0..2, "
+        "leaf_size >= 1); using the defaults";
     options_ = WindingNumberOptions{};
   }
   const std::uint32_t nf = sites.num_faces();
@@ -150,12 +156,25 @@ WindingNumber::WindingNumber(const SiteSet& sites, const WindingNumberOptions& o
         }
       }
     }
-    // Exact radius: the farthest face corner (a ball around the centre that holds the faces).
+    // Exact radius: the farthest face corner (a ball around the centre that holds the faces),
+    // and the area weighted by each face's own reach, for a tighter error bound.
     double r2 = 0.0;
     for (std::uint32_t f = range[i][0]; f < range[i][1]; ++f) {
       for (const Vec3& c : corners_[f]) r2 = std::max(r2, (c - n.centre).squaredNorm());
     }
     n.radius = std::sqrt(r2);
+    n.bound_area = 0.0;
+    for (std::uint32_t f = range[i][0]; f < range[i][1]; ++f) {
+      const auto& c = corners_[f];
+      const double a = 0.5 * (c[1] - c[0]).cross(c[2] - c[0]).norm();
+      double reach2 = 0.0;
+      for (const Vec3& v : c) reach2 = std::max(reach2, (v - n.centre).squaredNorm());
+      const double s = n.radius > 0.0 ? std::sqrt(reach2) / n.radius : 0.0;
+      double sk = 1.0;
+      for (int k = 0; k <= options_.order; ++k) sk *= s;
+      n.bound_area += a * sk;
+    }
+    n.bound_area = std::min(n.bound_area, n.area);
     e.trace_m = e.m.trace();
     Vec3 u = Vec3::Zero(), v = Vec3::Zero();
     for (int k = 0; k < 3; ++k) {
@@ -224,7 +243,7 @@ double WindingNumber::exact_leaf(const Node& node, const Vec3& p) const {
 double WindingNumber::node_bound(std::uint32_t node, double rho2) const {
   const Node& n = nodes_[node];
   const double t = n.radius / std::sqrt(rho2);
-  return n.area / rho2 * tail_sum(options_.order + 2, t);
+  return n.bound_area / rho2 * tail_sum(options_.order + 2, t);
 }
 
 template <bool kBound>

@@ -325,17 +325,27 @@ double smallest_sheet_area(const medial::ConvexMedialAxisResult& r) {
       for (std::uint32_t f = 1; f < nf; ++f) {
         if (fplane[f].depth(x) < fplane[i].depth(x)) i = f;
       }
+      // Only points well inside, with a unique nearest facet: the ray is then well defined.
+      bool unique = fplane[i].depth(x) > 1e-6 * L;
+      for (std::uint32_t f = 0; f < nf; ++f) {
+        if (f != i && fplane[f].depth(x) < fplane[i].depth(x) + 1e-6 * L) unique = false;
+      }
+      if (!unique) continue;
       std::vector<std::pair<double, std::uint32_t>> hits;
       for (std::uint32_t j = 0; j < nf; ++j) {
         if (j == i) continue;
-        const double denom = 1.0 - fplane[j].u.dot(fplane[i].u);
-        if (denom < 1e-6) continue;
+        const double denom = 1.0 - fplane[j].u.dot(fplane[i].u);  // > 0 for distinct facets
+        if (!(denom > 0)) continue;
         hits.push_back({(fplane[j].depth(x) - fplane[i].depth(x)) / denom, j});
       }
       std::sort(hits.begin(), hits.end());
       if (hits.empty()) continue;
       const double s = hits[0].first;
       const Vector3d y = x - s * fplane[i].u;
+      // y is on the medial axis: its nearest facets are i and hits[0] (up to rounding).
+      if (nearest(y) < fplane[i].depth(y) - ray_tol) {
+        return fail("ray computation is inconsistent (test bug)");
+      }
       bool found = false;
       std::string tried;
       for (const auto& [sj, j] : hits) {

@@ -21,8 +21,8 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp_dir() {
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("vorotet_nrrd_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::path(::testing::TempDir()) / ("vorotet_nrrd_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -42,7 +42,7 @@ GridSpec small_grid() {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// Header of small_grid() written as `type`, then raw bytes.
+// A header followed by `data_bytes` zero bytes.
 std::string file_with(std::string_view header, std::size_t data_bytes) {
   return std::string(header) + std::string(data_bytes, '\0');
 }
@@ -162,9 +162,7 @@ TEST(Nrrd, SiteIdRoundTrip) {
 
 TEST(Nrrd, InvalidWritesLeaveTargetUntouched) {
   const fs::path p = temp_dir() / "keep.nrrd";
-  {
-    std::ofstream(p) << "old contents";
-  }
+  { std::ofstream(p) << "old contents"; }
   const GridSpec g = small_grid();
   std::vector<float> v(g.size(), 1.0f);
   auto status = [&](const GridSpec& grid, std::size_t n, const NrrdOptions& o = {}) {
@@ -193,8 +191,8 @@ TEST(Nrrd, InvalidWritesLeaveTargetUntouched) {
   EXPECT_EQ(status(g, v.size(), o), Status::kInvalidArgument);
   EXPECT_EQ(slurp(p), "old contents");
 
-  const Error e = write_nrrd((temp_dir() / "no_such_dir" / "x.nrrd").string(), g,
-                             std::span<const float>(v));
+  const Error e =
+      write_nrrd((temp_dir() / "no_such_dir" / "x.nrrd").string(), g, std::span<const float>(v));
   EXPECT_EQ(e.status, Status::kIoError);
   // No temporary left behind beside the target.
   for (const auto& entry : fs::directory_iterator(temp_dir())) {
@@ -225,9 +223,9 @@ TEST(Nrrd, ReaderAcceptsTheDialect) {
   r = read_nrrd_from_memory("big.nrrd", big);
   ASSERT_TRUE(r.error.ok()) << r.error.describe();
   EXPECT_EQ(r.values[0], 1.0f);
-  EXPECT_TRUE(read_nrrd_from_memory("k.nrrd", file_with(edited("kinds: domain domain domain",
-                                                               "kinds: space space space"),
-                                                        96))
+  EXPECT_TRUE(read_nrrd_from_memory(
+                  "k.nrrd",
+                  file_with(edited("kinds: domain domain domain", "kinds: space space space"), 96))
                   .error.ok());
 }
 
@@ -246,18 +244,22 @@ TEST(Nrrd, ReaderRejectsStrictly) {
       {"no end", std::string(kHeader).substr(0, std::strlen(kHeader) - 1), Status::kTruncated, -1},
       {"named space", file_with(edited("space dimension: 3", "space: right-anterior-superior"), 96),
        Status::kUnsupportedFormat, 4},
-      {"double", file_with(edited("type: float", "type: double"), 192), Status::kUnsupportedFormat, 2},
-      {"gzip", file_with(edited("encoding: raw", "encoding: gzip"), 96), Status::kUnsupportedFormat, 9},
+      {"double", file_with(edited("type: float", "type: double"), 192), Status::kUnsupportedFormat,
+       2},
+      {"gzip", file_with(edited("encoding: raw", "encoding: gzip"), 96), Status::kUnsupportedFormat,
+       9},
       {"dimension", file_with(edited("dimension: 3\n", "dimension: 2\n"), 96),
        Status::kUnsupportedFormat, 3},
-      {"anisotropic", file_with(edited("(0,0,0.5)", "(0,0,0.25)"), 96), Status::kUnsupportedFormat, 6},
+      {"anisotropic", file_with(edited("(0,0,0.5)", "(0,0,0.25)"), 96), Status::kUnsupportedFormat,
+       6},
       {"rotated", file_with(edited("(0.5,0,0)", "(0.5,0.1,0)"), 96), Status::kUnsupportedFormat, 6},
       {"negative", file_with(edited("(0,0.5,0)", "(0,-0.5,0)"), 96), Status::kUnsupportedFormat, 6},
       {"bad vector", file_with(edited("(1,2,3)", "(1,2)"), 96), Status::kBadNumber, 10},
       {"bad number", file_with(edited("(1,2,3)", "(1,2,x)"), 96), Status::kBadNumber, 10},
       {"nan origin", file_with(edited("(1,2,3)", "(1,nan,3)"), 96), Status::kBadNumber, 10},
       {"bad size", file_with(edited("sizes: 2 3 4", "sizes: 2 3 -4"), 96), Status::kBadCount, 5},
-      {"size word", file_with(edited("sizes: 2 3 4", "sizes: 2 3 four"), 96), Status::kBadNumber, 5},
+      {"size word", file_with(edited("sizes: 2 3 4", "sizes: 2 3 four"), 96), Status::kBadNumber,
+       5},
       {"two sizes", file_with(edited("sizes: 2 3 4", "sizes: 2 3"), 96), Status::kBadCount, 5},
       {"huge", file_with(edited("sizes: 2 3 4", "sizes: 2000000000 2000000000 2000000000"), 96),
        Status::kTruncated, -1},
@@ -265,13 +267,15 @@ TEST(Nrrd, ReaderRejectsStrictly) {
        Status::kBadHeader, 10},
       {"unknown", file_with(edited("encoding: raw\n", "encoding: raw\ncolour: red\n"), 96),
        Status::kBadHeader, 10},
-      {"unsupported field", file_with(edited("encoding: raw\n", "encoding: raw\nspacings: 1 1 1\n"), 96),
+      {"unsupported field",
+       file_with(edited("encoding: raw\n", "encoding: raw\nspacings: 1 1 1\n"), 96),
        Status::kUnsupportedFormat, 10},
       {"missing", file_with(edited("space origin: (1,2,3)\n", ""), 96), Status::kBadHeader, -1},
       {"no endian", file_with(edited("endian: little\n", ""), 96), Status::kBadHeader, -1},
-      {"order", file_with(edited("dimension: 3\nspace dimension: 3\nsizes: 2 3 4\n",
-                                 "sizes: 2 3 4\ndimension: 3\nspace dimension: 3\n"),
-                          96),
+      {"order",
+       file_with(edited("dimension: 3\nspace dimension: 3\nsizes: 2 3 4\n",
+                        "sizes: 2 3 4\ndimension: 3\nspace dimension: 3\n"),
+                 96),
        Status::kBadHeader, 3},
       {"no colon", file_with(edited("encoding: raw", "encoding raw"), 96), Status::kBadHeader, 9},
       {"kind", file_with(edited("kinds: domain domain domain", "kinds: domain domain vector"), 96),

@@ -249,6 +249,15 @@ TEST(ReadSceneBad, MissingFileAndDirectory) {
   r = read_one(dir);
   EXPECT_EQ(r.error.status, Status::kFileNotFound);
   fs::remove(dir);
+  // A device never ends: refused, not read.
+  if (fs::exists("/dev/zero")) {
+    const fs::path link = fs::temp_directory_path() / "vorotet_read_scene_zero.stl";
+    fs::remove(link);
+    fs::create_symlink("/dev/zero", link);
+    r = read_one(link.string());
+    EXPECT_EQ(r.error.status, Status::kFileNotFound) << r.error.describe();
+    fs::remove(link);
+  }
 }
 
 TEST(ReadSceneBad, FirstFailingFileFailsTheWholeRead) {
@@ -270,8 +279,7 @@ TEST(ReadSceneBad, InvalidOptions) {
   ReadOptions ok;
   ok.weld_tolerance = 0.0099;
   EXPECT_TRUE(read_one(kGood + "cube.off", ok).error.ok());
-  EXPECT_EQ(voronoi::read_scene(std::vector<std::string>{}).error.status,
-            Status::kInvalidArgument);
+  EXPECT_EQ(voronoi::read_scene(std::vector<std::string>{}).error.status, Status::kInvalidArgument);
 }
 
 TEST(ReadSceneBad, UnknownAndCaseInsensitiveExtensions) {
@@ -331,8 +339,9 @@ TEST(ReadSceneBad, CountsAreCheckedBeforeAnyAllocation) {
   stl += std::string(50, '\1');
   EXPECT_EQ(read_mem("big.stl", stl).error.status, Status::kBadCount);
   EXPECT_EQ(read_mem("big.off", "OFF\n4000000000 1 0\n0 0 0\n").error.status, Status::kBadCount);
-  EXPECT_EQ(read_mem("big.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty "
-                                "float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n")
+  EXPECT_EQ(read_mem("big.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 99999999999\nproperty "
+                     "float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n")
                 .error.status,
             Status::kBadCount);
   // A face element whose list lengths claim far more than the file holds.
@@ -376,8 +385,9 @@ TEST(ReadSceneBad, MoreOffVariants) {
   // NOFF and STCNOFF are tolerated (normals, texture coordinates and colors skipped).
   r = read_mem("a.off", "NOFF\n3 1 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n");
   EXPECT_TRUE(r.error.ok()) << r.error.describe();
-  r = read_mem("a.off", "STCNOFF\n3 1 0\n0 0 0 0 0 1 1 1 1 1 0 0\n1 0 0 0 0 1 1 1 1 1 0 0\n"
-                        "0 1 0 0 0 1 1 1 1 1 0 0\n3 0 1 2\n");
+  r = read_mem("a.off",
+               "STCNOFF\n3 1 0\n0 0 0 0 0 1 1 1 1 1 0 0\n1 0 0 0 0 1 1 1 1 1 0 0\n"
+               "0 1 0 0 0 1 1 1 1 1 0 0\n3 0 1 2\n");
   EXPECT_TRUE(r.error.ok()) << r.error.describe();
   EXPECT_EQ(read_mem("a.off", "nOFF\n3\n").error.status, Status::kUnsupportedFormat);
   EXPECT_EQ(read_mem("a.off", "XOFF\n").error.status, Status::kNotAMesh);
@@ -406,8 +416,7 @@ TEST(ReadSceneBad, MoreObjVariants) {
   // A vertex needs three coordinates; w and colors are accepted.
   EXPECT_EQ(read_mem("a.obj", "v 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").error.status,
             Status::kBadNumber);
-  EXPECT_TRUE(read_mem("a.obj", "v 0 0 0 1\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0 1\nf 1 2 3\n")
-                  .error.ok());
+  EXPECT_TRUE(read_mem("a.obj", "v 0 0 0 1\nv 1 0 0 1 0 0\nv 0 1 0 1 0 0 1\nf 1 2 3\n").error.ok());
   EXPECT_EQ(read_mem("a.obj", "v 0 0 0 1 2 3 4 5\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").error.status,
             Status::kBadNumber);
   // Corner syntax.
@@ -425,9 +434,10 @@ TEST(ReadSceneBad, MoreObjVariants) {
 }
 
 TEST(ReadSceneBad, MorePlyVariants) {
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                           "property float y\nproperty float z\nelement face 1\n"
-                           "property list uchar int vertex_indices\nend_header\n";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
   const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   ASSERT_TRUE(read_mem("a.ply", head + body).error.ok());
   // A value that does not fit its type.
@@ -442,20 +452,23 @@ TEST(ReadSceneBad, MorePlyVariants) {
   EXPECT_EQ(read_mem("a.ply", "ply\nelement vertex 3\n").error.status, Status::kBadHeader);
   EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 2.0\nend_header\n").error.status,
             Status::kUnsupportedFormat);
-  EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n")
-                .error.status,
+  EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n").error.status,
             Status::kBadHeader);
-  EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                              "property float y\nproperty float z\nproperty int64 id\nend_header\n")
+  EXPECT_EQ(read_mem("a.ply",
+                     "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                     "property float y\nproperty float z\nproperty int64 id\nend_header\n")
                 .error.status,
             Status::kUnsupportedProperty);
-  EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar "
-                              "int vertex_indices\nend_header\n3 0 1 2\n")
+  EXPECT_EQ(read_mem("a.ply",
+                     "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar "
+                     "int vertex_indices\nend_header\n3 0 1 2\n")
                 .error.status,
             Status::kBadHeader);
-  r = read_mem("a.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                        "property float y\nproperty float z\nelement face 1\n"
-                        "property list float int vertex_indices\nend_header\n" + body);
+  r = read_mem("a.ply",
+               "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+               "property float y\nproperty float z\nelement face 1\n"
+               "property list float int vertex_indices\nend_header\n" +
+                   body);
   EXPECT_EQ(r.error.status, Status::kUnsupportedProperty);
   EXPECT_EQ(r.error.line, 8);
   EXPECT_EQ(read_mem("a.ply", "ply\nformat ascii 1.0\nbogus\nend_header\n").error.status,
@@ -464,10 +477,11 @@ TEST(ReadSceneBad, MorePlyVariants) {
             Status::kTruncated);
   EXPECT_EQ(read_mem("a.ply", "pl").error.status, Status::kTruncated);
   // The face element may come first; its indices are checked at the end.
-  r = read_mem("a.ply", "ply\nformat ascii 1.0\nelement face 1\n"
-                        "property list uchar int vertex_index\nelement vertex 3\n"
-                        "property double x\nproperty double y\nproperty double z\nend_header\n"
-                        "3 0 1 3\n0 0 0\n1 0 0\n0 1 0\n");
+  r = read_mem("a.ply",
+               "ply\nformat ascii 1.0\nelement face 1\n"
+               "property list uchar int vertex_index\nelement vertex 3\n"
+               "property double x\nproperty double y\nproperty double z\nend_header\n"
+               "3 0 1 3\n0 0 0\n1 0 0\n0 1 0\n");
   EXPECT_EQ(r.error.status, Status::kBadIndex);
   EXPECT_EQ(r.error.line, 10);
   EXPECT_EQ(r.error.element, 0);
@@ -489,8 +503,9 @@ TEST(ReadSceneBad, MoreStlVariants) {
   EXPECT_EQ(r.scene.vertices.size(), 3u);  // welded across solids: one object per file
   EXPECT_EQ(r.scene.triangle_source[1].line, 11);
   // Two vertices, missing keyword, trailing junk.
-  r = read_mem("a.stl", "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                        "endloop\nendfacet\nendsolid a\n");
+  r = read_mem("a.stl",
+               "solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+               "endloop\nendfacet\nendsolid a\n");
   EXPECT_EQ(r.error.status, Status::kBadFace);
   EXPECT_EQ(r.error.line, 6);
   r = read_mem("a.stl", "solid a\nfacet normal 0 0 1\nloop\n");
@@ -508,8 +523,8 @@ TEST(ReadSceneBad, MoreStlVariants) {
 // ---------------------------------------------------------------------------------------------
 // The same cube in every format (tests/data/good/, written by make_good_files.py).
 
-const char* const kCubeFiles[] = {"cube.off",        "cube_colors.off",    "cube.obj",
-                                  "cube_ascii.stl",  "cube_binary.stl",    "cube_ascii.ply",
+const char* const kCubeFiles[] = {"cube.off",           "cube_colors.off",   "cube.obj",
+                                  "cube_ascii.stl",     "cube_binary.stl",   "cube_ascii.ply",
                                   "cube_binary_le.ply", "cube_binary_be.ply"};
 
 TEST(ReadSceneGood, CubeInEveryFormatIsTheSameSurface) {
@@ -530,8 +545,8 @@ TEST(ReadSceneGood, CubeInEveryFormatIsTheSameSurface) {
   // Outward orientation survives: the signed volume is +1.
   double volume = 0;
   for (const Tri& t : ref.scene.triangles) {
-    volume += ref.scene.vertices[t[0]].dot(
-                  ref.scene.vertices[t[1]].cross(ref.scene.vertices[t[2]])) / 6;
+    volume +=
+        ref.scene.vertices[t[0]].dot(ref.scene.vertices[t[1]].cross(ref.scene.vertices[t[2]])) / 6;
   }
   EXPECT_DOUBLE_EQ(volume, 1.0);
   const auto canon = canonical_triangles(ref.scene);
@@ -644,8 +659,7 @@ std::string jittered_cube_off(double jitter, std::mt19937_64& rng) {
   s << "OFF\n36 12 0\n";
   for (const auto& t : tris) {
     for (int k = 0; k < 3; ++k) {
-      s << v[t[k]][0] + u(rng) << ' ' << v[t[k]][1] + u(rng) << ' ' << v[t[k]][2] + u(rng)
-        << '\n';
+      s << v[t[k]][0] + u(rng) << ' ' << v[t[k]][1] + u(rng) << ' ' << v[t[k]][2] + u(rng) << '\n';
     }
   }
   for (int f = 0; f < 12; ++f) s << "3 " << 3 * f << ' ' << 3 * f + 1 << ' ' << 3 * f + 2 << '\n';
@@ -717,9 +731,8 @@ TEST(ReadSceneWeld, ToleranceIsRelativeToEachObject) {
 // Triangulation.
 
 double area(const Scene& s, const Tri& t) {
-  return 0.5 * (s.vertices[t[1]] - s.vertices[t[0]])
-                   .cross(s.vertices[t[2]] - s.vertices[t[0]])
-                   .norm();
+  return 0.5 *
+         (s.vertices[t[1]] - s.vertices[t[0]]).cross(s.vertices[t[2]] - s.vertices[t[0]]).norm();
 }
 
 TEST(ReadSceneTriangulate, NonConvexPolygonIsEarClippedInItsPlane) {
@@ -756,8 +769,8 @@ TEST(ReadSceneTriangulate, NonConvexPolygonIsEarClippedInItsPlane) {
 
 TEST(ReadSceneTriangulate, CollinearCornersGiveNoDegenerateTriangles) {
   // A square with a midpoint on its bottom edge.
-  const ReadResult r = read_mem(
-      "m.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n2 0 0\n2 2 0\n0 2 0\n5 0 1 2 3 4\n");
+  const ReadResult r =
+      read_mem("m.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n2 0 0\n2 2 0\n0 2 0\n5 0 1 2 3 4\n");
   ASSERT_TRUE(r.error.ok());
   ASSERT_EQ(r.scene.triangles.size(), 3u);
   double total = 0;
@@ -872,9 +885,9 @@ void expect_matches_soup(const Scene& s, const Soup& soup, const std::string& na
 }
 
 TEST(ReadSceneOracle, NamedDemoMeshesMatchCgal) {
-  const auto paths = vorotet_test::demo_meshes(
-      {"armadillo", "fandisk", "bunny00", "elephant", "cactus", "mesh_with_colors", "cube_poly",
-       "double-torus-example", "boeing", "cube-ouvert"});
+  const auto paths = vorotet_test::demo_meshes({"armadillo", "fandisk", "bunny00", "elephant",
+                                                "cactus", "mesh_with_colors", "cube_poly",
+                                                "double-torus-example", "boeing", "cube-ouvert"});
   if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (data/fetch_cgal_meshes.sh)";
   for (const std::string& path : paths) {
     Soup soup;
@@ -989,11 +1002,11 @@ TEST(ReadSceneFuzz, EveryTruncationOfAnAsciiFileFailsOrReadsTheSame) {
 TEST(ReadSceneFuzz, RandomMutationsNeverCrash) {
   const std::uint64_t seed = vorotet_test::seed_for("ReadSceneFuzz.RandomMutationsNeverCrash");
   std::mt19937_64 rng(seed);
-  const char* const inputs[] = {"cube.off",       "cube_colors.off",    "cube.obj",
-                                "cube_ascii.stl", "cube_binary.stl",    "cube_ascii.ply",
+  const char* const inputs[] = {"cube.off",           "cube_colors.off",   "cube.obj",
+                                "cube_ascii.stl",     "cube_binary.stl",   "cube_ascii.ply",
                                 "cube_binary_le.ply", "cube_binary_be.ply"};
-  const char interesting[] = {'0', '1', '9', '-', '+', '.', 'e', ' ', '\n', '#', '/', '\0',
-                              '\xff', '\x7f', 'n', 'a'};
+  const char interesting[] = {'0',  '1', '9', '-',  '+',    '.',    'e', ' ',
+                              '\n', '#', '/', '\0', '\xff', '\x7f', 'n', 'a'};
   int ok = 0, failed = 0;
   for (const char* name : inputs) {
     const std::string original = slurp(kGood + name);
@@ -1003,11 +1016,21 @@ TEST(ReadSceneFuzz, RandomMutationsNeverCrash) {
       for (int e = 0; e < edits && !bytes.empty(); ++e) {
         const std::size_t at = rng() % bytes.size();
         switch (rng() % 5) {
-          case 0: bytes[at] = static_cast<char>(rng()); break;                      // random byte
-          case 1: bytes[at] = interesting[rng() % sizeof interesting]; break;       // token byte
-          case 2: bytes.erase(at, 1 + rng() % 8); break;                            // delete
-          case 3: bytes.insert(at, 1, interesting[rng() % sizeof interesting]); break;  // insert
-          case 4: bytes[at] = static_cast<char>(bytes[at] ^ (1 << (rng() % 8))); break;  // flip
+          case 0:
+            bytes[at] = static_cast<char>(rng());
+            break;  // random byte
+          case 1:
+            bytes[at] = interesting[rng() % sizeof interesting];
+            break;  // token byte
+          case 2:
+            bytes.erase(at, 1 + rng() % 8);
+            break;  // delete
+          case 3:
+            bytes.insert(at, 1, interesting[rng() % sizeof interesting]);
+            break;  // insert
+          case 4:
+            bytes[at] = static_cast<char>(bytes[at] ^ (1 << (rng() % 8)));
+            break;  // flip
         }
       }
       const ReadResult r = read_mem(name, bytes);

@@ -199,7 +199,10 @@ TEST(WindingNumber, SquareAnalytic) {
       const WindingNumberEstimate e = wn.estimate(p);
       EXPECT_NEAR(winding_number_brute_force(sites, p), exact, 1e-12) << "h " << h;
       EXPECT_LE(std::abs(e.value - exact), e.error_bound + 1e-12) << "h " << h;
-      EXPECT_NEAR(e.value, exact, 1e-3 * std::max(std::abs(exact), 1e-3)) << "h " << h;
+      // One expanded node at t = r / rho up to 1/beta: a few percent of its value at most.
+      EXPECT_NEAR(e.value, exact, 0.02 * std::abs(exact) + 1e-6) << "h " << h;
+      std::printf("[winding] square h %+8.3g: w %+.6f error %.2e bound %.2e\n", sgn * h, exact,
+                  std::abs(e.value - exact), e.error_bound);
       EXPECT_FALSE(wn.inside(p));  // |w| < 1/2 everywhere off an open sheet
     }
   }
@@ -238,26 +241,58 @@ TEST(WindingNumber, OrderAndBetaConverge) {
 }
 
 TEST(WindingNumber, AgreesWithBruteForceOnGeneratedShapes) {
-  const std::uint64_t seed = vorotet_test::seed_for("WindingNumber.AgreesWithBruteForceOnGeneratedShapes");
+  const std::uint64_t seed =
+      vorotet_test::seed_for("WindingNumber.AgreesWithBruteForceOnGeneratedShapes");
   const Scene closed_box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 6);
   expect_good(check_shape("box 6x6", closed_box, 10000, seed));
-  expect_good(check_shape("box minus 1 triangle", without_triangles(closed_box, 7, 1), 10000,
-                          seed + 1));
+  expect_good(
+      check_shape("box minus 1 triangle", without_triangles(closed_box, 7, 1), 10000, seed + 1));
   expect_good(check_shape("box minus a side", box_without_side(6), 10000, seed + 2));
-  expect_good(check_shape("uv sphere 32x64",
-                          vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 32, 64), 10000, seed + 3));
+  expect_good(check_shape("uv sphere 32x64", vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 32, 64),
+                          10000, seed + 3));
   expect_good(check_shape("two boxes overlapping", two_boxes(), 10000, seed + 4));
 }
 
-TEST(WindingNumber, AgreesWithBruteForceOnDemoMeshes) {
-  const std::uint64_t seed = vorotet_test::seed_for("WindingNumber.AgreesWithBruteForceOnDemoMeshes");
-  const auto paths = vorotet_test::demo_meshes({"fandisk", "elephant", "bunny00"});
-  if (paths.empty()) GTEST_SKIP() << "no CGAL demo meshes in data/cgal (run data/fetch_cgal_meshes.sh)";
-  for (std::size_t m = 0; m < paths.size(); ++m) {
-    const ReadResult rr = read_scene(std::span<const std::string>(&paths[m], 1));
-    ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
-    const std::string stem = paths[m].substr(paths[m].find_last_of('/') + 1);
-    expect_good(check_shape(stem, rr.scene, 10000, seed + m));
+// One test per mesh, so ctest can run them side by side (bunny00's brute force dominates).
+void check_demo_mesh(const std::string& name) {
+  const std::uint64_t seed = vorotet_test::seed_for("WindingNumber.DemoMesh." + name);
+  const auto paths = vorotet_test::demo_meshes({name});
+  if (paths.empty()) {
+    GTEST_SKIP() << "no data/cgal/" << name << ".off (run data/fetch_cgal_meshes.sh)";
+  }
+  const ReadResult rr = read_scene(paths);
+  ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
+  expect_good(check_shape(name, rr.scene, 10000, seed));
+}
+TEST(WindingNumber, DemoMeshFandisk) { check_demo_mesh("fandisk"); }
+TEST(WindingNumber, DemoMeshElephant) { check_demo_mesh("elephant"); }
+TEST(WindingNumber, DemoMeshBunny00) { check_demo_mesh("bunny00"); }
+
+// Each Taylor term is right: far from a curved open patch (one expanded node) the error of
+// order k falls like rho^-(k+3), so doubling rho divides it by about 2^(k+3).
+TEST(WindingNumber, ExpansionErrorDecaysWithOrder) {
+  // The top five stacks of a sphere: an open, curved cap with a nonzero normal sum.
+  const Scene sphere = vorotet_test::uv_sphere(Vec3(0.1, 0.2, -0.3), 1.0, 12, 16);
+  const std::size_t cap_triangles = 16 + 2 * 16 * 4;
+  const Scene cap =
+      without_triangles(sphere, cap_triangles, sphere.triangles.size() - cap_triangles);
+  const SiteSet sites(cap);
+  const Vec3 dir = Vec3(0.3, -0.5, 0.8).normalized();
+  for (int order = 0; order <= 2; ++order) {
+    const WindingNumber wn(sites, {.order = order});
+    double previous = 0.0;
+    for (double rho : {16.0, 32.0, 64.0, 128.0}) {
+      const Vec3 p = Vec3(0.1, 0.2, 0.7) + rho * dir;
+      const double err = std::abs(wn(p) - winding_number_brute_force(sites, p));
+      const double bound = wn.estimate(p).error_bound;
+      EXPECT_LE(err, bound) << "order " << order << " rho " << rho;
+      if (previous > 0.0) {
+        std::printf("[winding] cap order %d rho %4.0f: error %.3e (ratio %.1f, expected ~%d)\n",
+                    order, rho, err, previous / err, 1 << (order + 3));
+        EXPECT_GT(previous / err, 0.7 * (1 << (order + 3))) << "order " << order << " rho " << rho;
+      }
+      previous = err;
+    }
   }
 }
 
@@ -298,15 +333,17 @@ TEST(WindingNumber, CertifiedNearHalfLevelSet) {
       }
     }
   }
-  std::printf("[winding] near w = 1/2: inside() agrees %zu/%zu, uncertified value %zu/%zu; "
-              "inside %.1f us/pt, brute %.1f us/pt\n",
-              agree, total, raw_agree, total, 1e6 * t_inside / total, 1e6 * t_brute / total);
+  std::printf(
+      "[winding] near w = 1/2: inside() agrees %zu/%zu, uncertified value %zu/%zu; "
+      "inside %.1f us/pt, brute %.1f us/pt\n",
+      agree, total, raw_agree, total, 1e6 * t_inside / total, 1e6 * t_brute / total);
   EXPECT_EQ(agree, total);
 }
 
 // Same answers, bit for bit, for 1 and 2 threads and for serial calls.
 TEST(WindingNumber, DeterministicAcrossThreadCounts) {
-  const std::uint64_t seed = vorotet_test::seed_for("WindingNumber.DeterministicAcrossThreadCounts");
+  const std::uint64_t seed =
+      vorotet_test::seed_for("WindingNumber.DeterministicAcrossThreadCounts");
   const Scene s = two_boxes();
   std::mt19937_64 rng(seed);
   const std::vector<Vec3> pts = test_points(s, 5000, rng);

@@ -68,9 +68,9 @@ struct NrrdReadResult {
   Error error;  ///< names the file and the 1-based header line on a bad header
   NrrdType type = NrrdType::kFloat;
   GridSpec grid;
-  std::vector<float> values;         ///< type kFloat: grid.size() samples, x fastest
-  std::vector<std::uint32_t> ids;    ///< type kUInt32: grid.size() samples, x fastest
-  std::string content;               ///< the `content` field, if any
+  std::vector<float> values;       ///< type kFloat: grid.size() samples, x fastest
+  std::vector<std::uint32_t> ids;  ///< type kUInt32: grid.size() samples, x fastest
+  std::string content;             ///< the `content` field, if any
   std::vector<std::pair<std::string, std::string>> key_values;  ///< `key:=value` lines, in order
 };
 

@@ -13,8 +13,8 @@
 // evaluated by its expansion, a near leaf face by face with the exact solid angle
 // (voronoi::solid_angle); nearer inner nodes are opened.
 //
-// Accuracy (derivation at the top of src/winding_number.cpp). The expansion of order k of a node with
-// total (unsigned) face area A, radius r and centre at distance rho > r from p errs by at most
+// Accuracy (derivation at the top of src/winding_number.cpp). The expansion of order k of a node
+// with total (unsigned) face area A, radius r and centre at distance rho > r from p errs by at most
 //   A / (4 pi rho^2) * sum_{l >= k + 2} sqrt(l (l + 1)) (r / rho)^(l - 1)
 // (the Taylor series of 1 / |x| is a sum of zonal harmonics, bounded with Sonine's inequality
 // for Legendre polynomials). estimate() returns the sum of these bounds over the nodes it
@@ -63,13 +63,15 @@ class WindingNumber {
  public:
   /// An empty set of faces (w = 0 everywhere).
   WindingNumber() = default;
-  /// Builds the hierarchy over the faces [sites.first_face(), sites.size()): O(n log n) time,
-  /// about 450 bytes per face. Invalid options (beta <= 1 or not finite, order outside 0..2,
-  /// leaf_size < 1) are replaced by the defaults and reported by error() as kInvalidArgument.
+  /// Builds the hierarchy over the faces [sites.first_face(), sites.size()): O(n log n) time
+  /// (0.1 s for 75k faces), about 200 bytes per face with the default leaf size. Invalid options
+  /// (beta <= 1 or not finite, order outside 0..2, leaf_size < 1) are replaced by the defaults and
+  /// reported by error() as kInvalidArgument.
   explicit WindingNumber(const SiteSet& sites, const WindingNumberOptions& options = {});
 
   /// Approximate winding number of p: the hierarchical sum with the configured beta and order.
-  /// Cost: O(log n) per point away from the surface, more for points near it.
+  /// Precondition: finite p (NaN or Inf give NaN). Cost: O(log n) per point away from the
+  /// surface, more near it; about 5 us per point on meshes of 5k to 75k faces.
   double operator()(const Vec3& p) const;
 
   /// The same value, with a rigorous bound of its error.
@@ -94,10 +96,11 @@ class WindingNumber {
  private:
   struct Node {
     Vec3 centre = Vec3::Zero();  // area-weighted centroid of the node's faces
-    double radius = 0.0;     // every face corner lies within this distance of the centre
-    double area = 0.0;       // sum of the faces' (unsigned) areas
-    std::uint32_t first = 0; // leaf: first face (in corners_ order); inner: right child index
-    std::uint32_t count = 0; // leaf: number of faces; inner: 0 (left child = this index + 1)
+    double radius = 0.0;         // every face corner lies within this distance of the centre
+    double area = 0.0;           // sum of the faces' (unsigned) areas
+    double bound_area = 0.0;     // sum of a (max corner |d| / radius)^(order + 1) <= area
+    std::uint32_t first = 0;     // leaf: first face (in corners_ order); inner: right child index
+    std::uint32_t count = 0;     // leaf: number of faces; inner: 0 (left child = this index + 1)
   };
   // Far-field coefficients of a node, all about its centre c, with d = x - c and n the unit
   // normal: normal = sum a n (area-weighted normal sum); m(i, j) = sum a n_i mean(d_j);

@@ -20,10 +20,10 @@ namespace voronoi::detail {
 /// The faces of one object of a file, as polygons over the file's raw vertex array.
 struct RawObject {
   std::string name;
-  std::vector<std::uint32_t> corners;       ///< raw vertex indices of all faces, concatenated
-  std::vector<std::uint64_t> offsets{0};    ///< face f is corners[offsets[f], offsets[f+1])
-  std::vector<std::int64_t> face_index;     ///< per face: 0-based face index in the file
-  std::vector<std::int64_t> face_line;      ///< per face: 1-based line (ascii), 0 (binary)
+  std::vector<std::uint32_t> corners;     ///< raw vertex indices of all faces, concatenated
+  std::vector<std::uint64_t> offsets{0};  ///< face f is corners[offsets[f], offsets[f+1])
+  std::vector<std::int64_t> face_index;   ///< per face: 0-based face index in the file
+  std::vector<std::int64_t> face_line;    ///< per face: 1-based line (ascii), 0 (binary)
 
   std::size_t face_count() const { return face_index.size(); }
   void add_face_end(std::int64_t index, std::int64_t line) {

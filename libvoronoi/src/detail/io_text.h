@@ -8,7 +8,9 @@
 namespace voronoi::detail {
 
 /// Blanks separate tokens inside a line; '\n' ends a line ("\r\n" works: '\r' is a blank).
-inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+inline bool is_blank(char c) {
+  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
 
 /// Walks a text token by token without crossing lines unless asked to, counting lines (1-based).
 /// With `hash_comments`, '#' starts a comment that runs to the end of its line, also right
@@ -122,7 +124,8 @@ inline bool iequals(std::string_view a, std::string_view b) {
 /// Skips a UTF-8 byte order mark.
 inline std::string_view strip_bom(std::string_view bytes) {
   if (bytes.size() >= 3 && static_cast<unsigned char>(bytes[0]) == 0xEF &&
-      static_cast<unsigned char>(bytes[1]) == 0xBB && static_cast<unsigned char>(bytes[2]) == 0xBF) {
+      static_cast<unsigned char>(bytes[1]) == 0xBB &&
+      static_cast<unsigned char>(bytes[2]) == 0xBF) {
     bytes.remove_prefix(3);
   }
   return bytes;

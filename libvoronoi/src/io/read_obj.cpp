@@ -130,11 +130,11 @@ Error parse_obj(std::string_view file, std::string_view stem, std::string_view b
       if (corners < 3) {
         obj.corners.resize(begin);
         const bool cut = c.eof() && cut_last_line;
-        return make_error(cut ? Status::kTruncated : Status::kBadFace, file, line,
-                          cut ? "the file ends in the middle of this line"
-                              : "face has " + std::to_string(corners) +
-                                    " corners, needs at least 3",
-                          faces, "face");
+        return make_error(
+            cut ? Status::kTruncated : Status::kBadFace, file, line,
+            cut ? "the file ends in the middle of this line"
+                : "face has " + std::to_string(corners) + " corners, needs at least 3",
+            faces, "face");
       }
       obj.add_face_end(faces, line);
       ++faces;

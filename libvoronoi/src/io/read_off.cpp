@@ -41,9 +41,9 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
   const std::string_view kw = c.token();
   std::string prefix;
   if (!parse_keyword(kw, prefix)) {
-    return make_error(Status::kNotAMesh, file, keyword_line,
-                      "not an OFF file: expected the keyword OFF (or COFF, NOFF, ...), found " +
-                          quote(kw));
+    return make_error(
+        Status::kNotAMesh, file, keyword_line,
+        "not an OFF file: expected the keyword OFF (or COFF, NOFF, ...), found " + quote(kw));
   }
   if (prefix.find_first_of("4n") != std::string::npos) {
     return make_error(Status::kUnsupportedFormat, file, keyword_line,
@@ -105,8 +105,8 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
       static_cast<std::uint64_t>(nv + nf) > room) {
     return make_error(Status::kBadCount, file, counts_line,
                       "the header declares " + std::to_string(nv) + " vertices and " +
-                          std::to_string(nf) + " faces, but only " +
-                          std::to_string(c.remaining()) + " bytes follow");
+                          std::to_string(nf) + " faces, but only " + std::to_string(c.remaining()) +
+                          " bytes follow");
   }
   if (nv >= static_cast<std::int64_t>(UINT32_MAX)) {
     return make_error(Status::kBadCount, file, counts_line,
@@ -122,8 +122,7 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
                       c.line(), msg);
   };
   // A record line that stops early: truncated if it is the unterminated last line.
-  auto short_line = [&](Status otherwise, std::string msg, std::int64_t element,
-                        const char* kind) {
+  auto short_line = [&](Status otherwise, std::string msg, std::int64_t element, const char* kind) {
     const bool cut = c.eof() && !c.ends_with_newline();
     return make_error(cut ? Status::kTruncated : otherwise, file, c.line(),
                       cut ? "the file ends in the middle of this line" : std::move(msg), element,
@@ -196,10 +195,10 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
                           "vertex index " + quote(tok) + " is not an integer", f, "face");
       }
       if (index < 0 || index >= nv) {
-        return make_error(Status::kBadIndex, file, line,
-                          "index " + std::to_string(index) + " out of range [0, " +
-                              std::to_string(nv) + ")",
-                          f, "face");
+        return make_error(
+            Status::kBadIndex, file, line,
+            "index " + std::to_string(index) + " out of range [0, " + std::to_string(nv) + ")", f,
+            "face");
       }
       obj.corners.push_back(static_cast<std::uint32_t>(index));
     }
@@ -226,8 +225,7 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
   if (c.next_data_line()) {
     return make_error(Status::kBadCount, file, c.line(),
                       "data after the " + std::to_string(nv) + " vertices and " +
-                          std::to_string(nf) + " faces the header declares: " +
-                          quote(c.token()));
+                          std::to_string(nf) + " faces the header declares: " + quote(c.token()));
   }
   out.raw_faces = static_cast<std::uint64_t>(nf);
   return {};

@@ -3,6 +3,7 @@
 // other property and element is skipped, lists included.
 #include <algorithm>
 #include <string>
+#include <unordered_set>
 
 #include "detail/io_formats.h"
 #include "detail/io_text.h"
@@ -36,13 +37,17 @@ bool parse_type(std::string_view name, PlyType& t) {
 std::size_t type_size(PlyType t) {
   switch (t) {
     case PlyType::kInt8:
-    case PlyType::kUint8: return 1;
+    case PlyType::kUint8:
+      return 1;
     case PlyType::kInt16:
-    case PlyType::kUint16: return 2;
+    case PlyType::kUint16:
+      return 2;
     case PlyType::kInt32:
     case PlyType::kUint32:
-    case PlyType::kFloat32: return 4;
-    case PlyType::kFloat64: return 8;
+    case PlyType::kFloat32:
+      return 4;
+    case PlyType::kFloat64:
+      return 8;
   }
   return 0;
 }
@@ -52,27 +57,49 @@ bool is_integer(PlyType t) { return t != PlyType::kFloat32 && t != PlyType::kFlo
 // Range of an integer type.
 void integer_range(PlyType t, std::int64_t& lo, std::int64_t& hi) {
   switch (t) {
-    case PlyType::kInt8: lo = -128, hi = 127; return;
-    case PlyType::kUint8: lo = 0, hi = 255; return;
-    case PlyType::kInt16: lo = -32768, hi = 32767; return;
-    case PlyType::kUint16: lo = 0, hi = 65535; return;
-    case PlyType::kInt32: lo = INT32_MIN, hi = INT32_MAX; return;
-    case PlyType::kUint32: lo = 0, hi = UINT32_MAX; return;
-    default: lo = 0, hi = 0; return;
+    case PlyType::kInt8:
+      lo = -128, hi = 127;
+      return;
+    case PlyType::kUint8:
+      lo = 0, hi = 255;
+      return;
+    case PlyType::kInt16:
+      lo = -32768, hi = 32767;
+      return;
+    case PlyType::kUint16:
+      lo = 0, hi = 65535;
+      return;
+    case PlyType::kInt32:
+      lo = INT32_MIN, hi = INT32_MAX;
+      return;
+    case PlyType::kUint32:
+      lo = 0, hi = UINT32_MAX;
+      return;
+    default:
+      lo = 0, hi = 0;
+      return;
   }
 }
 
 // Reads one binary scalar as double (exact for every PLY type).
 double load_value(const char* p, PlyType t, bool swap) {
   switch (t) {
-    case PlyType::kInt8: return load<std::int8_t>(p, swap);
-    case PlyType::kUint8: return load<std::uint8_t>(p, swap);
-    case PlyType::kInt16: return load<std::int16_t>(p, swap);
-    case PlyType::kUint16: return load<std::uint16_t>(p, swap);
-    case PlyType::kInt32: return load<std::int32_t>(p, swap);
-    case PlyType::kUint32: return load<std::uint32_t>(p, swap);
-    case PlyType::kFloat32: return load<float>(p, swap);
-    case PlyType::kFloat64: return load<double>(p, swap);
+    case PlyType::kInt8:
+      return load<std::int8_t>(p, swap);
+    case PlyType::kUint8:
+      return load<std::uint8_t>(p, swap);
+    case PlyType::kInt16:
+      return load<std::int16_t>(p, swap);
+    case PlyType::kUint16:
+      return load<std::uint16_t>(p, swap);
+    case PlyType::kInt32:
+      return load<std::int32_t>(p, swap);
+    case PlyType::kUint32:
+      return load<std::uint32_t>(p, swap);
+    case PlyType::kFloat32:
+      return load<float>(p, swap);
+    case PlyType::kFloat64:
+      return load<double>(p, swap);
   }
   return 0;
 }
@@ -80,13 +107,20 @@ double load_value(const char* p, PlyType t, bool swap) {
 // Reads one binary integer scalar.
 std::int64_t load_integer(const char* p, PlyType t, bool swap) {
   switch (t) {
-    case PlyType::kInt8: return load<std::int8_t>(p, swap);
-    case PlyType::kUint8: return load<std::uint8_t>(p, swap);
-    case PlyType::kInt16: return load<std::int16_t>(p, swap);
-    case PlyType::kUint16: return load<std::uint16_t>(p, swap);
-    case PlyType::kInt32: return load<std::int32_t>(p, swap);
-    case PlyType::kUint32: return load<std::uint32_t>(p, swap);
-    default: return 0;
+    case PlyType::kInt8:
+      return load<std::int8_t>(p, swap);
+    case PlyType::kUint8:
+      return load<std::uint8_t>(p, swap);
+    case PlyType::kInt16:
+      return load<std::int16_t>(p, swap);
+    case PlyType::kUint16:
+      return load<std::uint16_t>(p, swap);
+    case PlyType::kInt32:
+      return load<std::int32_t>(p, swap);
+    case PlyType::kUint32:
+      return load<std::uint32_t>(p, swap);
+    default:
+      return 0;
   }
 }
 
@@ -113,8 +147,8 @@ enum class Format { kAscii, kBinaryLittle, kBinaryBig };
 struct Header {
   Format format = Format::kAscii;
   std::vector<Element> elements;
-  std::size_t data_offset = 0;   // first byte after the end_header line
-  std::int64_t data_line = 0;    // its line number (ascii)
+  std::size_t data_offset = 0;  // first byte after the end_header line
+  std::int64_t data_line = 0;   // its line number (ascii)
   int vertex_element = -1;
   int face_element = -1;
 };
@@ -143,6 +177,7 @@ Error PlyReader::parse_header(Header& h) {
   std::size_t pos = 0;
   std::int64_t line = 0;
   bool have_format = false;
+  std::unordered_set<std::string> element_names, property_names;  // of the current element
   // Next header line (without '\n' and trailing blanks); false when the text has no more '\n'.
   auto next = [&](std::string_view& out_line) {
     const std::size_t nl = bytes_.find('\n', pos);
@@ -164,8 +199,9 @@ Error PlyReader::parse_header(Header& h) {
   }
   for (;;) {
     if (!next(l)) {
-      return error(Status::kTruncated, line + 1, "the file ends inside the PLY header (no "
-                                                 "'end_header' line)");
+      return error(Status::kTruncated, line + 1,
+                   "the file ends inside the PLY header (no "
+                   "'end_header' line)");
     }
     if (find_binary_byte(l) != std::string_view::npos) {
       return error(Status::kBadHeader, line, "binary bytes in the PLY header");
@@ -199,8 +235,7 @@ Error PlyReader::parse_header(Header& h) {
       continue;
     }
     if (!have_format) {
-      return error(Status::kBadHeader, line,
-                   "expected the 'format' line, found " + quote(kw));
+      return error(Status::kBadHeader, line, "expected the 'format' line, found " + quote(kw));
     }
     if (kw == "element") {
       Element& e = h.elements.emplace_back();
@@ -212,16 +247,15 @@ Error PlyReader::parse_header(Header& h) {
         return error(Status::kBadHeader, line, "an element line is 'element NAME COUNT'");
       }
       if (!parse_int64(count, n)) {
-        return error(Status::kBadNumber, line, "element count " + quote(count) +
-                                                   " is not an integer");
+        return error(Status::kBadNumber, line,
+                     "element count " + quote(count) + " is not an integer");
       }
       if (n < 0) return error(Status::kBadCount, line, "negative element count");
       e.count = static_cast<std::uint64_t>(n);
-      for (std::size_t i = 0; i + 1 < h.elements.size(); ++i) {
-        if (h.elements[i].name == e.name) {
-          return error(Status::kBadHeader, line, "a second element named " + quote(e.name));
-        }
+      if (!element_names.insert(e.name).second) {
+        return error(Status::kBadHeader, line, "a second element named " + quote(e.name));
       }
+      property_names.clear();
       continue;
     }
     if (kw == "property") {
@@ -254,10 +288,8 @@ Error PlyReader::parse_header(Header& h) {
         return error(Status::kBadHeader, line,
                      "a property line is 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
       }
-      for (const Property& q : e.properties) {
-        if (q.name == p.name) {
-          return error(Status::kBadHeader, line, "a second property named " + quote(p.name));
-        }
+      if (!property_names.insert(p.name).second) {
+        return error(Status::kBadHeader, line, "a second property named " + quote(p.name));
       }
       e.properties.push_back(std::move(p));
       continue;
@@ -277,8 +309,9 @@ Error PlyReader::parse_header(Header& h) {
       h.vertex_element = static_cast<int>(i);
       const char* axes = "xyz";
       for (int a = 0; a < 3; ++a) {
-        auto it = std::find_if(e.properties.begin(), e.properties.end(),
-                               [&](const Property& p) { return p.name == std::string(1, axes[a]); });
+        auto it = std::find_if(e.properties.begin(), e.properties.end(), [&](const Property& p) {
+          return p.name == std::string(1, axes[a]);
+        });
         if (it == e.properties.end()) {
           return error(Status::kBadHeader, e.line,
                        std::string("the vertex element has no property ") + axes[a]);
@@ -310,8 +343,9 @@ Error PlyReader::parse_header(Header& h) {
       }
       if (!is_integer(indices->type)) {
         return error(Status::kUnsupportedProperty, indices->line,
-                     "face property " + indices->name + " is a list of floating-point values, "
-                     "not of integers");
+                     "face property " + indices->name +
+                         " is a list of floating-point values, "
+                         "not of integers");
       }
       indices->role = Role::kFaceIndices;
     }
@@ -334,9 +368,9 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
   TextCursor c(bytes_.substr(h.data_offset), /*hash_comments=*/false, h.data_line);
   if (const std::size_t at = find_binary_byte(bytes_.substr(h.data_offset));
       at != std::string_view::npos) {
-    return error(Status::kNotAMesh, 0,
-                 "binary data (offset " + std::to_string(h.data_offset + at) +
-                     ") in an ascii PLY file");
+    return error(
+        Status::kNotAMesh, 0,
+        "binary data (offset " + std::to_string(h.data_offset + at) + ") in an ascii PLY file");
   }
   for (const Element& e : h.elements) {
     const bool is_vertex = &e == &h.elements[h.vertex_element];
@@ -360,8 +394,7 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
       if (!c.next_data_line()) {
         return error(c.ends_with_newline() ? Status::kBadCount : Status::kTruncated, c.line(),
                      "the file ends after " + std::to_string(i) + " of the " +
-                         std::to_string(e.count) + " " + e.name +
-                         " elements the header declares");
+                         std::to_string(e.count) + " " + e.name + " elements the header declares");
       }
       const std::int64_t line = c.line();
       auto missing = [&](const Property& p) {
@@ -389,10 +422,10 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
             value = static_cast<double>(iv);
           } else {
             if (!parse_double(tok, value)) {
-              return error(Status::kBadNumber, line,
-                           "value " + quote(tok) + " of property " + quote(p.name) +
-                               " is not a number",
-                           element, kind);
+              return error(
+                  Status::kBadNumber, line,
+                  "value " + quote(tok) + " of property " + quote(p.name) + " is not a number",
+                  element, kind);
             }
             if (p.type == PlyType::kFloat32) value = static_cast<float>(value);
           }
@@ -447,8 +480,8 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
             }
             if (p.role == Role::kFaceIndices) {
               if (iv < 0) {
-                return error(Status::kBadIndex, line,
-                             "negative vertex index " + std::to_string(iv), element, kind);
+                return error(Status::kBadIndex, line, "negative vertex index " + std::to_string(iv),
+                             element, kind);
               }
               obj.corners.push_back(static_cast<std::uint32_t>(iv));
             }
@@ -456,8 +489,7 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
             double ignored;
             if (!parse_double(tok, ignored)) {
               return error(Status::kBadNumber, line,
-                           "item " + quote(tok) + " of list " + quote(p.name) +
-                               " is not a number",
+                           "item " + quote(tok) + " of list " + quote(p.name) + " is not a number",
                            element, kind);
             }
           }
@@ -465,8 +497,8 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
       }
       if (!c.at_eol()) {
         return error(Status::kBadCount, line,
-                     "the line holds more values than element " + quote(e.name) + " declares: " +
-                         quote(c.token()),
+                     "the line holds more values than element " + quote(e.name) +
+                         " declares: " + quote(c.token()),
                      element, kind);
       }
       if (is_vertex) out.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);
@@ -540,10 +572,10 @@ Error PlyReader::read_binary(const Header& h, RawFile& out, RawObject& obj) {
         for (int a = 0; a < 3; ++a) {
           xyz[a] = load_value(p + offset[a], type[a], swap);
           if (!finite(xyz[a])) {
-            return error(Status::kNonFiniteCoordinate, 0,
-                         std::string("non-finite coordinate ") + "xyz"[a] + " = " +
-                             std::to_string(xyz[a]),
-                         static_cast<std::int64_t>(i), kind);
+            return error(
+                Status::kNonFiniteCoordinate, 0,
+                std::string("non-finite coordinate ") + "xyz"[a] + " = " + std::to_string(xyz[a]),
+                static_cast<std::int64_t>(i), kind);
           }
         }
         out.vertices.emplace_back(xyz[0], xyz[1], xyz[2]);

@@ -78,6 +78,10 @@ Error load_file(const std::string& path, std::string& bytes) {
   if (fs::is_directory(st)) {
     return make_error(Status::kFileNotFound, path, 0, "is a directory, not a file");
   }
+  // Regular files and pipes (e.g. `<(zcat mesh.off.gz)`); not devices, which may never end.
+  if (!fs::is_regular_file(st) && !fs::is_fifo(st)) {
+    return make_error(Status::kFileNotFound, path, 0, "not a regular file or a pipe");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) return make_error(Status::kFileNotFound, path, 0, "cannot open the file");
   bytes.clear();
@@ -104,11 +108,16 @@ Error parse(const std::string& name, std::string_view bytes, RawFile& raw) {
   if (bytes.empty()) return make_error(Status::kEmptyFile, name, 0, "the file is empty");
   const std::string stem = fs::path(name).stem().string();
   switch (format) {
-    case Format::kOff: return detail::parse_off(name, stem, bytes, raw);
-    case Format::kObj: return detail::parse_obj(name, stem, bytes, raw);
-    case Format::kStl: return detail::parse_stl(name, stem, bytes, raw);
-    case Format::kPly: return detail::parse_ply(name, stem, bytes, raw);
-    case Format::kUnknown: break;
+    case Format::kOff:
+      return detail::parse_off(name, stem, bytes, raw);
+    case Format::kObj:
+      return detail::parse_obj(name, stem, bytes, raw);
+    case Format::kStl:
+      return detail::parse_stl(name, stem, bytes, raw);
+    case Format::kPly:
+      return detail::parse_ply(name, stem, bytes, raw);
+    case Format::kUnknown:
+      break;
   }
   return make_error(Status::kInternal, name, 0, "no parser");
 }
@@ -159,7 +168,8 @@ class SceneBuilder {
         box.extend(positions_[i]);
       }
       const double diagonal = (box.max() - box.min()).norm();
-      const std::vector<std::uint32_t> rep = detail::weld_classes(positions_, tolerance_ * diagonal);
+      const std::vector<std::uint32_t> rep =
+          detail::weld_classes(positions_, tolerance_ * diagonal);
       if (scene_.vertices.size() + referenced_.size() >= UINT32_MAX ||
           scene_.triangles.size() + tris_.size() >= UINT32_MAX) {
         return make_error(Status::kBadCount, path, 0,

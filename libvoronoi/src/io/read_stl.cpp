@@ -86,8 +86,8 @@ Error parse_ascii(std::string_view file, std::string_view stem, std::string_view
       // A cut file can end in the middle of a number; that is truncation, not a bad number.
       err = c.eof() && !c.ends_with_newline()
                 ? truncated("a number")
-                : make_error(Status::kBadNumber, file, c.line(),
-                             quote(tok) + " is not a number", facets, "face");
+                : make_error(Status::kBadNumber, file, c.line(), quote(tok) + " is not a number",
+                             facets, "face");
       return false;
     }
     if (coordinate && !finite(v)) {
@@ -193,15 +193,14 @@ Error parse_stl(std::string_view file, std::string_view stem, std::string_view b
       if (expected < bytes.size()) {
         return make_error(Status::kBadCount, file, 0,
                           declared + ", but the file holds " +
-                              std::to_string(bytes.size() - expected) +
-                              " more bytes than that");
+                              std::to_string(bytes.size() - expected) + " more bytes than that");
       }
       // Fewer bytes than declared: a count beyond one triangle per byte is a lie (or not an
       // STL at all); anything less looks like a file cut short.
       if (n > records) {
-        return make_error(Status::kBadCount, file, 0,
-                          declared + ", but the file has only " +
-                              std::to_string(bytes.size()) + " bytes");
+        return make_error(
+            Status::kBadCount, file, 0,
+            declared + ", but the file has only " + std::to_string(bytes.size()) + " bytes");
       }
       return make_error(Status::kTruncated, file, 0,
                         declared + ", but the file ends after " + std::to_string(bytes.size()) +

@@ -1,6 +1,7 @@
 // Ear clipping of input polygons in the plane of their Newell normal, with a fan fallback.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "detail/io_mesh.h"
 
@@ -108,7 +109,25 @@ bool triangulate_polygon(std::span<const Vec3> points, std::span<const std::uint
     const Vec3 d = points[corners[i]] - o;
     q[i] = {d.dot(u), d.dot(v)};
   }
-  if (!is_simple(q)) {
+  // Fast path, O(k): a polygon that turns strictly left at every corner and winds once is convex
+  // and simple, and ear clipping below would give exactly the fan from corner 0.
+  {
+    bool left = true;
+    double turning = 0;
+    for (std::size_t i = 0; i < k && left; ++i) {
+      const P2& a = q[(i + k - 1) % k];
+      const P2& b = q[i];
+      const P2& c = q[(i + 1) % k];
+      const double o = orient(a, b, c);
+      left = o > 0;
+      turning += std::atan2(o, (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y));
+    }
+    if (left && std::abs(turning - 2 * std::numbers::pi) < 1e-6) {
+      fan(corners, out);
+      return true;
+    }
+  }
+  if (!is_simple(q)) {  // O(k^2)
     fan(corners, out);
     return false;
   }

@@ -98,8 +98,7 @@ std::vector<std::uint32_t> weld_classes(std::span<const Vec3> points, double dis
   std::vector<std::uint32_t> chain(n, UINT32_MAX);
   auto lookup = [&](const Cell& c) -> std::size_t {  // slot of c, or of the empty slot for it
     std::size_t h = cell_hash(c) & mask;
-    while (head[h] != UINT32_MAX &&
-           (keys[h].x != c.x || keys[h].y != c.y || keys[h].z != c.z)) {
+    while (head[h] != UINT32_MAX && (keys[h].x != c.x || keys[h].y != c.y || keys[h].z != c.z)) {
       h = (h + 1) & mask;
     }
     return h;

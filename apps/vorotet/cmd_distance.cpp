@@ -1,0 +1,144 @@
+// vorotet distance FILE... (--resolution N | --spacing H) [--margin M] [--signed] [--band W]
+//                 [--closest-site] -o OUT.nrrd : exact distance field as float32 NRRD.
+#include <cstdio>
+#include <filesystem>
+
+#include "cli.h"
+#include "scene_loading.h"
+#include "voronoi/defects.h"
+#include "voronoi/distance_field.h"
+#include "voronoi/nrrd.h"
+
+namespace vorotet_cli {
+namespace {
+
+struct DistanceArgs {
+  SceneInput input;
+  int resolution = 0;
+  double spacing = 0.0;
+  double margin = 0.05;
+  bool signed_field = false;
+  double band = 0.0;
+  bool closest_site = false;
+  int threads = 0;
+  std::string output;
+};
+
+std::string sites_path(const std::string& out) {
+  const std::string ext = ".nrrd";
+  if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0) {
+    return out.substr(0, out.size() - ext.size()) + ".sites.nrrd";
+  }
+  return out + ".sites.nrrd";
+}
+
+void run(const DistanceArgs& a, Global& g) {
+  if ((a.resolution > 0) == (a.spacing > 0.0)) {
+    g.exit_code = report({voronoi::Status::kInvalidArgument, "", 0, -1, "",
+                          "give exactly one of --resolution N (>= 2) or --spacing H (> 0)"});
+    return;
+  }
+  auto rr = load_scene(a.input, g);
+  if (!rr) return;
+  const voronoi::Scene& scene = rr->scene;
+  const voronoi::SiteSet sites(scene);
+  voronoi::DistanceFieldOptions opt;
+  opt.grid = voronoi::grid_for(scene, a.resolution, a.spacing, a.margin);
+  if (opt.grid.size() == 0) {
+    g.exit_code = report({voronoi::Status::kInvalidArgument, "", 0, -1, "",
+                          "bad grid: --resolution must be >= 2, --spacing > 0, --margin >= 0, "
+                          "and at most 2^20 samples per axis"});
+    return;
+  }
+  opt.signed_field = a.signed_field;
+  opt.band = a.band;
+  opt.closest_site = a.closest_site;
+  opt.threads = a.threads;
+  std::string sign = "unsigned";
+  if (a.signed_field) {
+    const voronoi::DefectReport d = voronoi::analyze_defects(scene, sites);
+    opt.sign = d.sign_method;
+    sign = std::string(voronoi::to_string(d.sign_method));
+  }
+  if (show_progress(g)) {
+    opt.progress = [](double f) {
+      std::fprintf(stderr, "\rvorotet distance: %3d%%", static_cast<int>(100 * f));
+      return true;
+    };
+  }
+  const voronoi::DistanceFieldResult r = voronoi::distance_field(scene, sites, opt);
+  if (show_progress(g)) std::fprintf(stderr, "\n");
+  if (!r.error.ok()) {
+    g.exit_code = report(r.error);
+    return;
+  }
+  voronoi::NrrdOptions nopt;
+  nopt.content = a.signed_field ? "signed distance" : "distance";
+  nopt.key_values = {{"vorotet_sign", sign},
+                     {"vorotet_band_voxels", std::to_string(a.band)},
+                     {"vorotet_background", std::to_string(r.background)}};
+  voronoi::Error err = voronoi::write_nrrd(a.output, r.grid, r.values, nopt);
+  if (err.ok() && a.closest_site) {
+    voronoi::NrrdOptions sopt;
+    sopt.content = "nearest site id";
+    err = voronoi::write_nrrd(sites_path(a.output), r.grid, r.sites, sopt);
+    if (!err.ok()) {
+      std::error_code ec;
+      std::filesystem::remove(a.output, ec);  // never leave half of the output
+    }
+  }
+  if (!err.ok()) {
+    g.exit_code = report(err);
+    return;
+  }
+  if (!g.quiet) {
+    std::fprintf(stderr,
+                 "vorotet distance: %d x %d x %d samples (spacing %.6g, %s) -> %s%s%s in %.3f s\n",
+                 r.grid.dims[0], r.grid.dims[1], r.grid.dims[2], r.grid.spacing, sign.c_str(),
+                 a.output.c_str(), a.closest_site ? " and " : "",
+                 a.closest_site ? sites_path(a.output).c_str() : "", r.stats.seconds_total);
+  }
+  Json j;
+  j.begin_object()
+      .value("samples", r.values.size())
+      .value("nx", r.grid.dims[0])
+      .value("ny", r.grid.dims[1])
+      .value("nz", r.grid.dims[2])
+      .value("spacing", r.grid.spacing)
+      .value("sign", sign)
+      .value("band", a.band)
+      .value("leaves", r.stats.leaves)
+      .value("mean_label_set", r.stats.mean_label_set)
+      .value("max_label_set", r.stats.max_label_set)
+      .value("exact_share", r.stats.exact_share)
+      .value("seconds_labeling_cpu", r.stats.seconds_labeling)
+      .value("seconds_evaluation_cpu", r.stats.seconds_evaluation)
+      .value("seconds_total", r.stats.seconds_total)
+      .end_object();
+  g.exit_code = write_stats(g, j.str());
+}
+
+}  // namespace
+
+void register_distance(CLI::App& app, Global& g) {
+  auto args = std::make_shared<DistanceArgs>();
+  CLI::App* sub = app.add_subcommand("distance", "Exact distance field as a float32 NRRD");
+  add_scene_input(*sub, args->input);
+  sub->add_option("--resolution", args->resolution, "Samples along the longest bbox axis (>= 2)");
+  sub->add_option("--spacing", args->spacing, "Sample spacing in scene units");
+  sub->add_option("--margin", args->margin,
+                  "Grid margin around the bbox, relative to the bbox diagonal L (default 0.05)");
+  sub->add_flag("--signed", args->signed_field,
+                "Negative inside (pseudonormals on clean closed meshes, else winding numbers)");
+  sub->add_option("--band", args->band,
+                  "Only samples within W voxels of the surface; others get +/- W * spacing");
+  sub->add_flag("--closest-site", args->closest_site,
+                "Also write OUT.sites.nrrd: nearest site id per sample (uint32; 4294967295 "
+                "outside the band)");
+  sub->add_option("--threads", args->threads, "Worker threads (0: all cores); same output");
+  sub->add_option("-o,--output", args->output, "Output NRRD file")->required();
+  add_global_options(*sub, g);
+  sub->callback([args, &g] { run(*args, g); });
+}
+
+}  // namespace vorotet_cli
