@@ -5,7 +5,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 bash scripts/setup.sh
-bash scripts/build.sh build -DVOROTET_BUILD_TESTS=OFF
+bash scripts/build.sh build -DVOROTET_BUILD_TESTS=OFF -DVOROTET_BUILD_BENCH=OFF
 mkdir -p out
 part=data/l_bracket.off
 ./build/apps/vorotet info "$part" --stats out/info.json

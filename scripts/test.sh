@@ -9,7 +9,7 @@ bash scripts/setup.sh
 start=$(date +%s)
 
 echo "== Release build and tests"
-bash scripts/build.sh build
+bash scripts/build.sh build -DVOROTET_BUILD_TESTS=ON -DVOROTET_BUILD_BENCH=ON
 ctest --test-dir build -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 900
 
 echo "== Exported package: install, then find_package(vorotet) from a consumer project"
@@ -22,7 +22,7 @@ cmake --build "$prefix/consumer" -j"$(nproc)" >/dev/null
 "$prefix/consumer/consumer" data/l_bracket.off
 
 echo "== ASan+UBSan build and tests"
-bash scripts/build.sh build-asan -DVOROTET_SANITIZE=ON -DVOROTET_BUILD_BENCH=OFF \
+bash scripts/build.sh build-asan -DVOROTET_SANITIZE=ON -DVOROTET_BUILD_TESTS=ON -DVOROTET_BUILD_BENCH=OFF -DVOROTET_BUILD_APPS=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 1800

@@ -36,3 +36,9 @@ vorotet_test(test_convex_medial_axis LABEL unit SOURCES medial/test_convex_media
 vorotet_test(test_winding_number LABEL unit SOURCES voronoi/test_winding_number.cpp)
 vorotet_test(test_nrrd LABEL unit SOURCES voronoi/test_nrrd.cpp)
 vorotet_test(test_read_scene LABEL unit SOURCES voronoi/test_read_scene.cpp LIBS CGAL::CGAL)
+if(TARGET vorotet)
+  add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh
+           $<TARGET_FILE:vorotet> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli.bad_inputs PROPERTIES LABELS unit)
+endif()
+vorotet_test(test_tet_grid LABEL unit SOURCES voronoi/test_tet_grid.cpp)

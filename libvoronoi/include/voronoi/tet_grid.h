@@ -1,0 +1,126 @@
+// The adaptive tetrahedral grid: Kuhn simplices refined by conforming (Maubach) bisection, every
+// corner carrying its exact nearest site, every leaf a sound label set. docs/tet-grid.md.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "voronoi/labeler.h"
+#include "voronoi/sites.h"
+
+namespace voronoi {
+
+/// A corner's global key: its integer lattice coordinates at the finest level, 21 bits each
+/// (i | j << 21 | k << 42). Never an allocation-order id, so boxes can be stitched by keys.
+using CornerKey = std::uint64_t;
+inline CornerKey corner_key(std::uint32_t i, std::uint32_t j, std::uint32_t k) {
+  return CornerKey(i) | (CornerKey(j) << 21) | (CornerKey(k) << 42);
+}
+inline std::array<std::uint32_t, 3> corner_coords(CornerKey key) {
+  return {std::uint32_t(key & 0x1FFFFF), std::uint32_t((key >> 21) & 0x1FFFFF),
+          std::uint32_t((key >> 42) & 0x1FFFFF)};
+}
+
+/// What a corner knows: its exact nearest site (label), squared distance and closest point.
+struct Corner {
+  CornerKey key = 0;
+  Vec3 position = Vec3::Zero();
+  SiteId site = kNoSite;
+  double sq_distance = 0.0;
+  Vec3 closest = Vec3::Zero();
+};
+
+/// A cell of the grid (leaf or interior). Children come in pairs: first_child, first_child + 1.
+struct Cell {
+  std::array<std::uint32_t, 4> corner{};  ///< corner indices, in Maubach order x0..x3
+  std::uint8_t tag = 3;                   ///< Maubach tag: the refinement edge is (x0, x_tag)
+  std::uint8_t depth = 0;                 ///< bisections from a root Kuhn tetrahedron
+  std::uint32_t parent = kNone;
+  std::uint32_t first_child = kNone;      ///< kNone for a leaf
+  std::uint32_t label_offset = 0;         ///< into TetGrid's label pool
+  std::uint32_t label_count = 0;
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  bool leaf() const { return first_child == kNone; }
+};
+
+/// What a refinement predicate sees of a leaf.
+struct CellView {
+  const Cell& cell;
+  std::array<const Corner*, 4> corners;
+  std::span<const SiteId> labels;  ///< sound label set
+  int distinct_corner_labels;      ///< |V(C)|
+  bool exact() const { return labels.size() == static_cast<std::size_t>(distinct_corner_labels); }
+};
+
+struct TetGridOptions {
+  /// Domain box; empty (the default) means the scene bbox grown by `margin` * L.
+  Eigen::AlignedBox3d domain;
+  double margin = 0.05;      ///< relative to the bbox diagonal L
+  int base_cubes = 1;        ///< cubes along the longest domain axis at depth 0 (>= 1)
+  int max_depth = 24;        ///< bisections below a root tet (3 per halving), <= 60
+  /// Refine a leaf while this says yes (and depth < max_depth). Default: refine until exact.
+  std::function<bool(const CellView&)> refine;
+  int threads = 0;           ///< 0: TBB's default; the grid never depends on it
+};
+
+/// The adaptive grid. Built once by refining from the root Kuhn tetrahedra of the base cubes;
+/// conforming (no hanging vertices) after every round. Label sets come from the hierarchical
+/// labeler (each child's set filtered from its parent's).
+class TetGrid {
+ public:
+  /// Builds and refines the grid. Cost: proportional to the cells created times their sets.
+  TetGrid(const SiteSet& sites, const TetGridOptions& options = {});
+
+  const SiteSet& sites() const { return *sites_; }
+  const Labeler& labeler() const { return labeler_; }
+  std::span<const Cell> cells() const { return cells_; }
+  std::span<const Corner> corners() const { return corners_; }
+  std::span<const std::uint32_t> leaves() const { return leaves_; }
+  std::span<const SiteId> labels(const Cell& c) const {
+    return {labels_.data() + c.label_offset, c.label_count};
+  }
+  CellView view(std::uint32_t cell) const;
+
+  /// Corner index of a key, or Cell::kNone.
+  std::uint32_t find_corner(CornerKey key) const;
+  /// World position of lattice coordinates.
+  Vec3 lattice_point(std::uint32_t i, std::uint32_t j, std::uint32_t k) const;
+  /// Lattice unit (finest spacing) and origin.
+  double lattice_unit() const { return unit_; }
+  const Vec3& origin() const { return origin_; }
+  const Eigen::AlignedBox3d& domain() const { return domain_; }
+
+  /// Leaf cell containing p, or Cell::kNone when p is outside the domain. O(depth).
+  std::uint32_t locate(const Vec3& p) const;
+
+  /// True when no leaf has a corner at the midpoint of one of its edges (no hanging vertex).
+  bool conforming() const;
+
+ private:
+  void bisect(std::uint32_t cell, std::vector<std::uint32_t>& new_cells,
+              std::vector<std::uint32_t>& new_corners);
+  std::uint32_t corner_at(const std::array<std::uint32_t, 3>& ijk,
+                          std::vector<std::uint32_t>& new_corners);
+  void label_new(std::span<const std::uint32_t> new_cells, std::span<const std::uint32_t> corners);
+  bool child_contains(const Cell& parent, const Vec3& p) const;
+
+  const SiteSet* sites_;
+  Labeler labeler_;
+  Eigen::AlignedBox3d domain_;
+  Vec3 origin_ = Vec3::Zero();
+  double unit_ = 1.0;
+  std::array<std::uint32_t, 3> cubes_{1, 1, 1};
+  std::uint32_t cube_side_ = 1;  // base cube side in lattice units
+  std::vector<Cell> cells_;      // roots first: 6 per base cube, cube-major
+  std::vector<Corner> corners_;
+  std::unordered_map<CornerKey, std::uint32_t> corner_index_;
+  std::vector<SiteId> labels_;
+  std::vector<std::uint32_t> leaves_;  // ascending cell index
+  std::vector<std::uint32_t> corner_source_;  // corner -> a cell whose set holds its label
+};
+
+}  // namespace voronoi

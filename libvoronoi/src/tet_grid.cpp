@@ -1,0 +1,318 @@
+#include "voronoi/tet_grid.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace voronoi {
+
+namespace {
+constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+
+Corner nearest_corner(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p) {
+  Corner c;
+  c.position = p;
+  c.sq_distance = std::numeric_limits<double>::infinity();
+  SiteKind kind = SiteKind::kFace;
+  for (SiteId id : list) {
+    double s;
+    Vec3 q;
+    if (!sites.candidate(id, p, s, q)) continue;
+    const SiteKind k = sites.kind(id);
+    if (c.site == kNoSite || label_less(s, k, id, c.sq_distance, kind, c.site)) {
+      c.site = id;
+      c.sq_distance = s;
+      c.closest = q;
+      kind = k;
+    }
+  }
+  return c;
+}
+
+double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return (b - a).cross(c - a).dot(d - a);
+}
+}  // namespace
+
+TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
+    : sites_(&sites), labeler_(sites) {
+  // Domain: cubes of side h0 covering the (given or grown) box from its min corner.
+  Eigen::AlignedBox3d box = options.domain;
+  if (box.isEmpty()) {
+    for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
+    if (box.isEmpty()) box.extend(Vec3::Zero());
+    const double L = (box.max() - box.min()).norm();
+    const double pad = std::max(options.margin * L, 1e-9 * (1.0 + box.max().cwiseAbs().maxCoeff()));
+    box.min() -= Vec3::Constant(pad);
+    box.max() += Vec3::Constant(pad);
+  }
+  const Vec3 ext = box.max() - box.min();
+  const int base = std::max(1, options.base_cubes);
+  const double h0 = ext.maxCoeff() / base;
+  for (int k = 0; k < 3; ++k) {
+    cubes_[k] = std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(ext[k] / h0 - 1e-9)));
+  }
+  // Lattice: 2^C units per base cube, C = ceil(max_depth / 3), all coordinates < 2^21.
+  int max_depth = std::clamp(options.max_depth, 0, 60);
+  int C = (max_depth + 2) / 3;
+  const std::uint32_t most = *std::max_element(cubes_.begin(), cubes_.end());
+  while (C > 0 && (std::uint64_t(most) << C) >= (1u << 21)) --C;
+  max_depth = std::min(max_depth, 3 * C);
+  cube_side_ = 1u << C;
+  unit_ = h0 / cube_side_;
+  origin_ = box.min();
+  domain_ = Eigen::AlignedBox3d(origin_, origin_ + h0 * Vec3(cubes_[0], cubes_[1], cubes_[2]));
+
+  // Root cells: the 6 Kuhn tetrahedra of every base cube; their parent set is every site.
+  std::vector<std::uint32_t> new_corners;
+  const std::vector<SiteId> all = labeler_.all_sites();
+  for (std::uint32_t ck = 0; ck < cubes_[2]; ++ck) {
+    for (std::uint32_t cj = 0; cj < cubes_[1]; ++cj) {
+      for (std::uint32_t ci = 0; ci < cubes_[0]; ++ci) {
+        for (const auto& perm : kPerms) {
+          std::array<std::uint32_t, 3> x = {ci * cube_side_, cj * cube_side_, ck * cube_side_};
+          Cell cell;
+          cell.corner[0] = corner_at(x, new_corners);
+          for (int s = 0; s < 3; ++s) {
+            x[perm[s]] += cube_side_;
+            cell.corner[s + 1] = corner_at(x, new_corners);
+          }
+          cells_.push_back(cell);
+        }
+      }
+    }
+  }
+  // Root labels and root corners from all sites.
+  corner_source_.assign(corners_.size(), Cell::kNone);
+  {
+    std::vector<std::vector<SiteId>> lists(cells_.size());
+    tbb::parallel_for(std::size_t(0), cells_.size(), [&](std::size_t c) {
+      Vec3 pos[4];
+      for (int i = 0; i < 4; ++i) pos[i] = corners_[cells_[c].corner[i]].position;
+      labeler_.filter(pos, all, lists[c]);
+    });
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      cells_[c].label_offset = static_cast<std::uint32_t>(labels_.size());
+      cells_[c].label_count = static_cast<std::uint32_t>(lists[c].size());
+      labels_.insert(labels_.end(), lists[c].begin(), lists[c].end());
+    }
+    tbb::parallel_for(std::size_t(0), corners_.size(), [&](std::size_t i) {
+      const CornerKey key = corners_[i].key;
+      corners_[i] = nearest_corner(sites, all, corners_[i].position);
+      corners_[i].key = key;
+    });
+  }
+  for (std::uint32_t c = 0; c < cells_.size(); ++c) leaves_.push_back(c);
+
+  auto refine = options.refine;
+  if (!refine) refine = [](const CellView& v) { return v.labels.size() > 1 && !v.exact(); };
+
+  auto run = [&] {
+    for (;;) {
+      // 1. Leaves the consumer wants refined (predicate evaluated in parallel, kept in order).
+      std::vector<char> want(leaves_.size(), 0);
+      tbb::parallel_for(std::size_t(0), leaves_.size(), [&](std::size_t i) {
+        const Cell& c = cells_[leaves_[i]];
+        want[i] = c.depth < max_depth && refine(view(leaves_[i]));
+      });
+      std::vector<std::uint32_t> new_cells;
+      new_corners.clear();
+      for (std::size_t i = 0; i < leaves_.size(); ++i) {
+        if (want[i]) bisect(leaves_[i], new_cells, new_corners);
+      }
+      if (new_cells.empty()) break;
+      // 2. Conforming closure: bisect every leaf with a corner at the midpoint of one of its
+      //    edges (a hanging vertex), until there is none. Sequential, in index order.
+      for (bool changed = true; changed;) {
+        changed = false;
+        const std::size_t n = cells_.size();
+        for (std::uint32_t c = 0; c < n; ++c) {
+          if (!cells_[c].leaf()) continue;
+          for (const auto& e : kEdges) {
+            const auto a = corner_coords(corners_[cells_[c].corner[e[0]]].key);
+            const auto b = corner_coords(corners_[cells_[c].corner[e[1]]].key);
+            if (((a[0] + b[0]) | (a[1] + b[1]) | (a[2] + b[2])) & 1u) continue;
+            const CornerKey mid = corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2);
+            if (corner_index_.count(mid)) {
+              bisect(c, new_cells, new_corners);
+              changed = true;
+              break;
+            }
+          }
+        }
+      }
+      // 3. Label the new cells, parents before children (ascending depth), in parallel within
+      //    a depth; then the new corners from the set of the cell that created them.
+      std::stable_sort(new_cells.begin(), new_cells.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return cells_[a].depth < cells_[b].depth;
+      });
+      label_new(new_cells, new_corners);
+      leaves_.clear();
+      for (std::uint32_t c = 0; c < cells_.size(); ++c) {
+        if (cells_[c].leaf()) leaves_.push_back(c);
+      }
+    }
+  };
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+}
+
+std::uint32_t TetGrid::corner_at(const std::array<std::uint32_t, 3>& ijk,
+                                 std::vector<std::uint32_t>& new_corners) {
+  const CornerKey key = corner_key(ijk[0], ijk[1], ijk[2]);
+  auto [it, inserted] = corner_index_.try_emplace(key, static_cast<std::uint32_t>(corners_.size()));
+  if (inserted) {
+    Corner c;
+    c.key = key;
+    c.position = lattice_point(ijk[0], ijk[1], ijk[2]);
+    corners_.push_back(c);
+    new_corners.push_back(it->second);
+  }
+  return it->second;
+}
+
+void TetGrid::bisect(std::uint32_t ci, std::vector<std::uint32_t>& new_cells,
+                     std::vector<std::uint32_t>& new_corners) {
+  const Cell c = cells_[ci];
+  const int k = c.tag;
+  const auto a = corner_coords(corners_[c.corner[0]].key);
+  const auto b = corner_coords(corners_[c.corner[k]].key);
+  const std::size_t before = corners_.size();
+  const std::uint32_t z = corner_at({(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2},
+                                    new_corners);
+  if (corners_.size() > before) corner_source_.push_back(ci);
+  // Maubach: T1 = (x0..x_{k-1}, z, x_{k+1}..x3), T2 = (x1..x_k, z, x_{k+1}..x3).
+  Cell t1, t2;
+  for (int i = 0; i < k; ++i) t1.corner[i] = c.corner[i];
+  t1.corner[k] = z;
+  for (int i = 0; i < k; ++i) t2.corner[i] = c.corner[i + 1];
+  t2.corner[k] = z;
+  for (int i = k + 1; i < 4; ++i) t1.corner[i] = t2.corner[i] = c.corner[i];
+  t1.tag = t2.tag = static_cast<std::uint8_t>(k > 1 ? k - 1 : 3);
+  t1.depth = t2.depth = static_cast<std::uint8_t>(c.depth + 1);
+  t1.parent = t2.parent = ci;
+  const auto first = static_cast<std::uint32_t>(cells_.size());
+  cells_[ci].first_child = first;
+  cells_.push_back(t1);
+  cells_.push_back(t2);
+  new_cells.push_back(first);
+  new_cells.push_back(first + 1);
+}
+
+void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
+                        std::span<const std::uint32_t> new_corners) {
+  std::vector<std::vector<SiteId>> lists(new_cells.size());
+  std::size_t begin = 0;
+  while (begin < new_cells.size()) {
+    std::size_t end = begin;
+    while (end < new_cells.size() && cells_[new_cells[end]].depth == cells_[new_cells[begin]].depth) {
+      ++end;
+    }
+    tbb::parallel_for(begin, end, [&](std::size_t i) {
+      const Cell& c = cells_[new_cells[i]];
+      Vec3 pos[4];
+      for (int k = 0; k < 4; ++k) pos[k] = corners_[c.corner[k]].position;
+      labeler_.filter(pos, labels(cells_[c.parent]), lists[i]);
+    });
+    // Store this depth's sets now: the next depth filters from them.
+    for (std::size_t i = begin; i < end; ++i) {
+      Cell& c = cells_[new_cells[i]];
+      c.label_offset = static_cast<std::uint32_t>(labels_.size());
+      c.label_count = static_cast<std::uint32_t>(lists[i].size());
+      labels_.insert(labels_.end(), lists[i].begin(), lists[i].end());
+    }
+    begin = end;
+  }
+  tbb::parallel_for(std::size_t(0), new_corners.size(), [&](std::size_t i) {
+    Corner& corner = corners_[new_corners[i]];
+    const CornerKey key = corner.key;
+    corner = nearest_corner(*sites_, labels(cells_[corner_source_[new_corners[i]]]), corner.position);
+    corner.key = key;
+  });
+}
+
+CellView TetGrid::view(std::uint32_t ci) const {
+  const Cell& c = cells_[ci];
+  std::array<const Corner*, 4> cs;
+  SiteId distinct[4];
+  int n = 0;
+  for (int i = 0; i < 4; ++i) {
+    cs[i] = &corners_[c.corner[i]];
+    if (std::find(distinct, distinct + n, cs[i]->site) == distinct + n) distinct[n++] = cs[i]->site;
+  }
+  return CellView{c, cs, labels(c), n};
+}
+
+std::uint32_t TetGrid::find_corner(CornerKey key) const {
+  auto it = corner_index_.find(key);
+  return it == corner_index_.end() ? Cell::kNone : it->second;
+}
+
+Vec3 TetGrid::lattice_point(std::uint32_t i, std::uint32_t j, std::uint32_t k) const {
+  return origin_ + unit_ * Vec3(i, j, k);
+}
+
+bool TetGrid::child_contains(const Cell& parent, const Vec3& p) const {
+  // p is in the first child iff it is on x0's side of the plane through z and the two corners
+  // off the refinement edge.
+  const Cell& t1 = cells_[parent.first_child];
+  const int k = parent.tag;
+  const Vec3& z = corners_[t1.corner[k]].position;
+  Vec3 others[2];
+  int n = 0;
+  for (int i = 1; i < 4; ++i) {
+    if (i != k) others[n++] = corners_[parent.corner[i]].position;
+  }
+  const double side0 = orient(z, others[0], others[1], corners_[parent.corner[0]].position);
+  const double sidep = orient(z, others[0], others[1], p);
+  return side0 * sidep >= 0.0;
+}
+
+std::uint32_t TetGrid::locate(const Vec3& p) const {
+  if (!domain_.contains(p)) return Cell::kNone;
+  const Vec3 u = (p - origin_) / (unit_ * cube_side_);
+  std::uint32_t cube[3];
+  Vec3 local;
+  for (int k = 0; k < 3; ++k) {
+    const double f = std::floor(u[k]);
+    cube[k] = static_cast<std::uint32_t>(std::clamp(f, 0.0, double(cubes_[k] - 1)));
+    local[k] = u[k] - cube[k];
+  }
+  // Kuhn simplex of permutation pi holds the points with local[pi0] >= local[pi1] >= local[pi2].
+  int which = 0;
+  for (int t = 0; t < 6; ++t) {
+    const auto& pi = kPerms[t];
+    if (local[pi[0]] >= local[pi[1]] && local[pi[1]] >= local[pi[2]]) {
+      which = t;
+      break;
+    }
+  }
+  std::uint32_t c = ((cube[2] * cubes_[1] + cube[1]) * cubes_[0] + cube[0]) * 6 + which;
+  while (!cells_[c].leaf()) {
+    c = child_contains(cells_[c], p) ? cells_[c].first_child : cells_[c].first_child + 1;
+  }
+  return c;
+}
+
+bool TetGrid::conforming() const {
+  for (std::uint32_t c : leaves_) {
+    for (const auto& e : kEdges) {
+      const auto a = corner_coords(corners_[cells_[c].corner[e[0]]].key);
+      const auto b = corner_coords(corners_[cells_[c].corner[e[1]]].key);
+      if (((a[0] + b[0]) | (a[1] + b[1]) | (a[2] + b[2])) & 1u) continue;
+      if (corner_index_.count(corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2))) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace voronoi

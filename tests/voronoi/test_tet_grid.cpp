@@ -1,0 +1,118 @@
+// The adaptive tetrahedral grid: valid bisection (leaves tile the domain), conforming, sound
+// label sets at sampled points, subsets down the tree, corner labels equal to brute force,
+// identical for any thread count.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "common/fixtures.h"
+#include "voronoi/nearest.h"
+#include "voronoi/tet_grid.h"
+
+using namespace voronoi;
+
+namespace {
+
+double volume(const TetGrid& g, const Cell& c) {
+  const Vec3& a = g.corners()[c.corner[0]].position;
+  const Vec3& b = g.corners()[c.corner[1]].position;
+  const Vec3& d = g.corners()[c.corner[2]].position;
+  const Vec3& e = g.corners()[c.corner[3]].position;
+  return std::abs((b - a).cross(d - a).dot(e - a)) / 6.0;
+}
+
+void check_grid(const Scene& s, const TetGridOptions& opt, std::uint64_t seed, int points,
+                const char* name) {
+  const SiteSet sites(s);
+  const TetGrid g(sites, opt);
+  SCOPED_TRACE(name);
+  ASSERT_GT(g.leaves().size(), 0u);
+  EXPECT_TRUE(g.conforming());
+  // Leaves tile the domain.
+  double vol = 0;
+  for (std::uint32_t c : g.leaves()) vol += volume(g, g.cells()[c]);
+  const Vec3 ext = g.domain().max() - g.domain().min();
+  EXPECT_NEAR(vol, ext.prod(), 1e-9 * ext.prod());
+  // Children's sets are subsets of their parents'.
+  std::size_t not_subset = 0;
+  for (const Cell& c : g.cells()) {
+    if (c.parent == Cell::kNone) continue;
+    const auto parent = g.labels(g.cells()[c.parent]);
+    for (SiteId id : g.labels(c)) not_subset += !std::binary_search(parent.begin(), parent.end(), id);
+  }
+  EXPECT_EQ(not_subset, 0u);
+  // Corner labels and distances equal brute force, bit for bit.
+  std::size_t wrong_corners = 0;
+  for (const Corner& c : g.corners()) {
+    const Nearest n = nearest_brute_force(sites, c.position);
+    wrong_corners += n.site != c.site || n.distance != std::sqrt(c.sq_distance);
+  }
+  EXPECT_EQ(wrong_corners, 0u);
+  // Soundness at random points: the brute-force label is in the located leaf's set.
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::size_t missing = 0, outside = 0;
+  for (int i = 0; i < points; ++i) {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = g.domain().min()[k] + u(rng) * ext[k];
+    const std::uint32_t leaf = g.locate(p);
+    if (leaf == Cell::kNone) {
+      ++outside;
+      continue;
+    }
+    const auto L = g.labels(g.cells()[leaf]);
+    missing += !std::binary_search(L.begin(), L.end(), nearest_brute_force(sites, p).site);
+  }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_EQ(missing, 0u);
+}
+
+}  // namespace
+
+TEST(TetGrid, DefaultRefinementIsSoundAndConforming) {
+  const std::uint64_t seed = vorotet_test::seed_for("TetGrid.DefaultRefinementIsSoundAndConforming");
+  TetGridOptions opt;
+  opt.max_depth = 12;
+  check_grid(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 2, 3)), opt, seed, 20000, "box");
+  check_grid(vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10), opt, seed, 20000, "sphere");
+  check_grid(vorotet_test::open_grid(3, 1.0), opt, seed, 20000, "open grid");
+  check_grid(vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                    vorotet_test::box(Vec3(1, 1, 1), Vec3(3, 3, 3))}),
+             opt, seed, 20000, "interpenetrating");
+}
+
+TEST(TetGrid, LocalRefinementStaysConforming) {
+  // Refine only the cells touching a small ball: strongly graded, needs the closure.
+  TetGridOptions opt;
+  opt.max_depth = 18;
+  opt.base_cubes = 2;
+  opt.refine = [](const CellView& v) {
+    const Vec3 target(0.3, 0.4, 0.2);
+    for (const Corner* c : v.corners) {
+      if ((c->position - target).norm() < 0.05) return true;
+    }
+    return (v.corners[0]->position - target).norm() < 0.3 && v.cell.depth < 9;
+  };
+  check_grid(vorotet_test::tetrahedron(), opt, 7, 20000, "graded");
+}
+
+TEST(TetGrid, SameGridForOneAndTwoThreads) {
+  const Scene s = vorotet_test::uv_sphere(Vec3(0.1, 0, 0), 1.0, 6, 12);
+  const SiteSet sites(s);
+  TetGridOptions opt;
+  opt.max_depth = 12;
+  opt.threads = 1;
+  const TetGrid a(sites, opt);
+  opt.threads = 2;
+  const TetGrid b(sites, opt);
+  ASSERT_EQ(a.cells().size(), b.cells().size());
+  ASSERT_EQ(a.corners().size(), b.corners().size());
+  for (std::size_t i = 0; i < a.cells().size(); ++i) {
+    const auto la = a.labels(a.cells()[i]), lb = b.labels(b.cells()[i]);
+    ASSERT_TRUE(std::equal(la.begin(), la.end(), lb.begin(), lb.end())) << "cell " << i;
+  }
+  for (std::size_t i = 0; i < a.corners().size(); ++i) {
+    ASSERT_EQ(a.corners()[i].key, b.corners()[i].key);
+    ASSERT_EQ(a.corners()[i].site, b.corners()[i].site);
+  }
+}
