@@ -151,7 +151,7 @@ TEST(Nrrd, SiteIdRoundTrip) {
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::uint32_t>(i * 2654435761u);
   ids[4] = kNoSite;
   const fs::path p = temp_dir() / "sites.nrrd";
-  ASSERT_TRUE(write_nrrd(p.string(), g, std::span<const std::uint32_t>(ids)).ok());
+  ASSERT_TRUE(write_nrrd(p.string(), g, ids).ok());  // a vector picks the uint32 overload
   const NrrdReadResult r = read_nrrd(p.string());
   ASSERT_TRUE(r.error.ok()) << r.error.describe();
   EXPECT_EQ(r.type, NrrdType::kUInt32);

@@ -8,6 +8,7 @@
 #include "common/fixtures.h"
 #include "voronoi/nearest.h"
 #include "voronoi/tet_grid.h"
+#include "voronoi/wavefront.h"
 
 using namespace voronoi;
 
@@ -114,5 +115,48 @@ TEST(TetGrid, SameGridForOneAndTwoThreads) {
   for (std::size_t i = 0; i < a.corners().size(); ++i) {
     ASSERT_EQ(a.corners()[i].key, b.corners()[i].key);
     ASSERT_EQ(a.corners()[i].site, b.corners()[i].site);
+  }
+}
+
+// The wavefront labeler against the hierarchical one on the same uniform grid: identical
+// corner labels and distances (bit for bit), and sound sets at random points.
+TEST(Wavefront, AgreesWithHierarchicalBitForBit) {
+  const std::uint64_t seed = vorotet_test::seed_for("Wavefront.AgreesWithHierarchicalBitForBit");
+  const std::vector<std::pair<const char*, Scene>> shapes = {
+      {"box", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2)},
+      {"sphere", vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10)},
+      {"open grid", vorotet_test::open_grid(3, 1.0)},
+      {"two objects", vorotet_test::combine({vorotet_test::tetrahedron(),
+                                             vorotet_test::box(Vec3(1.5, 0, 0), Vec3(2, 1, 1))})},
+  };
+  for (const auto& [name, s] : shapes) {
+    SCOPED_TRACE(name);
+    const SiteSet sites(s);
+    TetGridOptions opt;
+    opt.max_depth = 9;  // 8^3 cubes per base cube
+    opt.base_cubes = 2;
+    opt.refine = [](const CellView&) { return true; };
+    const TetGrid g(sites, opt);
+    const WavefrontResult w = wavefront_labels(g);
+    ASSERT_TRUE(w.error.ok()) << w.error.describe();
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < g.corners().size(); ++i) {
+      differ += w.corner_site[i] != g.corners()[i].site ||
+                w.corner_sq_distance[i] != g.corners()[i].sq_distance;
+    }
+    EXPECT_EQ(differ, 0u);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0, 1);
+    const Vec3 ext = g.domain().max() - g.domain().min();
+    std::size_t missing = 0;
+    for (int i = 0; i < 20000; ++i) {
+      Vec3 p;
+      for (int k = 0; k < 3; ++k) p[k] = g.domain().min()[k] + u(rng) * ext[k];
+      const std::uint32_t leaf = g.locate(p);
+      const auto it = std::lower_bound(g.leaves().begin(), g.leaves().end(), leaf);
+      const auto& L = w.leaf_labels[it - g.leaves().begin()];
+      missing += !std::binary_search(L.begin(), L.end(), nearest_brute_force(sites, p).site);
+    }
+    EXPECT_EQ(missing, 0u);
   }
 }

@@ -266,7 +266,7 @@ void check_demo_mesh(const std::string& name) {
 }
 TEST(WindingNumber, DemoMeshFandisk) { check_demo_mesh("fandisk"); }
 TEST(WindingNumber, DemoMeshElephant) { check_demo_mesh("elephant"); }
-TEST(WindingNumber, DemoMeshBunny00) { check_demo_mesh("bunny00"); }
+TEST(WindingNumberSlow, DemoMeshBunny00) { check_demo_mesh("bunny00"); }
 
 // Each Taylor term is right: far from a curved open patch (one expanded node) the error of
 // order k falls like rho^-(k+3), so doubling rho divides it by about 2^(k+3).

@@ -17,14 +17,17 @@
 // with total (unsigned) face area A, radius r and centre at distance rho > r from p errs by at most
 //   A / (4 pi rho^2) * sum_{l >= k + 2} sqrt(l (l + 1)) (r / rho)^(l - 1)
 // (the Taylor series of 1 / |x| is a sum of zonal harmonics, bounded with Sonine's inequality
-// for Legendre polynomials). estimate() returns the sum of these bounds over the nodes it
-// expanded: a rigorous bound of |value - w(p)| in exact arithmetic. It is pessimistic: with the
-// defaults (order 2, beta 2) the measured error on the test meshes is about 1e-4 to 1e-3 at
-// random points while the bound is often > 0.1 near the surface. inside() therefore certifies
-// its answer: when |value - 1/2| does not exceed the bound it refines the expanded nodes with
-// the largest bounds until the decision is proven or every face is summed exactly, so inside()
-// equals (w(p) >= 1/2) computed exactly, except for |w(p) - 1/2| at the level of rounding
-// (about 1e-13).
+// for Legendre polynomials; the code uses a slightly sharper area term). estimate() returns the
+// sum of these bounds over the nodes it expanded: a rigorous bound of |value - w(p)| in exact
+// arithmetic. It is pessimistic: with the defaults (order 2, beta 2) the measured error
+// |value - w| on the test meshes (CGAL fandisk, elephant, bunny00; boxes, spheres) averages
+// 4e-4 to 1.4e-3 and peaks at 7e-3 (at points 1e-4 L off the surface), while the bound reaches
+// 0.3 to 0.7 near the surface; beta 4 makes the error about 40 times smaller and the query
+// about 4 times slower. Each order's error falls like (r / rho)^(order + 3) far away (tested).
+// inside() therefore certifies its answer: when |value - 1/2| does not exceed the bound it
+// refines the expanded nodes with the largest bounds until the decision is proven or every face
+// is summed exactly, so inside() equals (w(p) >= 1/2) computed exactly, except where
+// |w(p) - 1/2| is at the level of rounding (below 1e-12).
 #pragma once
 
 #include <array>
@@ -71,7 +74,7 @@ class WindingNumber {
 
   /// Approximate winding number of p: the hierarchical sum with the configured beta and order.
   /// Precondition: finite p (NaN or Inf give NaN). Cost: O(log n) per point away from the
-  /// surface, more near it; about 5 us per point on meshes of 5k to 75k faces.
+  /// surface, more near it; 2 to 5 us per point on meshes of 5k to 75k faces.
   double operator()(const Vec3& p) const;
 
   /// The same value, with a rigorous bound of its error.
