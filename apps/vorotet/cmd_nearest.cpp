@@ -17,6 +17,7 @@ struct NearestArgs {
   SceneInput input;
   std::string points;
   std::string output;
+  std::string grid = "auto";
 };
 
 std::string csv_field(const std::string& s) {
@@ -44,7 +45,11 @@ void run(const NearestArgs& a, Global& g) {
   const voronoi::SiteSet sites(scene);
   const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites);
   const auto t1 = std::chrono::steady_clock::now();
-  const voronoi::NearestQuery query(sites, defects.sign_method);
+  // The labeled grid pays for its build only over many queries (measured on fandisk: ~5 s of
+  // build for 2.6x the BVH's query rate), so it is used from 20 points per site on.
+  voronoi::NearestOptions qopt;
+  qopt.use_grid = a.grid == "on" || (a.grid == "auto" && pts.points.size() >= 20 * sites.size());
+  const voronoi::NearestQuery query(sites, defects.sign_method, qopt);
   const double t_build = seconds_since(t1);
   const auto t2 = std::chrono::steady_clock::now();
   const std::vector<voronoi::Nearest> answers = query.nearest(pts.points);
@@ -85,6 +90,7 @@ void run(const NearestArgs& a, Global& g) {
       .value("points", pts.points.size())
       .value("sites", sites.size())
       .value("sign_method", method)
+      .value("grid", qopt.use_grid)
       .value("seconds_read", t_read)
       .value("seconds_build", t_build)
       .value("seconds_query", t_query)
@@ -103,6 +109,10 @@ void register_nearest(CLI::App& app, Global& g) {
   sub->add_option("--points", args->points, "Point file: one 'x y z' a line ('#' comments)")
       ->required();
   sub->add_option("-o,--output", args->output, "Output CSV")->required();
+  sub->add_option("--grid", args->grid,
+                  "Locate points in the labeled tetrahedral grid: on, off, or auto (on from 20 "
+                  "points per site); answers are identical")
+      ->check(CLI::IsMember({"on", "off", "auto"}));
   add_global_options(*sub, g);
   sub->callback([args, &g] { run(*args, g); });
 }

@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "voronoi/tet_grid.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -71,6 +72,7 @@ struct NearestQuery::Impl {
   std::vector<Node> nodes;
   std::vector<SiteId> order;
   std::unique_ptr<WindingNumber> winding;  // when signs come from the winding number
+  std::unique_ptr<TetGrid> grid;           // when NearestOptions::use_grid
   static constexpr std::uint32_t kLeafSize = 4;
 
   static double box_sq(const Eigen::AlignedBox3d& b, const Vec3& p) {
@@ -154,9 +156,17 @@ struct NearestQuery::Impl {
   }
 };
 
-NearestQuery::NearestQuery(const SiteSet& sites, SignMethod sign)
+NearestQuery::NearestQuery(const SiteSet& sites, SignMethod sign, const NearestOptions& options)
     : impl_(std::make_unique<Impl>()), sites_(&sites), sign_(sign) {
   impl_->build(sites);
+  if (options.use_grid && sites.size() > 0) {
+    TetGridOptions g;
+    g.max_depth = options.grid_max_depth;
+    g.threads = options.threads;
+    const std::size_t most = std::max<std::size_t>(1, options.grid_max_labels);
+    g.refine = [most](const CellView& v) { return v.labels.size() > most && !v.exact(); };
+    impl_->grid = std::make_unique<TetGrid>(sites, g);
+  }
   if (sign == SignMethod::kWindingNumber) impl_->winding = std::make_unique<WindingNumber>(sites);
 }
 NearestQuery::~NearestQuery() = default;
@@ -164,6 +174,16 @@ NearestQuery::NearestQuery(NearestQuery&&) noexcept = default;
 NearestQuery& NearestQuery::operator=(NearestQuery&&) noexcept = default;
 
 Nearest NearestQuery::nearest_unsigned(const Vec3& p) const {
+  if (impl_->grid) {
+    const std::uint32_t leaf = impl_->grid->locate(p);
+    if (leaf != Cell::kNone) {
+      // The leaf's set holds the label of every point of the leaf (sound labeling), so the
+      // minimum over it is the brute-force answer, bit for bit.
+      Best b;
+      for (SiteId id : impl_->grid->labels(impl_->grid->cells()[leaf])) b.offer(*sites_, id, p);
+      return finish(*sites_, b);
+    }
+  }
   return finish(*sites_, impl_->query(*sites_, p));
 }
 

@@ -29,9 +29,12 @@ struct Mismatches {
   std::size_t site = 0, distance = 0, oracle = 0;
 };
 
-Mismatches compare_on(const Scene& s, std::size_t n, std::uint64_t seed, bool with_oracle) {
+Mismatches compare_on(const Scene& s, std::size_t n, std::uint64_t seed, bool with_oracle,
+                      bool use_grid = false) {
   const SiteSet sites(s);
-  const NearestQuery q(sites, SignMethod::kPseudonormal);
+  NearestOptions options;
+  options.use_grid = use_grid;
+  const NearestQuery q(sites, SignMethod::kPseudonormal, options);
   std::mt19937_64 rng(seed);
   const std::vector<Vec3> pts = vorotet_test::random_points(s, n, 0.1, rng);
   const double L = s.diagonal();
@@ -67,7 +70,7 @@ TEST(Nearest, MatchesBruteForceOnGeneratedShapes) {
   };
   std::size_t total = 0;
   for (std::size_t k = 0; k < shapes.size(); ++k) {
-    const Mismatches m = compare_on(shapes[k], 20000, seed + k, true);
+    const Mismatches m = compare_on(shapes[k], 20000, seed + k, true, k % 2 == 1);
     EXPECT_EQ(m.site, 0u) << "shape " << k;
     EXPECT_EQ(m.distance, 0u) << "shape " << k;
     EXPECT_EQ(m.oracle, 0u) << "shape " << k;
@@ -84,7 +87,7 @@ TEST(Nearest, MatchesBruteForceOnDemoMeshes) {
     const std::vector<std::string> files{path};
     const ReadResult r = read_scene(files);
     ASSERT_TRUE(r.error.ok()) << r.error.describe();
-    const Mismatches m = compare_on(r.scene, 2500, seed, true);
+    const Mismatches m = compare_on(r.scene, 2500, seed, true, false);
     EXPECT_EQ(m.site, 0u) << path;
     EXPECT_EQ(m.distance, 0u) << path;
     EXPECT_EQ(m.oracle, 0u) << path;
@@ -99,7 +102,7 @@ TEST(NearestSlow, HundredThousandPointsOnDemoMeshes) {
     const std::vector<std::string> files{path};
     const ReadResult r = read_scene(files);
     ASSERT_TRUE(r.error.ok()) << r.error.describe();
-    const Mismatches m = compare_on(r.scene, 100000, seed, false);
+    const Mismatches m = compare_on(r.scene, 100000, seed, false, true);
     EXPECT_EQ(m.site, 0u) << path;
     EXPECT_EQ(m.distance, 0u) << path;
   }
@@ -163,4 +166,23 @@ TEST(Nearest, SignsOnClosedAndDefectiveMeshes) {
                 variant, excused);
     EXPECT_EQ(wrong, 0u) << "variant " << variant;
   }
+}
+
+TEST(Nearest, GridAndHierarchyAgreeBitForBit) {
+  const std::uint64_t seed = vorotet_test::seed_for("Nearest.GridAndHierarchyAgreeBitForBit");
+  const Scene s = vorotet_test::combine({vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 3),
+                                         vorotet_test::uv_sphere(Vec3(3, 1, 1), 0.5, 8, 12)});
+  const SiteSet sites(s);
+  NearestOptions grid;
+  grid.use_grid = true;
+  const NearestQuery a(sites, SignMethod::kPseudonormal, grid);
+  const NearestQuery b(sites, SignMethod::kPseudonormal);
+  std::mt19937_64 rng(seed);
+  std::size_t differ = 0;
+  for (const Vec3& p : vorotet_test::random_points(s, 50000, 0.3, rng)) {  // some outside
+    const Nearest x = a.nearest(p), y = b.nearest(p);
+    differ += x.site != y.site || x.distance != y.distance || x.signed_distance != y.signed_distance ||
+              x.closest != y.closest;
+  }
+  EXPECT_EQ(differ, 0u);
 }

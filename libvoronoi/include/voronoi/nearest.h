@@ -31,13 +31,25 @@ Nearest nearest_brute_force(const SiteSet& sites, const Vec3& p);
 /// surface, 0 outside, fractional near holes). Direct sum: O(faces) per point.
 double winding_number_brute_force(const SiteSet& sites, const Vec3& p);
 
-/// Nearest-site queries on a bounding volume hierarchy over the sites. Thread-safe for
-/// concurrent queries once built. The sites (and the scene they reference) must outlive it.
+/// How NearestQuery finds candidates.
+struct NearestOptions {
+  /// Build the labeled tetrahedral grid (TetGrid) over the scene bbox grown by 5% of L: a query
+  /// inside it locates its leaf and scans the leaf's sound label set. Points outside the grid,
+  /// and every point when false, use a BVH over the sites. Answers are identical either way.
+  bool use_grid = false;
+  int grid_max_depth = 15;          ///< bisections of the grid (3 halve the cell size)
+  std::size_t grid_max_labels = 12;  ///< refine leaves holding more sites than this
+  int threads = 0;                ///< for the grid build; 0 = TBB's default
+};
+
+/// Nearest-site queries. Thread-safe for concurrent queries once built. The sites (and the
+/// scene they reference) must outlive it.
 class NearestQuery {
  public:
-  /// Builds the hierarchy over `sites`: O(n log n). `sign` chooses how signed_distance gets its
-  /// sign (DefectReport::sign_method picks the sound one for a scene).
-  NearestQuery(const SiteSet& sites, SignMethod sign);
+  /// Builds the hierarchy over `sites`: O(n log n), plus the grid when options.use_grid.
+  /// `sign` chooses how signed_distance gets its sign (DefectReport::sign_method picks the
+  /// sound one for a scene).
+  NearestQuery(const SiteSet& sites, SignMethod sign, const NearestOptions& options = {});
   ~NearestQuery();
   NearestQuery(NearestQuery&&) noexcept;
   NearestQuery& operator=(NearestQuery&&) noexcept;
