@@ -16,6 +16,7 @@
 #include <tbb/task_arena.h>
 
 #include "voronoi/labeler.h"
+#include "voronoi/nearest.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -47,8 +48,17 @@ GridSpec grid_for(const Scene& scene, int resolution, double spacing, double mar
 
 namespace {
 
-constexpr int kLeafSamples = 2;       // DESIGN.md: leaves of at most 2 samples
+// A box is evaluated directly (every sample scans the box's set) once its set is short or the
+// box is tiny: scanning costs ~20 ns per site and sample, one more filter level ~0.3 us per site
+// of the set, so splitting only pays while sets are long.
+constexpr std::size_t kLeafSamples = 2;
+constexpr std::size_t kDirectListSize = 12;
+constexpr std::size_t kDirectWork = 256;  // samples x sites below which scanning wins
 constexpr std::size_t kParallelSamples = 1 << 14;
+// Boxes above this many samples are split without a label set; at or below it a box seeds its
+// set from the BVH (sites within U(C) of the box, U from the site nearest the box centre), which
+// skips the top levels where filtering every site of the scene dominated the cost.
+constexpr std::size_t kSeedSamples = 1 << 12;
 
 struct IBox {
   int lo[3], hi[3];  // half-open sample index ranges
@@ -62,12 +72,29 @@ struct Context {
   const Labeler& labeler;
   const DistanceFieldOptions& opt;
   const WindingNumber* winding;  // for SignMethod::kWindingNumber
+  const NearestQuery& bvh;       // seeds the label sets of the top boxes
   DistanceFieldResult& out;
   double band_length;  // band * spacing, or +inf for dense
   tbb::combinable<FieldStats> stats;
   tbb::combinable<std::uint64_t> sum_list;
   tbb::combinable<std::uint64_t> exact_leaves;
+  std::atomic<std::size_t> samples_done{0};
+  std::atomic<bool> cancelled{false};
+  std::mutex progress_mutex;
+  std::size_t next_report = 0;  // guarded by progress_mutex
 };
+
+// Counts finished samples and calls the progress callback about every 1% (thread-safe).
+void advance(Context& cx, std::size_t samples) {
+  const std::size_t done = cx.samples_done += samples;
+  if (!cx.opt.progress) return;
+  const std::size_t total = cx.out.grid.size();
+  std::lock_guard<std::mutex> lock(cx.progress_mutex);
+  if (done >= cx.next_report || done == total) {
+    cx.next_report = done + total / 100 + 1;
+    if (!cx.opt.progress(double(done) / total)) cx.cancelled = true;
+  }
+}
 
 // Nearest site of p among `list` (which holds its label): same kernel and tie-break as the
 // brute force, hence the same answer bit for bit.
@@ -122,7 +149,7 @@ void fill_background(Context& cx, const IBox& b, const Vec3& probe, std::span<co
 
 void evaluate_leaf(Context& cx, const IBox& b, std::span<const SiteId> list) {
   const GridSpec& g = cx.out.grid;
-  SiteId labels[kLeafSamples * 8];
+  SiteId labels[kDirectListSize + 1];
   int nlabels = 0;
   for (int k = b.lo[2]; k < b.hi[2]; ++k) {
     for (int j = b.lo[1]; j < b.hi[1]; ++j) {
@@ -139,7 +166,7 @@ void evaluate_leaf(Context& cx, const IBox& b, std::span<const SiteId> list) {
         if (cx.opt.closest_site) {
           cx.out.sites[idx] = std::sqrt(best.sq) > cx.band_length ? kNoSite : best.site;
         }
-        if (nlabels < kLeafSamples * 8 &&
+        if (nlabels <= static_cast<int>(kDirectListSize) &&
             std::find(labels, labels + nlabels, best.site) == labels + nlabels) {
           labels[nlabels++] = best.site;
         }
@@ -151,30 +178,53 @@ void evaluate_leaf(Context& cx, const IBox& b, std::span<const SiteId> list) {
   st.max_label_set = std::max<std::uint64_t>(st.max_label_set, list.size());
   cx.sum_list.local() += list.size();
   if (static_cast<std::size_t>(nlabels) == list.size()) ++cx.exact_leaves.local();
+  advance(cx, b.count());
 }
 
-void process(Context& cx, const IBox& b, std::span<const SiteId> parent) {
+void split(Context& cx, const IBox& b, std::span<const SiteId> list, bool seeded);
+
+void process(Context& cx, const IBox& b, std::span<const SiteId> parent, bool seeded) {
   using clock = std::chrono::steady_clock;
+  const std::size_t n = b.count();
+  if (!seeded && n > kSeedSamples) {
+    split(cx, b, parent, false);
+    return;
+  }
   const auto t0 = clock::now();
   Vec3 corners[8];
   corners_of(cx.out.grid, b, corners);
+  std::vector<SiteId> seed;
+  if (!seeded) {
+    const Vec3 centre = 0.5 * (corners[0] + corners[7]);
+    const SiteId star = cx.bvh.nearest_unsigned(centre).site;
+    double U = 0.0;
+    for (const Vec3& c : corners) U = std::max(U, std::sqrt(cx.sites.squared_distance(star, c)));
+    seed = cx.bvh.sites_near(Eigen::AlignedBox3d(corners[0], corners[7]),
+                             U + cx.labeler.slack());
+    parent = seed;
+  }
   std::vector<SiteId> list;
   double lower = 0.0;
   cx.labeler.filter(corners, parent, list, nullptr, &lower);
   const auto t1 = clock::now();
   cx.stats.local().seconds_labeling += std::chrono::duration<double>(t1 - t0).count();
+  if (cx.cancelled.load(std::memory_order_relaxed)) return;
   if (list.empty()) return;  // no sites at all (cannot happen with a non-empty scene)
   if (lower > cx.band_length) {
     fill_background(cx, b, corners[0], list);
+    advance(cx, b.count());
     return;
   }
-  const std::size_t n = b.count();
-  if (n <= kLeafSamples) {
+  if (n <= kLeafSamples || list.size() <= kDirectListSize || n * list.size() <= kDirectWork) {
     evaluate_leaf(cx, b, list);
     cx.stats.local().seconds_evaluation +=
         std::chrono::duration<double>(clock::now() - t1).count();
     return;
   }
+  split(cx, b, list, true);
+}
+
+void split(Context& cx, const IBox& b, std::span<const SiteId> list, bool seeded) {
   int axis = 0;
   for (int k = 1; k < 3; ++k) {
     if (b.hi[k] - b.lo[k] > b.hi[axis] - b.lo[axis]) axis = k;
@@ -183,11 +233,12 @@ void process(Context& cx, const IBox& b, std::span<const SiteId> parent) {
   IBox left = b, right = b;
   left.hi[axis] = mid;
   right.lo[axis] = mid;
-  if (n >= kParallelSamples) {
-    tbb::parallel_invoke([&] { process(cx, left, list); }, [&] { process(cx, right, list); });
+  if (b.count() >= kParallelSamples) {
+    tbb::parallel_invoke([&] { process(cx, left, list, seeded); },
+                         [&] { process(cx, right, list, seeded); });
   } else {
-    process(cx, left, list);
-    process(cx, right, list);
+    process(cx, left, list, seeded);
+    process(cx, right, list, seeded);
   }
 }
 
@@ -224,33 +275,17 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
   if (options.signed_field && options.sign == SignMethod::kWindingNumber) {
     winding = std::make_unique<WindingNumber>(sites);
   }
-  Context cx{sites, labeler, options, winding.get(), r, band_length, {}, {}, {}};
+  const NearestQuery bvh(sites, SignMethod::kPseudonormal);
+  Context cx{sites, labeler, options, winding.get(), bvh, r, band_length};
 
-  // Top level: slabs of z so that progress can be reported and cancelling honoured.
-  const std::vector<SiteId> root = labeler.all_sites();
-  const int slabs = std::min(g.dims[2], 64);
-  std::atomic<int> done{0};
-  std::atomic<bool> cancelled{false};
-  std::mutex progress_mutex;
-  auto body = [&] {
-    tbb::parallel_for(0, slabs, [&](int s) {
-      if (cancelled.load()) return;
-      IBox b{{0, 0, g.dims[2] * s / slabs}, {g.dims[0], g.dims[1], g.dims[2] * (s + 1) / slabs}};
-      if (b.lo[2] < b.hi[2]) process(cx, b, root);
-      const int d = ++done;
-      if (options.progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        if (!options.progress(double(d) / slabs)) cancelled = true;
-      }
-    });
-  };
+  const IBox whole{{0, 0, 0}, {g.dims[0], g.dims[1], g.dims[2]}};
   if (options.threads > 0) {
     tbb::task_arena arena(options.threads);
-    arena.execute(body);
+    arena.execute([&] { process(cx, whole, {}, false); });
   } else {
-    body();
+    process(cx, whole, {}, false);
   }
-  if (cancelled) {
+  if (cx.cancelled) {
     r.values.clear();
     r.sites.clear();
     r.error = {Status::kCancelled, "", 0, -1, "", "cancelled"};

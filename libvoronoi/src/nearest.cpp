@@ -127,6 +127,25 @@ struct NearestQuery::Impl {
     }
   }
 
+  void near(const Eigen::AlignedBox3d& box, double radius, std::vector<SiteId>& out) const {
+    const double r2 = radius * radius;
+    std::uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& node = nodes[stack[--top]];
+      // Squared distance between two boxes: per axis gap.
+      const Vec3 gap = (box.min() - node.box.max()).cwiseMax(node.box.min() - box.max()).cwiseMax(0.0);
+      if (gap.squaredNorm() > r2) continue;
+      if (node.count > 0) {
+        for (std::uint32_t i = node.first; i < node.first + node.count; ++i) out.push_back(order[i]);
+      } else {
+        stack[top++] = node.first;
+        stack[top++] = node.first + 1;
+      }
+    }
+  }
+
   Best query(const SiteSet& sites, const Vec3& p) const {
     Best b;
     std::uint32_t stack[128];
@@ -200,6 +219,13 @@ Nearest NearestQuery::nearest(const Vec3& p) const {
   Nearest n = nearest_unsigned(p);
   n.signed_distance = side(p, n) < 0 ? -n.distance : n.distance;
   return n;
+}
+
+std::vector<SiteId> NearestQuery::sites_near(const Eigen::AlignedBox3d& box, double radius) const {
+  std::vector<SiteId> out;
+  impl_->near(box, radius, out);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::vector<Nearest> NearestQuery::nearest(std::span<const Vec3> points) const {

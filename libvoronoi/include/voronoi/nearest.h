@@ -65,6 +65,11 @@ class NearestQuery {
   /// Sign of p: -1 inside, +1 outside, 0 on the surface, given its nearest answer.
   int side(const Vec3& p, const Nearest& n) const;
 
+  /// Every site whose bounding box comes within `radius` of `box` (ascending ids): with radius
+  /// = max over the box's corners of d(corner, S) for any site S, a sound starting label set
+  /// for the box (a site farther than that is beaten by S everywhere in the box).
+  std::vector<SiteId> sites_near(const Eigen::AlignedBox3d& box, double radius) const;
+
   SignMethod sign_method() const { return sign_; }
 
  private:

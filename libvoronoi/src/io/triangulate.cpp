@@ -33,8 +33,42 @@ bool segments_meet(const P2& a, const P2& b, const P2& c, const P2& d) {
          (d3 == 0 && in_box(a, b, c)) || (d4 == 0 && in_box(a, b, d));
 }
 
+// A grid of about k square-ish cells over the box of the k points q, for bucketing. Every
+// coordinate goes through the same monotone map, so a point inside the box of some points falls
+// in the cell range of that box.
+struct Grid {
+  explicit Grid(const std::vector<P2>& q) {
+    lo = hi = q[0];
+    for (const P2& p : q) {
+      lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
+      hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
+    }
+    g = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(q.size()))));
+    w = (hi.x - lo.x) / static_cast<double>(g);
+    h = (hi.y - lo.y) / static_cast<double>(g);
+  }
+  bool usable() const { return w > 0 && h > 0 && std::isfinite(w) && std::isfinite(h); }
+  std::size_t cell(double v, double origin, double size) const {
+    const double c = std::floor((v - origin) / size);
+    return static_cast<std::size_t>(std::clamp(c, 0.0, static_cast<double>(g - 1)));
+  }
+  std::size_t cx(double x) const { return cell(x, lo.x, w); }
+  std::size_t cy(double y) const { return cell(y, lo.y, h); }
+
+  P2 lo, hi;
+  std::size_t g = 1;
+  double w = 0, h = 0;
+};
+
+// Edges i and j (edge i joins corners i and i + 1) share a corner.
+bool adjacent(std::size_t i, std::size_t j, std::size_t k) {
+  return i == j || (i + 1) % k == j || (j + 1) % k == i;
+}
+
 // Simple polygon: no zero-length edge, adjacent edges do not fold back onto each other, and
-// non-adjacent edges do not meet.
+// non-adjacent edges do not meet. Edges are bucketed in a grid of about k cells over the
+// polygon's box (each edge in every cell its box touches), and only edges sharing a cell are
+// tested: near-linear for ordinary polygons, quadratic at worst.
 bool is_simple(const std::vector<P2>& q) {
   const std::size_t k = q.size();
   for (std::size_t i = 0; i < k; ++i) {
@@ -47,13 +81,50 @@ bool is_simple(const std::vector<P2>& q) {
       return false;
     }
   }
+  auto edges_meet = [&](std::size_t i, std::size_t j) {
+    return !adjacent(i, j, k) && segments_meet(q[i], q[(i + 1) % k], q[j], q[(j + 1) % k]);
+  };
+  const Grid grid(q);
+  const std::size_t g = grid.g;
+  if (k <= 32 || !grid.usable()) {
+    for (std::size_t i = 0; i < k; ++i) {
+      for (std::size_t j = i + 2; j < k; ++j) {
+        if (edges_meet(i, j)) return false;
+      }
+    }
+    return true;
+  }
+  struct Range {
+    std::size_t x0, x1, y0, y1;
+  };
+  std::vector<Range> ranges(k);
+  std::vector<std::uint32_t> start(g * g + 1, 0);
   for (std::size_t i = 0; i < k; ++i) {
     const P2& a = q[i];
     const P2& b = q[(i + 1) % k];
-    // Edges i and j are adjacent when j == i + 1 or (i == 0 and j == k - 1).
-    for (std::size_t j = i + 2; j < k; ++j) {
-      if (i == 0 && j == k - 1) continue;
-      if (segments_meet(a, b, q[j], q[(j + 1) % k])) return false;
+    Range& r = ranges[i];
+    r = {grid.cx(std::min(a.x, b.x)), grid.cx(std::max(a.x, b.x)), grid.cy(std::min(a.y, b.y)),
+         grid.cy(std::max(a.y, b.y))};
+    for (std::size_t y = r.y0; y <= r.y1; ++y) {
+      for (std::size_t x = r.x0; x <= r.x1; ++x) ++start[y * g + x + 1];
+    }
+  }
+  for (std::size_t c = 0; c < g * g; ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  std::vector<std::uint32_t> bucket(start.back());
+  for (std::size_t i = 0; i < k; ++i) {
+    const Range& r = ranges[i];
+    for (std::size_t y = r.y0; y <= r.y1; ++y) {
+      for (std::size_t x = r.x0; x <= r.x1; ++x) {
+        bucket[fill[y * g + x]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+  }
+  for (std::size_t c = 0; c < g * g; ++c) {
+    for (std::uint32_t m = start[c]; m < start[c + 1]; ++m) {
+      for (std::uint32_t n = m + 1; n < start[c + 1]; ++n) {
+        if (edges_meet(bucket[m], bucket[n])) return false;
+      }
     }
   }
   return true;
@@ -127,7 +198,7 @@ bool triangulate_polygon(std::span<const Vec3> points, std::span<const std::uint
       return true;
     }
   }
-  if (!is_simple(q)) {  // O(k^2)
+  if (!is_simple(q)) {
     fan(corners, out);
     return false;
   }
@@ -140,11 +211,27 @@ bool triangulate_polygon(std::span<const Vec3> points, std::span<const std::uint
     next[i] = static_cast<std::uint32_t>((i + 1) % k);
   }
   std::vector<char> reflex(k), removed(k, 0);
-  std::vector<std::uint32_t> reflex_list;
   auto convex = [&](std::uint32_t i) { return orient(q[prev[i]], q[i], q[next[i]]) > 0; };
+  for (std::uint32_t i = 0; i < k; ++i) reflex[i] = !convex(i);
+  // Only reflex corners can lie inside an ear; bucket them by grid cell (CSR). Corners that
+  // stop being reflex, or are cut, stay in their bucket and are skipped.
+  const Grid grid(q);
+  const bool bucketed = grid.usable();
+  const std::size_t g = bucketed ? grid.g : 1;
+  std::vector<std::uint32_t> start(g * g + 1, 0), bucket;
+  auto cell_of = [&](std::uint32_t i) {
+    return bucketed ? grid.cy(q[i].y) * g + grid.cx(q[i].x) : 0;
+  };
   for (std::uint32_t i = 0; i < k; ++i) {
-    reflex[i] = !convex(i);
-    if (reflex[i]) reflex_list.push_back(i);
+    if (reflex[i]) ++start[cell_of(i) + 1];
+  }
+  for (std::size_t c = 0; c < g * g; ++c) start[c + 1] += start[c];
+  bucket.resize(start.back());
+  {
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::uint32_t i = 0; i < k; ++i) {
+      if (reflex[i]) bucket[fill[cell_of(i)]++] = i;
+    }
   }
   const std::size_t first = out.size();
   // Work budget (point-in-triangle tests): ear clipping is cubic at worst; beyond this, fan.
@@ -157,12 +244,27 @@ bool triangulate_polygon(std::span<const Vec3> points, std::span<const std::uint
     bool ear = !reflex[cur];
     if (ear) {
       const std::uint32_t a = prev[cur], c = next[cur];
-      for (std::uint32_t r : reflex_list) {
-        ++work;
-        if (removed[r] || !reflex[r] || r == a || r == cur || r == c) continue;
-        if (in_triangle(q[a], q[cur], q[c], q[r])) {
-          ear = false;
-          break;
+      const P2 &pa = q[a], &pb = q[cur], &pc = q[c];
+      std::size_t x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+      if (bucketed) {
+        x0 = grid.cx(std::min({pa.x, pb.x, pc.x}));
+        x1 = grid.cx(std::max({pa.x, pb.x, pc.x}));
+        y0 = grid.cy(std::min({pa.y, pb.y, pc.y}));
+        y1 = grid.cy(std::max({pa.y, pb.y, pc.y}));
+      }
+      for (std::size_t y = y0; ear && y <= y1; ++y) {
+        for (std::size_t x = x0; ear && x <= x1; ++x) {
+          const std::size_t cell = y * g + x;
+          ++work;
+          for (std::uint32_t m = start[cell]; m < start[cell + 1]; ++m) {
+            const std::uint32_t r = bucket[m];
+            ++work;
+            if (removed[r] || !reflex[r] || r == a || r == cur || r == c) continue;
+            if (in_triangle(pa, pb, pc, q[r])) {
+              ear = false;
+              break;
+            }
+          }
         }
       }
     }
