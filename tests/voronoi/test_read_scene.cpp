@@ -828,6 +828,49 @@ TEST(ReadSceneTriangulate, LargePolygonIsTriangulatedAndDeterministic) {
   std::cout << "[timing] 2000-corner star polygon: " << seconds * 1e3 << " ms\n";
 }
 
+TEST(ReadSceneTriangulate, SpiralPolygonWithManyReflexCornersTilesExactly) {
+  // A spiral band (2000 corners, half of them reflex) in the plane z = x + y: the ears are thin
+  // and every one must stay inside the band.
+  const int m = 1000;
+  std::vector<std::array<double, 2>> poly;
+  for (int i = 0; i < m; ++i) {
+    const double t = 0.05 * i;
+    poly.push_back({std::cos(t) * (1 + t), std::sin(t) * (1 + t)});
+  }
+  for (int i = m - 1; i >= 0; --i) {
+    const double t = 0.05 * i;
+    poly.push_back({std::cos(t) * (1.5 + t), std::sin(t) * (1.5 + t)});
+  }
+  std::reverse(poly.begin(), poly.end());  // counter-clockwise
+  double expected = 0;                     // shoelace area, then scaled by the plane's tilt
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const auto& a = poly[i];
+    const auto& b = poly[(i + 1) % poly.size()];
+    expected += 0.5 * (a[0] * b[1] - a[1] * b[0]);
+  }
+  expected *= std::sqrt(3.0);
+  std::ostringstream s;
+  s.precision(17);
+  s << "OFF\n" << poly.size() << " 1 0\n";
+  for (const auto& p : poly) s << p[0] << ' ' << p[1] << ' ' << p[0] + p[1] << '\n';
+  s << poly.size();
+  for (std::size_t i = 0; i < poly.size(); ++i) s << ' ' << i;
+  s << '\n';
+  const ReadResult r = read_mem("spiral.off", s.str());
+  ASSERT_TRUE(r.error.ok());
+  EXPECT_EQ(r.stats.polygons_fanned, 0u);
+  ASSERT_EQ(r.scene.triangles.size(), poly.size() - 2);
+  const Vec3 normal = Vec3(-1, -1, 1).normalized();
+  double total = 0;
+  for (const Tri& t : r.scene.triangles) {
+    const Vec3 n = (r.scene.vertices[t[1]] - r.scene.vertices[t[0]])
+                       .cross(r.scene.vertices[t[2]] - r.scene.vertices[t[0]]);
+    EXPECT_GE(n.dot(normal), -1e-12);
+    total += area(r.scene, t);
+  }
+  EXPECT_NEAR(total, expected, 1e-9 * expected);
+}
+
 // ---------------------------------------------------------------------------------------------
 // CGAL's reader as an independent oracle on the demo meshes.
 

@@ -343,9 +343,7 @@ Error PlyReader::parse_header(Header& h) {
       }
       if (!is_integer(indices->type)) {
         return error(Status::kUnsupportedProperty, indices->line,
-                     "face property " + indices->name +
-                         " is a list of floating-point values, "
-                         "not of integers");
+                     "face property " + indices->name + " is a list of floats, not integers");
       }
       indices->role = Role::kFaceIndices;
     }

@@ -1,8 +1,7 @@
 // read_scene: loads files, picks the parser by extension, then triangulates, welds per object
 // and assembles the Scene. See docs/input-formats.md.
 #include <algorithm>
-#include <cmath>
-#include <cstdio>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -22,13 +21,9 @@ std::string format_bytes(double bytes) {
     bytes /= 1000;
     ++u;
   }
-  char buf[64];
-  if (u == 0) {
-    std::snprintf(buf, sizeof buf, "%.0f %s", bytes, units[u]);
-  } else {
-    std::snprintf(buf, sizeof buf, "%.1f %s", bytes, units[u]);
-  }
-  return buf;
+  char buf[64];  // std::to_chars: no locale, unlike printf
+  const auto res = std::to_chars(buf, buf + sizeof buf, bytes, std::chars_format::fixed, u ? 1 : 0);
+  return std::string(buf, res.ptr) + " " + units[u];
 }
 
 }  // namespace detail

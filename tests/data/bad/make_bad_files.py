@@ -37,7 +37,7 @@ def off_files():
     write("empty.off", b"")
     write("comments_only.off", "# nothing but a comment\n\n   \n# and another\n")
     full = off_text()
-    # Cut in the middle of face 9's line (line 20): "3 0 4 7" becomes "3 0 4".
+    # Cut in the middle of face 8's line (line 19): "3 0 4 7" becomes "3 0 4".
     cut = full.index("3 0 4 7\n") + len("3 0 4")
     write("truncated.off", full[:cut])
     write("too_few_faces.off", off_text(counts=(8, 14)))       # 12 faces present: ends at line 23
@@ -129,7 +129,7 @@ def stl_files():
           stl_binary(coords=lambda k, j, v: (v[0], nan, v[2]) if (k, j) == (4, 1) else v))
     write("inf_ascii.stl",  # facet 2 (line 16), its corner 0 on line 18
           stl_ascii(vertex=lambda k, j, v: ("inf", v[1], v[2]) if (k, j) == (2, 0) else v))
-    write("four_vertices.stl", stl_ascii(loop_extra=(3, "vertex 1 1 1\n")))   # line 27
+    write("four_vertices.stl", stl_ascii(loop_extra=(3, "vertex 1 1 1\n")))   # line 28
     write("truncated_ascii.stl", stl_ascii(tail=""))          # no endsolid
     write("readme.stl", "This is not an STL file at all, it is a note.\n")
     rng = random.Random(3)
@@ -171,7 +171,7 @@ def ply_files():
     write("truncated_ascii.ply", full[:cut])
     b = ply_binary()
     header_len = len(ply_header("binary_little_endian"))
-    write("truncated_binary.ply", b[:header_len + 96 + 17 * 5 + 9])  # inside face 5
+    write("truncated_binary.ply", b[:header_len + 96 + 13 * 7 + 3])  # inside face 7
     write("truncated_binary_vertices.ply", b[:header_len + 12 * 5 + 2])  # inside vertex 5
     write("trailing_garbage.ply", ply_ascii(tail="3 0 1 2\n"))  # line 31
     write("trailing_bytes.ply", ply_binary(tail=b"\x01\x02\x03"))
