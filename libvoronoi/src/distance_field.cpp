@@ -276,7 +276,7 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
     winding = std::make_unique<WindingNumber>(sites);
   }
   const NearestQuery bvh(sites, SignMethod::kPseudonormal);
-  Context cx{sites, labeler, options, winding.get(), bvh, r, band_length};
+  Context cx{sites, labeler, options, winding.get(), bvh, r, band_length, {}, {}, {}, {0}, {false}, {}, 0};
 
   const IBox whole{{0, 0, 0}, {g.dims[0], g.dims[1], g.dims[2]}};
   if (options.threads > 0) {

@@ -39,7 +39,7 @@ static Plane plane_of(const voronoi::Scene& scene, std::uint32_t t) {
   const Vector3d& b = scene.vertices[tri[1]];
   const Vector3d& c = scene.vertices[tri[2]];
   Plane p;
-  p.u = (b - a).cross(c - a).normalized();
+  p.u = (b - a).cross(c - a).stableNormalized();
   p.b = p.u.dot((a + b + c) / 3.0);
   return p;
 }
@@ -47,7 +47,7 @@ static Plane plane_of(const voronoi::Scene& scene, std::uint32_t t) {
 static double triangle_area(const voronoi::Scene& scene, std::uint32_t t) {
   const voronoi::Tri& tri = scene.triangles[t];
   const Vector3d& a = scene.vertices[tri[0]];
-  return 0.5 * (scene.vertices[tri[1]] - a).cross(scene.vertices[tri[2]] - a).norm();
+  return 0.5 * (scene.vertices[tri[1]] - a).cross(scene.vertices[tri[2]] - a).stableNorm();
 }
 
 std::vector<Plane> triangle_planes(const voronoi::Scene& scene) {
@@ -107,7 +107,7 @@ Vector3d newell(const medial::ConvexMedialAxisResult& r, const std::vector<std::
 // Distance of p to the convex polygon's region (0 inside), with the polygon's unit normal.
 double distance_outside_polygon(const medial::ConvexMedialAxisResult& r,
                                 const std::vector<std::uint32_t>& poly, const Vector3d& p) {
-  const Vector3d n = newell(r, poly).normalized();
+  const Vector3d n = newell(r, poly).stableNormalized();
   double out = std::abs(n.dot(p - r.vertices[poly[0]]));
   for (std::size_t k = 0; k < poly.size(); ++k) {
     const Vector3d& a = r.vertices[poly[k]];
@@ -132,14 +132,14 @@ double shortest_seam(const medial::ConvexMedialAxisResult& r) {
 
 double smallest_sheet_area(const medial::ConvexMedialAxisResult& r) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& s : r.sheets) best = std::min(best, 0.5 * newell(r, s.corners).norm());
+  for (const auto& s : r.sheets) best = std::min(best, 0.5 * newell(r, s.corners).stableNorm());
   return best;
 }
 
 ::testing::AssertionResult check_convex_medial_axis(const voronoi::Scene& scene,
                                                     const medial::ConvexMedialAxisResult& r,
-                                                    std::uint64_t seed, double tol_rel,
-                                                    int samples, int rays) {
+                                                    std::uint64_t seed, double tol_rel, int samples,
+                                                    int rays) {
   auto fail = [&](const std::string& what) {
     return ::testing::AssertionFailure() << "[seed " << seed << "] " << what;
   };
@@ -254,7 +254,7 @@ double smallest_sheet_area(const medial::ConvexMedialAxisResult& r) {
       }
     }
     const Vector3d n = newell(r, sh.corners);
-    if (n.norm() > 1e-9 * L * L &&
+    if (n.stableNorm() > 1e-9 * L * L &&
         n.dot(r.facet_normal[sh.facet_b] - r.facet_normal[sh.facet_a]) <= 0) {
       return fail(where.str() + ": wrong orientation");
     }
@@ -294,13 +294,14 @@ double smallest_sheet_area(const medial::ConvexMedialAxisResult& r) {
     double sum = 0.0;
     for (const auto& sh : r.sheets) {
       const Vector3d n = newell(r, sh.corners);
-      const double area = 0.5 * n.norm();
+      const double area = 0.5 * n.stableNorm();
       if (area == 0) continue;
-      const Vector3d u = n.normalized();
+      const Vector3d u = n.stableNormalized();
       const Vector3d& c = r.vertices[sh.corners[0]];
-      sum += area * (std::abs(u.dot(on_facet[sh.facet_a] - c)) +
-                     std::abs(u.dot(on_facet[sh.facet_b] - c))) /
-             3.0;
+      sum +=
+          area *
+          (std::abs(u.dot(on_facet[sh.facet_a] - c)) + std::abs(u.dot(on_facet[sh.facet_b] - c))) /
+          3.0;
     }
     const double vol = enclosed_volume(scene);
     if (!(std::abs(sum - vol) <= 1e-9 * std::abs(vol))) {

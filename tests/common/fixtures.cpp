@@ -157,4 +157,36 @@ std::vector<Vec3> random_points(const Scene& s, std::size_t n, double margin, st
   return pts;
 }
 
+std::vector<std::pair<std::string, Scene>> property_shapes() {
+  std::vector<std::pair<std::string, Scene>> out;
+  // Thin slivers: long needle triangles nearly collinear.
+  out.push_back({"slivers", make_scene({{0, 0, 0}, {10, 0, 0}, {5, 1e-6, 0}, {5, -1e-6, 1e-7},
+                                        {0, 0, 1}, {10, 0.001, 1}},
+                                       {{0, 1, 2}, {1, 0, 3}, {4, 5, 2}})});
+  // Coplanar and touching triangles (a flat split square plus one touching at a vertex).
+  out.push_back({"coplanar", make_scene({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 2, 0},
+                                         {2, 1, 0}},
+                                        {{0, 1, 2}, {0, 2, 3}, {2, 5, 4}})});
+  // Nearly flat fan around a centre vertex.
+  {
+    std::vector<Vec3> V{{0, 0, 0}};
+    std::vector<Tri> T;
+    for (int i = 0; i < 12; ++i) {
+      const double a = 2 * M_PI * i / 12;
+      V.push_back({std::cos(a), std::sin(a), 1e-4 * (i % 2)});
+    }
+    for (std::uint32_t i = 0; i < 12; ++i) T.push_back({0, 1 + i, 1 + (i + 1) % 12});
+    out.push_back({"flat-fan", make_scene(V, T)});
+  }
+  out.push_back({"open-grid", vorotet_test::open_grid(4, 1.0)});
+  out.push_back({"interpenetrating", vorotet_test::combine(
+                                         {vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                          vorotet_test::uv_sphere(Vec3(2, 2, 2), 1.0, 6, 10)})});
+  out.push_back({"large-coordinates",
+                 vorotet_test::uv_sphere(Vec3(1e7, -3e7, 2e7), 0.05, 6, 10)});
+  out.push_back({"box", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2)});
+  return out;
+}
+
+
 }  // namespace vorotet_test

@@ -31,6 +31,10 @@ Scene uv_sphere(const Vec3& c, double r, int stacks, int slices);
 /// Open square patch of n x n quads in the plane z = 0 (a flat fan-free grid).
 Scene open_grid(int n, double size);
 
+/// The shapes that stress the labeler: thin slivers, coplanar and touching triangles, a nearly
+/// flat fan, an open grid, interpenetrating objects, a tiny sphere at 1e7 coordinates, a box.
+std::vector<std::pair<std::string, Scene>> property_shapes();
+
 /// Absolute paths of the CGAL demo meshes that are present (data/cgal/NAME.off), in order.
 std::vector<std::string> demo_meshes(const std::vector<std::string>& names);
 

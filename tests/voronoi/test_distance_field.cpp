@@ -38,7 +38,9 @@ void expect_exact(const Scene& s, int resolution, double band, bool with_sites) 
     }
   }
   EXPECT_EQ(wrong, 0u) << "resolution " << resolution << " band " << band;
-  if (band > 0) EXPECT_GT(inside_band, 0u);
+  if (band > 0) {
+    EXPECT_GT(inside_band, 0u);
+  }
   EXPECT_GT(r.stats.leaves, 0u);
 }
 

@@ -100,43 +100,12 @@ Tally run_shape(const Scene& s, std::uint64_t seed, int descents, int depth, int
   return t;
 }
 
-std::vector<std::pair<std::string, Scene>> generated_shapes() {
-  std::vector<std::pair<std::string, Scene>> out;
-  // Thin slivers: long needle triangles nearly collinear.
-  out.push_back({"slivers", make_scene({{0, 0, 0}, {10, 0, 0}, {5, 1e-6, 0}, {5, -1e-6, 1e-7},
-                                        {0, 0, 1}, {10, 0.001, 1}},
-                                       {{0, 1, 2}, {1, 0, 3}, {4, 5, 2}})});
-  // Coplanar and touching triangles (a flat split square plus one touching at a vertex).
-  out.push_back({"coplanar", make_scene({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 2, 0},
-                                         {2, 1, 0}},
-                                        {{0, 1, 2}, {0, 2, 3}, {2, 5, 4}})});
-  // Nearly flat fan around a centre vertex.
-  {
-    std::vector<Vec3> V{{0, 0, 0}};
-    std::vector<Tri> T;
-    for (int i = 0; i < 12; ++i) {
-      const double a = 2 * M_PI * i / 12;
-      V.push_back({std::cos(a), std::sin(a), 1e-4 * (i % 2)});
-    }
-    for (std::uint32_t i = 0; i < 12; ++i) T.push_back({0, 1 + i, 1 + (i + 1) % 12});
-    out.push_back({"flat-fan", make_scene(V, T)});
-  }
-  out.push_back({"open-grid", vorotet_test::open_grid(4, 1.0)});
-  out.push_back({"interpenetrating", vorotet_test::combine(
-                                         {vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
-                                          vorotet_test::uv_sphere(Vec3(2, 2, 2), 1.0, 6, 10)})});
-  out.push_back({"large-coordinates",
-                 vorotet_test::uv_sphere(Vec3(1e7, -3e7, 2e7), 0.05, 6, 10)});
-  out.push_back({"box", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2)});
-  return out;
-}
-
 }  // namespace
 
 TEST(Labeler, SoundOnGeneratedShapes) {
   const std::uint64_t seed = vorotet_test::seed_for("Labeler.SoundOnGeneratedShapes");
   std::size_t points = 0;
-  for (const auto& [name, s] : generated_shapes()) {
+  for (const auto& [name, s] : vorotet_test::property_shapes()) {
     const Tally t = run_shape(s, seed, 40, 12, 25);
     EXPECT_EQ(t.missing, 0u) << name;
     EXPECT_EQ(t.not_subset, 0u) << name;
@@ -164,7 +133,7 @@ TEST(Labeler, SoundOnDemoMeshes) {
 TEST(LabelerSlow, MillionPoints) {
   const std::uint64_t seed = vorotet_test::seed_for("LabelerSlow.MillionPoints");
   std::size_t points = 0;
-  for (const auto& [name, s] : generated_shapes()) {
+  for (const auto& [name, s] : vorotet_test::property_shapes()) {
     const Tally t = run_shape(s, seed, 400, 14, 25);
     EXPECT_EQ(t.missing, 0u) << name;
     EXPECT_EQ(t.not_subset, 0u) << name;

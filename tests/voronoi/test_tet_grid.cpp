@@ -160,3 +160,25 @@ TEST(Wavefront, AgreesWithHierarchicalBitForBit) {
     EXPECT_EQ(missing, 0u);
   }
 }
+
+// 10^6 random points over the property shapes and demo meshes, located in adaptive grids.
+TEST(TetGridSlow, MillionPointsInLeaves) {
+  const std::uint64_t seed = vorotet_test::seed_for("TetGridSlow.MillionPointsInLeaves");
+  TetGridOptions opt;
+  opt.max_depth = 15;
+  std::size_t total = 0;
+  for (const auto& [name, s] : vorotet_test::property_shapes()) {
+    check_grid(s, opt, seed, 130000, name.c_str());
+    total += 130000;
+  }
+  for (const auto& path : vorotet_test::demo_meshes({"elephant", "fandisk"})) {
+    const std::vector<std::string> files{path};
+    const ReadResult r = read_scene(files);
+    ASSERT_TRUE(r.error.ok()) << r.error.describe();
+    TetGridOptions o;
+    o.max_depth = 12;
+    check_grid(r.scene, o, seed, 60000, path.c_str());
+    total += 60000;
+  }
+  EXPECT_GE(total, 1000000u);
+}
