@@ -2,9 +2,9 @@
 // memory, and rewriting one marked section of docs/BENCHMARKS.md while keeping the rest.
 #pragma once
 
+#include <sched.h>
 #include <sys/resource.h>
 #include <sys/utsname.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -126,9 +126,10 @@ inline std::string command_line(int argc, char** argv) {
   std::string out;
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
-    const bool plain = !a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
-                                                         "KLMNOPQRSTUVWXYZ0123456789-_./=,:+@") ==
-                                         std::string::npos;
+    const bool plain =
+        !a.empty() && a.find_first_not_of(
+                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJ"
+                          "KLMNOPQRSTUVWXYZ0123456789-_./=,:+@") == std::string::npos;
     if (!out.empty()) out += ' ';
     if (plain) {
       out += a;
@@ -145,8 +146,8 @@ inline std::string command_line(int argc, char** argv) {
 /// markdown file at `path` with `body`, keeping every other byte. A missing file is created; a
 /// file without the markers gets the section appended. Writes a temporary file and renames it,
 /// so a failure never leaves a half-written file. Returns an empty string or an error message.
-inline std::string update_markdown_section(const std::filesystem::path& path,
-                                           std::string_view name, std::string_view body) {
+inline std::string update_markdown_section(const std::filesystem::path& path, std::string_view name,
+                                           std::string_view body) {
   std::string text;
   if (std::filesystem::exists(path)) {
     std::ifstream in(path, std::ios::binary);

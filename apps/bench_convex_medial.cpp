@@ -12,8 +12,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
+#include <CLI/CLI.hpp>
 
 #include "bench_common.h"
 #include "medial/convex_medial_axis.h"
@@ -81,7 +81,8 @@ int main(int argc, char** argv) {
           .string();
   bool no_doc = false;
   app.add_option("--facets", facets, "Facet counts of the random polytopes (even, >= 4)");
-  app.add_option("--runs", runs, "Runs per size; the median is reported")->check(CLI::Range(1, 1000));
+  app.add_option("--runs", runs, "Runs per size; the median is reported")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--seed", seed, "Seed of the random points");
   app.add_option("--doc", doc, "Markdown file whose bench_convex_medial section is rewritten");
   app.add_flag("--no-doc", no_doc, "Print the table only; do not touch the markdown file");
@@ -124,7 +125,8 @@ int main(int argc, char** argv) {
   md << "## Exact convex medial axis (`bench_convex_medial`)\n\n";
   md << "`medial::convex_medial_axis` on the convex hull of n random points on the unit sphere "
         "(all triangular facets, 2n - 4 of them), 1 thread, median of "
-     << runs << " runs per size; the time covers the whole call (exact convexity test and facet "
+     << runs
+     << " runs per size; the time covers the whole call (exact convexity test and facet "
         "merging, the 4D hull of the dual points, face extraction). Target: 1 s at 1,000 "
         "facets.\n\n";
   md << "- Command: `" << vorotet_bench::command_line(argc, argv) << "`\n";
@@ -143,8 +145,8 @@ int main(int argc, char** argv) {
                   static_cast<unsigned long long>(r.stats.sheets),
                   static_cast<unsigned long long>(r.stats.seams),
                   static_cast<unsigned long long>(r.stats.junctions),
-                  static_cast<unsigned long long>(r.stats.hull_boundary_simplices), r.check,
-                  r.hull, r.faces, r.total);
+                  static_cast<unsigned long long>(r.stats.hull_boundary_simplices), r.check, r.hull,
+                  r.faces, r.total);
     md << buf;
   }
   const std::string table = md.str();

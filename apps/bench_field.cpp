@@ -279,8 +279,8 @@ class EmbreePeer {
     const std::uint32_t t = args->primID;
     const auto& tri = q->scene->triangles[t];
     const auto& V = q->scene->vertices;
-    const voronoi::TriangleClosest c = voronoi::closest_on_triangle(q->p, V[tri[0]], V[tri[1]],
-                                                                    V[tri[2]]);
+    const voronoi::TriangleClosest c =
+        voronoi::closest_on_triangle(q->p, V[tri[0]], V[tri[1]], V[tri[2]]);
     if (c.sq_distance < q->best.sq || (c.sq_distance == q->best.sq && t < q->best.triangle)) {
       q->best = {c.sq_distance, t, c.point};
       const float r = std::nextafter(static_cast<float>(std::sqrt(c.sq_distance)),
@@ -349,17 +349,18 @@ std::vector<std::size_t> random_samples(std::size_t n, int count, std::uint64_t 
 
 std::vector<voronoi::Nearest> brute_force(const SiteSet& sites, const std::vector<Vec3>& points) {
   std::vector<voronoi::Nearest> out(points.size());
-  tbb::parallel_for(std::size_t(0), points.size(),
-                    [&](std::size_t i) { out[i] = voronoi::nearest_brute_force(sites, points[i]); });
+  tbb::parallel_for(std::size_t(0), points.size(), [&](std::size_t i) {
+    out[i] = voronoi::nearest_brute_force(sites, points[i]);
+  });
   return out;
 }
 
 /// Exact distance from p to scene triangle t (double).
 double triangle_distance(const Scene& s, std::uint32_t t, const Vec3& p) {
   const auto& tri = s.triangles[t];
-  return std::sqrt(voronoi::closest_on_triangle(p, s.vertices[tri[0]], s.vertices[tri[1]],
-                                                s.vertices[tri[2]])
-                       .sq_distance);
+  return std::sqrt(
+      voronoi::closest_on_triangle(p, s.vertices[tri[0]], s.vertices[tri[1]], s.vertices[tri[2]])
+          .sq_distance);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -401,8 +402,8 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
   const voronoi::GridSpec g = voronoi::grid_for(scene, o.resolution, 0.0, 0.05);
   const double L = scene.diagonal();
   rec["samples"] = std::to_string(g.size());
-  rec["dims"] = std::to_string(g.dims[0]) + "x" + std::to_string(g.dims[1]) + "x" +
-                std::to_string(g.dims[2]);
+  rec["dims"] =
+      std::to_string(g.dims[0]) + "x" + std::to_string(g.dims[1]) + "x" + std::to_string(g.dims[2]);
   rec["field_bytes"] = std::to_string(g.size() * sizeof(float));
   rec["rss_before"] = std::to_string(vorotet_bench::peak_rss_bytes());
   std::vector<float> values;
@@ -428,7 +429,8 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
       values.shrink_to_fit();
       cgal = std::make_unique<CgalPeer>(scene);
       values.assign(g.size(), 0.0f);
-      for_each_sample(g, [&](std::size_t i, const Vec3& p) { values[i] = float(cgal->distance(p)); });
+      for_each_sample(g,
+                      [&](std::size_t i, const Vec3& p) { values[i] = float(cgal->distance(p)); });
     });
   } else if (o.method == "embree") {
     timing.run(o.repeats, [&](int) {
@@ -437,8 +439,8 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
       values.shrink_to_fit();
       embree = std::make_unique<EmbreePeer>(scene, o.threads);
       values.assign(g.size(), 0.0f);
-      for_each_sample(g,
-                      [&](std::size_t i, const Vec3& p) { values[i] = float(embree->distance(p)); });
+      for_each_sample(
+          g, [&](std::size_t i, const Vec3& p) { values[i] = float(embree->distance(p)); });
     });
   } else {
     throw std::runtime_error("unknown method " + o.method);
@@ -530,7 +532,8 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
   std::unique_ptr<openvdb::FloatGrid::ConstAccessor> acc_holder;
   std::unique_ptr<openvdb::Int32Grid::ConstAccessor> tri_acc;
   if (vdb.distance) {
-    acc_holder = std::make_unique<openvdb::FloatGrid::ConstAccessor>(vdb.distance->getConstAccessor());
+    acc_holder =
+        std::make_unique<openvdb::FloatGrid::ConstAccessor>(vdb.distance->getConstAccessor());
     vdb_acc = acc_holder.get();
     tri_acc = std::make_unique<openvdb::Int32Grid::ConstAccessor>(vdb.triangle->getConstAccessor());
     for (auto it = vdb.distance->cbeginValueOn(); it; ++it) {
@@ -651,7 +654,8 @@ int child_query(const Options& o, const Scene& scene, const SiteSet& sites, Reco
       }
       qps.push_back(double(pts.size()) / w.seconds());
       if (r == 0) {
-        for (int i = 0; i < n_check; ++i) wrong_site += q.nearest_unsigned(pts[i]).site != bf[i].site;
+        for (int i = 0; i < n_check; ++i)
+          wrong_site += q.nearest_unsigned(pts[i]).site != bf[i].site;
       }
     } else if (o.method == "cgal") {
       const CgalPeer q(scene);
@@ -688,8 +692,8 @@ int child_query(const Options& o, const Scene& scene, const SiteSet& sites, Reco
   double max_err = 0.0, max_tri_err = 0.0;
   for (int i = 0; i < n_check; ++i) {
     max_err = std::max(max_err, std::abs(dist[i] - bf[i].distance));
-    max_tri_err = std::max(max_tri_err,
-                           std::abs(triangle_distance(scene, tri[i], pts[i]) - bf[i].distance));
+    max_tri_err =
+        std::max(max_tri_err, std::abs(triangle_distance(scene, tri[i], pts[i]) - bf[i].distance));
   }
   rec["check_samples"] = std::to_string(n_check);
   rec["max_err_rel"] = num(max_err / L, 3);
@@ -708,18 +712,26 @@ int run_child(const Options& o) {
   const SiteSet sites(scene);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             std::size_t(std::max(1, o.threads)));
-  Record rec{{"job", o.one}, {"mesh", o.mesh}, {"method", o.method},
-             {"threads", std::to_string(o.threads)}, {"resolution", std::to_string(o.resolution)},
+  Record rec{{"job", o.one},
+             {"mesh", o.mesh},
+             {"method", o.method},
+             {"threads", std::to_string(o.threads)},
+             {"resolution", std::to_string(o.resolution)},
              {"triangles", std::to_string(scene.triangles.size())},
-             {"sites", std::to_string(sites.size())}, {"seed", std::to_string(o.seed)}};
+             {"sites", std::to_string(sites.size())},
+             {"seed", std::to_string(o.seed)}};
   std::cerr << "  " << o.one << " " << o.mesh << " " << o.method << " N=" << o.resolution
             << " threads=" << o.threads << " (seed " << o.seed << ")\n";
   try {
     int rc = 0;
-    if (o.one == "dense") rc = child_dense(o, scene, sites, rec);
-    else if (o.one == "band") rc = child_band(o, scene, sites, rec);
-    else if (o.one == "query") rc = child_query(o, scene, sites, rec);
-    else throw std::runtime_error("unknown job " + o.one);
+    if (o.one == "dense")
+      rc = child_dense(o, scene, sites, rec);
+    else if (o.one == "band")
+      rc = child_band(o, scene, sites, rec);
+    else if (o.one == "query")
+      rc = child_query(o, scene, sites, rec);
+    else
+      throw std::runtime_error("unknown job " + o.one);
     if (rc) return rc;
   } catch (const std::exception& e) {
     std::cerr << "bench_field: " << e.what() << "\n";
@@ -803,13 +815,17 @@ std::string speedups(const Record& peer, const Record& ours) {
          ratio(get(peer, "cpu_seconds"), get(ours, "cpu_seconds"));
 }
 
-std::string mib(double bytes) { return std::isnan(bytes) ? "—" : num(bytes / (1024.0 * 1024.0), 4); }
+double added(const Record& r) { return get(r, "peak_rss") - get(r, "rss_before"); }
+
+std::string mib(double bytes) {
+  return std::isnan(bytes) ? "—" : num(bytes / (1024.0 * 1024.0), 4);
+}
 
 struct Results {
   // key: job|mesh|method|resolution|threads
   std::map<std::string, Record> r;
-  static std::string key(const std::string& job, const std::string& mesh,
-                         const std::string& method, int res, int threads) {
+  static std::string key(const std::string& job, const std::string& mesh, const std::string& method,
+                         int res, int threads) {
     return job + "|" + mesh + "|" + method + "|" + std::to_string(res) + "|" +
            std::to_string(threads);
   }
@@ -829,17 +845,18 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   md << "## bench_field: exact distance fields and nearest queries\n\n";
   md << "- Command (from the repository root, Release build): `" << command << "`\n";
   md << "- Machine: " << vorotet_bench::machine_description() << "\n";
-  md << "- Date: " << vorotet_bench::today_utc() << "; load average (1 min) at start "
-     << load_start << ", at end " << vorotet_bench::load_average() << "\n";
-  md << "- Medians of " << o.repeats << " runs; every configuration runs in a fresh child "
+  md << "- Date: " << vorotet_bench::today_utc() << "; load average (1 min) at start " << load_start
+     << ", at end " << vorotet_bench::load_average() << "\n";
+  md << "- Medians of " << o.repeats
+     << " runs; every configuration runs in a fresh child "
         "process (peak memory = its ru_maxrss, including the loaded scene and the libraries). "
         "Peers' times include building their trees; ours starts from a built SiteSet. Grids: "
         "`voronoi::grid_for(scene, N, 0, 0.05)` (N samples along the longest axis, margin 0.05 L). "
         "Times \"s\" are wall-clock seconds; speedups are given by wall clock and by CPU seconds "
         "(user + system of the child), the latter being less disturbed when other work shares the "
         "machine.\n";
-  md << "- Exactness: max |d - d_bf| / L over " << o.check_samples
-     << " random grid samples (seed " << o.seed
+  md << "- Exactness: max |d - d_bf| / L over " << o.check_samples << " random grid samples (seed "
+     << o.seed
      << "), d_bf = `nearest_brute_force`. Ours: the stored float32 value; peers: their double "
         "query at the same points. \"≠float\": samples whose stored float differs from the "
         "brute-force distance rounded to float.\n";
@@ -860,16 +877,17 @@ std::string report(const Options& o, const Results& R, const std::string& comman
       const Record& a = R.at("dense", m, "ours", n, T);
       const Record& c = R.at("dense", m, "cgal", n, T);
       const Record& e = R.at("dense", m, "embree", n, T);
-      md << "| " << m << " | " << n << " | " << cell(a, "samples", 9) << " | "
-         << cell(a, "seconds") << " | " << cell(c, "seconds") << " | " << cell(e, "seconds")
-         << " | " << speedups(c, a) << " | " << speedups(e, a) << " | " << cell(a, "max_err_rel", 2)
-         << " | " << cell(a, "not_float_exact", 6) << " | " << cell(c, "max_err_rel", 2) << " | "
+      md << "| " << m << " | " << n << " | " << cell(a, "samples", 9) << " | " << cell(a, "seconds")
+         << " | " << cell(c, "seconds") << " | " << cell(e, "seconds") << " | " << speedups(c, a)
+         << " | " << speedups(e, a) << " | " << cell(a, "max_err_rel", 2) << " | "
+         << cell(a, "not_float_exact", 6) << " | " << cell(c, "max_err_rel", 2) << " | "
          << cell(e, "max_err_rel", 2) << " |\n";
     }
   }
   md << "\n";
 
-  md << "### 3-voxel band at N = " << top << ", " << T << " threads: ours vs OpenVDB meshToVolume\n\n";
+  md << "### 3-voxel band at N = " << top << ", " << T
+     << " threads: ours vs OpenVDB meshToVolume\n\n";
   md << "OpenVDB: `meshToVolume<FloatGrid>` with `UNSIGNED_DISTANCE_FIELD`, exterior and interior "
         "band 3 voxels, voxel size = our spacing, index (i,j,k) at our sample (i,j,k), double "
         "index-space vertices, closest polygon from its index grid. Wrong = a sample with exact "
@@ -889,10 +907,10 @@ std::string report(const Options& o, const Results& R, const std::string& comman
              cell(r, "wrong_closest", 9);
     };
     md << "| " << m << " | " << cell(a.empty() ? v : a, "band_samples", 9) << " | "
-       << cell(a, "seconds") << " | " << cell(v, "seconds") << " | "
-       << speedups(v, a) << " | " << wrong(a) << " | " << wrong(v) << " | "
-       << cell(a, "max_err_rel", 2) << " | " << cell(v, "max_err_rel", 2) << " | "
-       << cell(a.empty() ? v : a, "reference_err_rel", 2) << " |\n";
+       << cell(a, "seconds") << " | " << cell(v, "seconds") << " | " << speedups(v, a) << " | "
+       << wrong(a) << " | " << wrong(v) << " | " << cell(a, "max_err_rel", 2) << " | "
+       << cell(v, "max_err_rel", 2) << " | " << cell(a.empty() ? v : a, "reference_err_rel", 2)
+       << " |\n";
   }
   md << "\n";
 
@@ -914,22 +932,30 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   md << "\n";
 
   md << "### Ours: thread scaling, memory and label sets (dense, N = " << top << ")\n\n";
-  md << "| mesh | 1 thread s | " << T << " threads s | scaling (wall) | peak MiB | field MiB | "
-        "peak÷field | leaves | mean set | max set | exact share | labeling s | evaluation s |\n";
-  md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md << "| mesh | 1 thread s | " << T << " threads s | scaling (wall) | CPU " << T
+     << "t÷1t | peak MiB | added MiB | field MiB | added÷field | leaves | mean set | max set | "
+        "exact share | labeling s | evaluation s |\n";
+  md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& m : o.meshes) {
     const Record& a1 = R.at("dense", m, "ours", top, 1);
     const Record& a = R.at("dense", m, "ours", top, T);
     md << "| " << m << " | " << cell(a1, "seconds") << " | " << cell(a, "seconds") << " | "
-       << ratio(get(a1, "seconds"), get(a, "seconds")) << " | " << mib(get(a, "peak_rss")) << " | "
-       << mib(get(a, "field_bytes")) << " | "
-       << ratio(get(a, "peak_rss"), get(a, "field_bytes")) << " | " << cell(a, "leaves", 9)
-       << " | " << cell(a, "mean_set") << " | " << cell(a, "max_set", 6) << " | "
-       << cell(a, "exact_share") << " | " << cell(a, "labeling_s") << " | "
-       << cell(a, "evaluation_s") << " |\n";
+       << ratio(get(a1, "seconds"), get(a, "seconds")) << " | "
+       << ratio(get(a, "cpu_seconds"), get(a1, "cpu_seconds")) << " | " << mib(get(a, "peak_rss"))
+       << " | " << mib(added(a)) << " | " << mib(get(a, "field_bytes")) << " | "
+       << ratio(added(a), get(a, "field_bytes")) << " | " << cell(a, "leaves", 9) << " | "
+       << cell(a, "mean_set") << " | " << cell(a, "max_set", 6) << " | " << cell(a, "exact_share")
+       << " | " << cell(a, "labeling_s") << " | " << cell(a, "evaluation_s") << " |\n";
   }
-  md << "\n(labeling and evaluation seconds are summed over threads, from "
-        "`DistanceFieldResult::stats`; peak memory includes the process baseline and the scene.)\n\n";
+  md << "\nLabeling and evaluation seconds are summed over threads (`DistanceFieldResult::stats`). "
+        "\"CPU "
+     << T << "t÷1t\": CPU seconds with " << T
+     << " threads over those with 1 (the "
+        "parallel overhead; the scaling an otherwise idle machine allows is at most "
+     << T
+     << " ÷ this). Peak = ru_maxrss of the child, including the libraries, the scene and its "
+        "sites; added = peak minus the peak before the first distance_field call (what the "
+        "field computation itself needed, its output included).\n\n";
 
   // Targets of issue 3.
   auto worst = [&](auto&& f) {
@@ -953,12 +979,15 @@ std::string report(const Options& o, const Results& R, const std::string& comman
     }
     const bool ok = higher_is_better ? got.first >= target : got.first <= target;
     md << "worst " << num(got.first, 3) << " (" << got.second << "), target " << num(target, 3)
-       << " — " << (ok ? "met" : "missed by " + num(higher_is_better ? target / got.first
-                                                                     : got.first / target, 3) + "×")
+       << " — "
+       << (ok ? "met"
+              : "missed by " + num(higher_is_better ? target / got.first : got.first / target, 3) +
+                    "×")
        << "\n";
   };
   md << "### Targets (issue 3)\n\n";
-  line("dense N=" + std::to_string(top) + " speedup vs Embree", 20, worst([&](const std::string& m) {
+  line("dense N=" + std::to_string(top) + " speedup vs Embree", 20,
+       worst([&](const std::string& m) {
          return get(R.at("dense", m, "embree", top, T), "seconds") /
                 get(R.at("dense", m, "ours", top, T), "seconds");
        }));
@@ -980,7 +1009,8 @@ std::string report(const Options& o, const Results& R, const std::string& comman
       wrong += get(a, "missing", 0) + get(a, "wrong_value", 0) + get(a, "wrong_closest", 0);
     }
     md << "- band: wrong samples of ours: "
-       << (any ? num(wrong, 9) + " (target 0) — " + (wrong == 0 ? "met" : "missed") : "not measured")
+       << (any ? num(wrong, 9) + " (target 0) — " + (wrong == 0 ? "met" : "missed")
+               : "not measured")
        << "\n";
   }
   line("random queries ours ÷ Embree", 4, worst([&](const std::string& m) {
@@ -991,18 +1021,24 @@ std::string report(const Options& o, const Results& R, const std::string& comman
          return get(R.at("dense", m, "ours", top, 1), "seconds") /
                 get(R.at("dense", m, "ours", top, T), "seconds");
        }));
+  line("thread scaling bound from CPU time (" + std::to_string(T) + " × CPU 1t ÷ CPU " +
+           std::to_string(T) + "t)",
+       1.8, worst([&](const std::string& m) {
+         return T * get(R.at("dense", m, "ours", top, 1), "cpu_seconds") /
+                get(R.at("dense", m, "ours", top, T), "cpu_seconds");
+       }));
   {
     double w = -kInf;
     std::string at;
     for (const auto& m : o.meshes) {
       const Record& a = R.at("dense", m, "ours", top, T);
-      const double v = get(a, "peak_rss") / get(a, "field_bytes");
+      const double v = added(a) / get(a, "field_bytes");
       if (!std::isnan(v) && v > w) {
         w = v;
         at = m;
       }
     }
-    md << "- peak memory ÷ output field: ";
+    md << "- memory added by the field computation ÷ output field: ";
     if (std::isfinite(w)) {
       md << "worst " << num(w, 3) << " (" << at << "), target 3 — "
          << (w <= 3 ? "met" : "missed by " + num(w / 3, 3) + "×") << "\n";
@@ -1025,8 +1061,8 @@ int run_parent(const Options& o, const std::string& command) {
       return 2;
     }
     const SiteSet sites(scene);
-    std::string source = is_generated(m) ? "generated (apps/bench_parts.h)"
-                                         : "CGAL demo (data/cgal/" + m + ".off)";
+    std::string source =
+        is_generated(m) ? "generated (apps/bench_parts.h)" : "CGAL demo (data/cgal/" + m + ".off)";
     if (is_generated(m)) {
       const std::string bad = vorotet_bench::verify_part(scene);
       if (!bad.empty()) {
@@ -1099,8 +1135,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000000));
   app.add_option("--seed", o.seed, "seed of every random sample");
   app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
-  app.add_option("--doc", o.doc, "markdown file whose bench_field section is rewritten "
-                                 "(default docs/BENCHMARKS.md of the source tree; none for --quick)");
+  app.add_option("--doc", o.doc,
+                 "markdown file whose bench_field section is rewritten "
+                 "(default docs/BENCHMARKS.md of the source tree; none for --quick)");
   app.add_flag("--no-doc", o.no_doc, "print the report only");
   app.add_option("--write-parts", o.write_parts,
                  "write the generated parts as OFF files into this directory and exit");

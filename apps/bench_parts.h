@@ -120,9 +120,9 @@ inline void hole_wall(MeshBuilder& m, const std::vector<Vec3>& loop_top, const V
 /// through-holes along a lattice axis through single cells. Its boundary is the set of cell faces
 /// between an occupied and an empty cell.
 struct LatticeSolid {
-  std::array<std::vector<double>, 3> coord;   ///< lattice coordinates per axis, increasing
-  std::array<std::vector<int>, 3> segments;   ///< segments per interval (>= 1; >= 2 for holes)
-  std::vector<std::array<int, 3>> cells;      ///< occupied cells (i, j, k)
+  std::array<std::vector<double>, 3> coord;  ///< lattice coordinates per axis, increasing
+  std::array<std::vector<int>, 3> segments;  ///< segments per interval (>= 1; >= 2 for holes)
+  std::vector<std::array<int, 3>> cells;     ///< occupied cells (i, j, k)
   struct Hole {
     std::array<int, 3> cell;
     int axis;

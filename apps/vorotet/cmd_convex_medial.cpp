@@ -82,13 +82,13 @@ int run(const ConvexMedialArgs& args, const Global& g) {
   }
   if (!g.quiet) {
     std::fprintf(stderr,
-                 "convex-medial: %llu facets, %llu sheets, %llu seams, %llu junctions "
+                 "convex-medial: %llu facets, %llu sheets, %llu seams, %llu junction%s "
                  "(%.3f s) -> %s\n",
                  static_cast<unsigned long long>(r.stats.facets),
                  static_cast<unsigned long long>(r.stats.sheets),
                  static_cast<unsigned long long>(r.stats.seams),
-                 static_cast<unsigned long long>(r.stats.junctions), r.stats.seconds_total,
-                 args.output.c_str());
+                 static_cast<unsigned long long>(r.stats.junctions),
+                 r.stats.junctions == 1 ? "" : "s", r.stats.seconds_total, args.output.c_str());
   }
   return write_stats(g, stats_json(args.input, r, seconds_read));
 }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -14,10 +15,14 @@
 #include <unordered_map>
 #include <utility>
 
+#include <boost/iterator/transform_iterator.hpp>
+
 #include <CGAL/Epeck_d.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Interval_nt.h>
 #include <CGAL/Spatial_sort_traits_adapter_d.h>
 #include <CGAL/Triangulation.h>
+#include <CGAL/determinant.h>
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
@@ -33,18 +38,139 @@ using voronoi::Vec3;
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Epick::Point_3;
 
-// The dual hull lives in an exact 4D kernel: Epeck_d stores every coordinate as a lazy exact
-// rational (interval filter first, mpq_class when the filter cannot decide), so orientation
-// tests, and with them the hull and the coplanarity merging of its simplices, are exact. Epick_d
-// would be exact only for double coordinates, and the dual points (n, s) / d are quotients.
-using K4 = CGAL::Epeck_d<CGAL::Dimension_tag<4>>;
-using HullVertex = CGAL::Triangulation_vertex<K4, std::uint32_t>;    // data: hyperplane id
-using HullCell = CGAL::Triangulation_full_cell<K4, std::uint32_t>;   // data: boundary cell id
-using HullTds = CGAL::Triangulation_data_structure<CGAL::Dimension_tag<4>, HullVertex, HullCell>;
-using Hull = CGAL::Triangulation<K4, HullTds>;
-
 using Q = mpq_class;
 using Z = mpz_class;
+
+// ---------------------------------------------------------------------------------------------
+// The dual hull: CGAL's dD Triangulation of the dual points z_i = c_i / d_i (see below), whose
+// infinite cells are the boundary simplices of their convex hull.
+//
+// Kernel choice. The points are quotients of integers, so Epick_d (exact only for double
+// coordinates) cannot hold them; Epeck_d can (lazy exact rationals: interval filter, then
+// mpq_class). Its exact fallback is slow here, because the hull is degenerate by nature (a
+// polytope vertex of degree k puts k + 1 dual points on one facet) and near-degenerate for
+// symmetric inputs, and every fallback is a 4 x 4 rational determinant with a gcd per operation.
+// So the traits below keep Epeck_d for the few predicates the triangulation needs while its
+// dimension grows (flat orientations, affine hulls, lexicographic order), and replace the one
+// full-dimensional predicate, Orientation_d, by the sign of the 5 x 5 integer determinant
+// det[c_i, d_i] (equal to the orientation of the z_i since every d_i > 0): an interval filter on
+// rows scaled to [-1, 1], then fraction-free Gaussian elimination on mpz_class. Exact either way.
+
+using K4 = CGAL::Epeck_d<CGAL::Dimension_tag<4>>;
+using Interval = CGAL::Interval_nt<false>;
+
+// Homogeneous rows w_i = (c_i, d_i) of the dual points, exact and as scaled intervals.
+struct DualRows {
+  std::vector<std::array<Z, 5>> exact;
+  std::vector<std::array<Interval, 5>> approx;  // w_i * 2^-e_i, all entries in [-1, 1]
+};
+
+// A dual point: the lazy exact point (for Epeck_d's predicates) and its row id.
+struct DualPoint {
+  K4::Point_d p;
+  std::uint32_t id = 0;
+};
+
+struct ToK4 {
+  const K4::Point_d& operator()(const DualPoint& d) const { return d.p; }
+};
+template <typename It>
+auto k4_iterator(It it) {
+  return boost::make_transform_iterator(it, ToK4());
+}
+
+// Sign of det[w_0; ...; w_4] by fraction-free Gaussian elimination (Bareiss).
+int exact_sign5(const DualRows& rows, const std::array<std::uint32_t, 5>& ids) {
+  std::array<std::array<Z, 5>, 5> m;
+  for (int i = 0; i < 5; ++i) m[i] = rows.exact[ids[i]];
+  int sign = 1;
+  Z prev = 1;
+  for (int k = 0; k < 4; ++k) {
+    int piv = k;
+    while (piv < 5 && sgn(m[piv][k]) == 0) ++piv;
+    if (piv == 5) return 0;
+    if (piv != k) {
+      std::swap(m[piv], m[k]);
+      sign = -sign;
+    }
+    for (int i = k + 1; i < 5; ++i) {
+      for (int j = k + 1; j < 5; ++j) {
+        m[i][j] = m[i][j] * m[k][k] - m[i][k] * m[k][j];
+        mpz_divexact(m[i][j].get_mpz_t(), m[i][j].get_mpz_t(), prev.get_mpz_t());
+      }
+    }
+    prev = m[k][k];
+  }
+  return sign * sgn(m[4][4]);
+}
+
+struct DualTraits {
+  using Dimension = CGAL::Dimension_tag<4>;
+  using Point_d = DualPoint;
+  using Flat_orientation_d = K4::Flat_orientation_d;
+
+  const DualRows* rows = nullptr;
+
+  struct Orientation_d {
+    const DualRows* rows;
+    template <typename It>
+    CGAL::Orientation operator()(It first, It last) const {
+      std::array<std::uint32_t, 5> ids;
+      int n = 0;
+      for (; first != last && n < 5; ++first) ids[n++] = first->id;
+      if (n != 5 || first != last) {
+        CGAL_error_msg("Orientation_d expects five points");
+      }
+      {
+        CGAL::Protect_FPU_rounding<true> guard;
+        const auto& a = rows->approx;
+        const Interval det = CGAL::determinant(
+            a[ids[0]][0], a[ids[0]][1], a[ids[0]][2], a[ids[0]][3], a[ids[0]][4],  //
+            a[ids[1]][0], a[ids[1]][1], a[ids[1]][2], a[ids[1]][3], a[ids[1]][4],  //
+            a[ids[2]][0], a[ids[2]][1], a[ids[2]][2], a[ids[2]][3], a[ids[2]][4],  //
+            a[ids[3]][0], a[ids[3]][1], a[ids[3]][2], a[ids[3]][3], a[ids[3]][4],  //
+            a[ids[4]][0], a[ids[4]][1], a[ids[4]][2], a[ids[4]][3], a[ids[4]][4]);
+        const CGAL::Uncertain<CGAL::Sign> s = CGAL::sign(det);
+        if (CGAL::is_certain(s)) return static_cast<CGAL::Orientation>(CGAL::get_certain(s));
+      }
+      return static_cast<CGAL::Orientation>(exact_sign5(*rows, ids));
+    }
+  };
+  struct Construct_flat_orientation_d {
+    template <typename It>
+    Flat_orientation_d operator()(It first, It last) const {
+      return K4().construct_flat_orientation_d_object()(k4_iterator(first), k4_iterator(last));
+    }
+  };
+  struct In_flat_orientation_d {
+    template <typename It>
+    CGAL::Orientation operator()(const Flat_orientation_d& fo, It first, It last) const {
+      return K4().in_flat_orientation_d_object()(fo, k4_iterator(first), k4_iterator(last));
+    }
+  };
+  struct Contained_in_affine_hull_d {
+    template <typename It>
+    bool operator()(It first, It last, const Point_d& p) const {
+      return K4().contained_in_affine_hull_d_object()(k4_iterator(first), k4_iterator(last), p.p);
+    }
+  };
+  struct Compare_lexicographically_d {
+    CGAL::Comparison_result operator()(const Point_d& a, const Point_d& b) const {
+      return K4().compare_lexicographically_d_object()(a.p, b.p);
+    }
+  };
+
+  Orientation_d orientation_d_object() const { return Orientation_d{rows}; }
+  Construct_flat_orientation_d construct_flat_orientation_d_object() const { return {}; }
+  In_flat_orientation_d in_flat_orientation_d_object() const { return {}; }
+  Contained_in_affine_hull_d contained_in_affine_hull_d_object() const { return {}; }
+  Compare_lexicographically_d compare_lexicographically_d_object() const { return {}; }
+};
+
+using HullVertex = CGAL::Triangulation_vertex<DualTraits, std::uint32_t>;   // data: unused
+using HullCell = CGAL::Triangulation_full_cell<DualTraits, std::uint32_t>;  // data: cell id
+using HullTds = CGAL::Triangulation_data_structure<CGAL::Dimension_tag<4>, HullVertex, HullCell>;
+using Hull = CGAL::Triangulation<DualTraits, HullTds>;
 
 static_assert(std::is_same_v<CGAL::internal::Exact_field_selector<double>::Type, mpq_class>,
               "convex_medial_axis builds K4::FT from mpq_class: CGAL must be configured with "
@@ -134,9 +260,9 @@ Error build_polytope(const Scene& scene, Polytope& poly) {
     const voronoi::Tri& tri = scene.triangles[t];
     for (std::uint32_t v : tri) {
       if (v >= nv) {
-        return triangle_error(scene, Status::kBadIndex, t,
-                              "vertex index " + std::to_string(v) + " out of range [0, " +
-                                  std::to_string(nv) + ")");
+        return triangle_error(
+            scene, Status::kBadIndex, t,
+            "vertex index " + std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")");
       }
       used[v] = 1;
     }
@@ -291,17 +417,21 @@ Error build_polytope(const Scene& scene, Polytope& poly) {
   // twice (a branched double cover) exist and must be refused.
   {
     const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[0]];
-    const Vec3 x0 = (scene.vertices[tri[0]] + scene.vertices[tri[1]] + scene.vertices[tri[2]] +
-                     scene.vertices[poly.inside_vertex]) /
-                    4.0;
+    const Vec3 x0 = 0.25 * scene.vertices[tri[0]] + 0.25 * scene.vertices[tri[1]] +
+                    0.25 * scene.vertices[tri[2]] + 0.25 * scene.vertices[poly.inside_vertex];
     double total = 0.0;
     for (const voronoi::Tri& t : scene.triangles) {
-      const Vec3 a = scene.vertices[t[0]] - x0;
-      const Vec3 b = scene.vertices[t[1]] - x0;
-      const Vec3 c = scene.vertices[t[2]] - x0;
-      const double la = a.norm(), lb = b.norm(), lc = c.norm();
+      // Van Oosterom and Strackee on unit vectors (the solid angle is scale-free; dividing by
+      // the largest component first avoids under- and overflow in the norm).
+      auto unit = [&](const Vec3& p) {
+        const Vec3 d = p - x0;
+        return (d / d.cwiseAbs().maxCoeff()).normalized();
+      };
+      const Vec3 a = unit(scene.vertices[t[0]]);
+      const Vec3 b = unit(scene.vertices[t[1]]);
+      const Vec3 c = unit(scene.vertices[t[2]]);
       const double num = a.dot(b.cross(c));
-      const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+      const double den = 1.0 + a.dot(b) + a.dot(c) + b.dot(c);
       total += 2.0 * std::atan2(num, den);
     }
     const double wraps = total / (4.0 * std::numbers::pi);
@@ -318,17 +448,36 @@ Error build_polytope(const Scene& scene, Polytope& poly) {
 // Exact facet planes and the square root of |n|^2 (docs/convex-medial-axis.md, "The square
 // root").
 
+// A hyperplane of Q as a primitive integer row: c . (x, t) <= b. Integer rows keep the exact
+// tests cheap (no gcd in products); every input coordinate is a dyadic rational, so the rows of
+// the facet planes are integer after scaling by a power of two.
 struct Hyperplane {
-  std::array<Q, 4> c;  // a . (x, t) <= b
-  Q b;
+  std::array<Z, 4> c;
+  Z b;
 };
+
+// The same halfspace as c . y <= b with primitive integer coefficients.
+Hyperplane integer_row(const std::array<Q, 4>& c, const Q& b) {
+  Z l = b.get_den();
+  for (const Q& q : c) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), q.get_den_mpz_t());
+  Hyperplane h;
+  for (int k = 0; k < 4; ++k) h.c[k] = c[k].get_num() * (l / c[k].get_den());
+  h.b = b.get_num() * (l / b.get_den());
+  Z g = abs(h.b);
+  for (const Z& x : h.c) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), x.get_mpz_t());
+  if (g > 1) {
+    for (Z& x : h.c) mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), g.get_mpz_t());
+    mpz_divexact(h.b.get_mpz_t(), h.b.get_mpz_t(), g.get_mpz_t());
+  }
+  return h;
+}
 
 // Square-class fingerprint of a positive integer m: for each of the first odd primes p, the
 // parity of v_p(m) and the Legendre symbol of m / p^v_p(m) modulo p, plus the parity of v_2(m).
 // Two integers whose product is a perfect square have equal fingerprints.
 std::pair<std::uint64_t, unsigned> square_class_fingerprint(const Z& m) {
-  static constexpr unsigned kPrimes[] = {3,  5,  7,  11, 13, 17, 19, 23, 29, 31,  37,
-                                         41, 43, 47, 53, 59, 61, 67, 71, 73, 79,  83,
+  static constexpr unsigned kPrimes[] = {3,  5,  7,   11,  13,  17,  19,  23,  29,  31, 37,
+                                         41, 43, 47,  53,  59,  61,  67,  71,  73,  79, 83,
                                          89, 97, 101, 103, 107, 109, 113, 127, 131, 137};
   std::uint64_t key = 0;
   Z unit;
@@ -354,6 +503,32 @@ struct FacetPlanes {
   std::size_t square_classes = 0;
 };
 
+// sqrt(r) rounded to a double (relative error below 2^-52), as a rational; no overflow for
+// integers beyond the double range.
+Q rounded_sqrt(const Z& r) {
+  long e;
+  double m = mpz_get_d_2exp(&e, r.get_mpz_t());  // r ~ m 2^e, m in [0.5, 1)
+  if (e % 2 != 0) {
+    m *= 2.0;
+    e -= 1;
+  }
+  Q out(std::sqrt(m));
+  if (e >= 0) {
+    mpq_mul_2exp(out.get_mpq_t(), out.get_mpq_t(), static_cast<mp_bitcnt_t>(e / 2));
+  } else {
+    mpq_div_2exp(out.get_mpq_t(), out.get_mpq_t(), static_cast<mp_bitcnt_t>(-e / 2));
+  }
+  return out;
+}
+
+// x / y for integers of any size, as a double.
+double ratio(const Z& x, const Q& y) {
+  const Q q = Q(x) / y;
+  return q.get_d();
+}
+
+// Facet f: N . x + s t <= N . p with N the primitive integer normal (canonical for the facet's
+// direction, whichever triangle represents it), s ~ |N| (docs: "The square root").
 void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
   const std::size_t nf = poly.facet_triangle.size();
   out.planes.resize(nf + 1);
@@ -361,9 +536,8 @@ void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
   out.offset.resize(nf);
 
   struct SquareClass {
-    Q r;       // |n|^2 of the representative
-    Z m;       // numerator * denominator of r
-    Q sigma;   // the rounded square root of r (a double, as a rational)
+    Z r;      // |N|^2 of the representative
+    Q sigma;  // sqrt(r) rounded to a double, as a rational
   };
   std::vector<SquareClass> classes;
   std::map<std::pair<std::uint64_t, unsigned>, std::vector<std::size_t>> by_fingerprint;
@@ -376,23 +550,14 @@ void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
       ab[k] = Q(scene.vertices[tri[1]][k]) - a[k];
       ac[k] = Q(scene.vertices[tri[2]][k]) - a[k];
     }
-    std::array<Q, 3> n = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
-                          ab[0] * ac[1] - ab[1] * ac[0]};
-    // Canonical scale: the largest component has magnitude 1, so the normal (and r below)
-    // depends only on the facet's direction, not on the triangle that represents it.
-    int big = 0;
-    for (int k = 1; k < 3; ++k) {
-      if (abs(n[k]) > abs(n[big])) big = k;
-    }
-    const Q scale = abs(n[big]);
-    for (Q& x : n) x /= scale;
-    const Q r = n[0] * n[0] + n[1] * n[1] + n[2] * n[2];
-    const Q b = n[0] * a[0] + n[1] * a[1] + n[2] * a[2];
+    const std::array<Q, 4> n = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
+                                ab[0] * ac[1] - ab[1] * ac[0], Q(0)};
+    const Hyperplane prim = integer_row(n, Q(0));  // primitive integer normal (b = 0)
+    const std::array<Z, 3> N = {prim.c[0], prim.c[1], prim.c[2]};
+    const Z r = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
 
-    // s ~ sqrt(r), exact ratio within a square class (see the docs).
-    const Z m = r.get_num() * r.get_den();
-    const auto fp = square_class_fingerprint(m);
-    std::vector<std::size_t>& candidates = by_fingerprint[fp];
+    // s ~ sqrt(r), with exact ratios inside a square class.
+    std::vector<std::size_t>& candidates = by_fingerprint[square_class_fingerprint(r)];
     Q s;
     bool found = false;
     for (std::size_t ci : candidates) {
@@ -402,13 +567,11 @@ void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
         found = true;
         break;
       }
-      const Z prod = m * sc.m;
+      const Z prod = r * sc.r;
       if (mpz_perfect_square_p(prod.get_mpz_t())) {
-        const Q ratio = r / sc.r;  // a rational square
-        Z num, den;
-        mpz_sqrt(num.get_mpz_t(), ratio.get_num_mpz_t());
-        mpz_sqrt(den.get_mpz_t(), ratio.get_den_mpz_t());
-        s = sc.sigma * Q(num, den);
+        Z root;
+        mpz_sqrt(root.get_mpz_t(), prod.get_mpz_t());
+        s = sc.sigma * Q(root, sc.r);  // sqrt(r / r_rep) = sqrt(r r_rep) / r_rep
         found = true;
         break;
       }
@@ -416,47 +579,60 @@ void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
     if (!found) {
       SquareClass sc;
       sc.r = r;
-      sc.m = m;
-      sc.sigma = Q(std::sqrt(r.get_d()));
+      sc.sigma = rounded_sqrt(r);
       s = sc.sigma;
       candidates.push_back(classes.size());
       classes.push_back(std::move(sc));
     }
-    out.planes[f].c = {n[0], n[1], n[2], s};
-    out.planes[f].b = b;
-    const double len = std::sqrt(r.get_d());
-    out.unit_normal[f] = Eigen::Vector3d(n[0].get_d(), n[1].get_d(), n[2].get_d()) / len;
-    out.offset[f] = b.get_d() / len;
+    const Q b = Q(N[0]) * a[0] + Q(N[1]) * a[1] + Q(N[2]) * a[2];
+    out.planes[f] = integer_row({Q(N[0]), Q(N[1]), Q(N[2]), s}, b);
+    const Q len = rounded_sqrt(r);
+    out.unit_normal[f] = Eigen::Vector3d(ratio(N[0], len), ratio(N[1], len), ratio(N[2], len));
+    out.offset[f] = Q(b / len).get_d();
   }
-  out.planes[nf].c = {Q(0), Q(0), Q(0), Q(-1)};
-  out.planes[nf].b = Q(0);
+  out.planes[nf].c = {Z(0), Z(0), Z(0), Z(-1)};
+  out.planes[nf].b = Z(0);
   out.square_classes = classes.size();
 }
 
-// Solves the 4x4 system rows[i] . y = rhs[i] exactly; false when singular.
-bool solve4(std::array<std::array<Q, 5>, 4> m, std::array<Q, 4>& y) {
-  for (int col = 0; col < 4; ++col) {
-    int piv = -1;
-    for (int r = col; r < 4; ++r) {
-      if (sgn(m[r][col]) != 0) {
-        piv = r;
-        break;
-      }
-    }
-    if (piv < 0) return false;
-    std::swap(m[col], m[piv]);
-    for (int r = col + 1; r < 4; ++r) {
-      if (sgn(m[r][col]) == 0) continue;
-      const Q factor = m[r][col] / m[col][col];
-      for (int k = col; k < 5; ++k) m[r][k] -= factor * m[col][k];
-    }
+Z det3(const std::array<std::array<const Z*, 4>, 4>& m, int r0, int r1, int r2, int c0, int c1,
+       int c2) {
+  return *m[r0][c0] * (*m[r1][c1] * *m[r2][c2] - *m[r1][c2] * *m[r2][c1]) -
+         *m[r0][c1] * (*m[r1][c0] * *m[r2][c2] - *m[r1][c2] * *m[r2][c0]) +
+         *m[r0][c2] * (*m[r1][c0] * *m[r2][c1] - *m[r1][c1] * *m[r2][c0]);
+}
+
+Z det4(const std::array<std::array<const Z*, 4>, 4>& m) {
+  return *m[0][0] * det3(m, 1, 2, 3, 1, 2, 3) - *m[0][1] * det3(m, 1, 2, 3, 0, 2, 3) +
+         *m[0][2] * det3(m, 1, 2, 3, 0, 1, 3) - *m[0][3] * det3(m, 1, 2, 3, 0, 1, 2);
+}
+
+// The common point y = X / D (D > 0) of four hyperplanes c . y = b, by Cramer's rule in
+// integers; false when they are dependent.
+bool intersect4(const std::array<const Hyperplane*, 4>& rows, std::array<Z, 4>& X, Z& D) {
+  std::array<std::array<const Z*, 4>, 4> m;
+  for (int r = 0; r < 4; ++r) {
+    for (int k = 0; k < 4; ++k) m[r][k] = &rows[r]->c[k];
   }
-  for (int r = 3; r >= 0; --r) {
-    Q acc = m[r][4];
-    for (int k = r + 1; k < 4; ++k) acc -= m[r][k] * y[k];
-    y[r] = acc / m[r][r];
+  D = det4(m);
+  if (sgn(D) == 0) return false;
+  for (int k = 0; k < 4; ++k) {
+    auto mk = m;
+    for (int r = 0; r < 4; ++r) mk[r][k] = &rows[r]->b;
+    X[k] = det4(mk);
+  }
+  if (sgn(D) < 0) {
+    D = -D;
+    for (Z& x : X) x = -x;
   }
   return true;
+}
+
+// True when the point X / D lies on the hyperplane h.
+bool passes_through(const Hyperplane& h, const std::array<Z, 4>& X, const Z& D) {
+  Z acc = h.c[0] * X[0];
+  for (int k = 1; k < 4; ++k) acc += h.c[k] * X[k];
+  return acc == h.b * D;
 }
 
 std::vector<std::uint32_t> sorted_intersection(const std::vector<std::uint32_t>& a,
@@ -507,6 +683,19 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
   //    c . y <= d with d > 0 then has the dual point c / d, and the facets of the hull of the
   //    dual points are the vertices of Q.
   const auto hull_start = std::chrono::steady_clock::now();
+  // x0: the centroid of a tetrahedron inside the polytope, rounded to a dyadic grid with few
+  // bits (small coordinates keep the exact fallbacks cheap) as long as it stays strictly inside.
+  // t0: a power of two below half the smallest depth of x0. All exact.
+  // Returns Q, not a gmpxx expression template (that would refer to dead temporaries).
+  auto slack_at = [&](const Hyperplane& h, const std::array<Q, 3>& x) -> Q {
+    return Q(h.b) - (Q(h.c[0]) * x[0] + Q(h.c[1]) * x[1] + Q(h.c[2]) * x[2]);
+  };
+  auto strictly_inside = [&](const std::array<Q, 3>& x) {
+    for (std::uint32_t f = 0; f < nf; ++f) {
+      if (sgn(slack_at(fp.planes[f], x)) <= 0) return false;
+    }
+    return true;
+  };
   std::array<Q, 3> x0;
   {
     const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[0]];
@@ -515,26 +704,79 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
                Q(scene.vertices[tri[2]][k]) + Q(scene.vertices[poly.inside_vertex][k])) /
               4;
     }
+    const double diagonal = scene.diagonal();
+    const int scale = std::isnormal(diagonal) ? std::ilogb(diagonal) : 0;
+    for (int bits = 16; bits <= 48 && std::isnormal(diagonal); bits += 16) {
+      std::array<Q, 3> rounded;
+      bool finite = true;
+      for (int k = 0; k < 3; ++k) {
+        const double v =
+            std::ldexp(std::nearbyint(std::ldexp(x0[k].get_d(), bits - scale)), scale - bits);
+        finite = finite && std::isfinite(v);
+        if (finite) rounded[k] = Q(v);
+      }
+      if (finite && strictly_inside(rounded)) {
+        x0 = rounded;
+        break;
+      }
+    }
   }
   std::vector<Q> slack(nf);
-  Q t0;
+  Q min_depth;
   for (std::uint32_t f = 0; f < nf; ++f) {
-    const Hyperplane& h = fp.planes[f];
-    slack[f] = h.b - (h.c[0] * x0[0] + h.c[1] * x0[1] + h.c[2] * x0[2]);
+    slack[f] = slack_at(fp.planes[f], x0);
     if (sgn(slack[f]) <= 0) {
       return fail(scene_error(scene, Status::kInternal, "interior point is not interior"));
     }
-    const Q depth = slack[f] / h.c[3];
-    if (f == 0 || depth < t0) t0 = depth;
+    const Q depth = slack[f] / Q(fp.planes[f].c[3]);
+    if (f == 0 || depth < min_depth) min_depth = depth;
   }
-  t0 /= 2;
+  Q t0 = min_depth / 4;
+  if (const double md = min_depth.get_d(); std::isnormal(md)) {
+    const double power = std::ldexp(1.0, std::ilogb(md) - 2);  // <= md / 4 <= min_depth / 4
+    if (power > 0) t0 = Q(power);
+  }
+  // Dual points c / d with d = b - c . (x0, t0) > 0 (the t >= 0 row has c = (0, 0, 0, -1),
+  // b = 0, so d = t0).
   std::vector<K4::Point_d> dual(nf + 1);
+  DualRows rows;
+  rows.exact.resize(nf + 1);
+  rows.approx.resize(nf + 1);
   for (std::uint32_t f = 0; f <= nf; ++f) {
     const Hyperplane& h = fp.planes[f];
-    const Q d = f < nf ? slack[f] - h.c[3] * t0 : t0;
+    const Q d = f < nf ? slack[f] - Q(h.c[3]) * t0 : t0;
     std::array<K4::FT, 4> z;
-    for (int k = 0; k < 4; ++k) z[k] = K4::FT(Q(h.c[k] / d));
+    for (int k = 0; k < 4; ++k) z[k] = K4::FT(Q(Q(h.c[k]) / d));
     dual[f] = K4::Point_d(z.begin(), z.end());
+    // w = (c, d) * den(d): an integer row (c is integer, d a dyadic rational).
+    std::array<Z, 5>& w = rows.exact[f];
+    for (int k = 0; k < 4; ++k) w[k] = h.c[k] * d.get_den();
+    w[4] = d.get_num();
+    long e = 0;
+    for (const Z& x : w) {
+      if (sgn(x) != 0) {
+        long ex;
+        mpz_get_d_2exp(&ex, x.get_mpz_t());
+        e = std::max(e, ex);
+      }
+    }
+    for (int k = 0; k < 5; ++k) {
+      // The scaled entry w_k 2^-e lies between its truncated mantissa and the next double away
+      // from zero (entries too small to scale exactly get a conservative tiny interval).
+      long ex;
+      const double mant = mpz_get_d_2exp(&ex, w[k].get_mpz_t());  // |mant| in [0.5, 1)
+      Interval& out = rows.approx[f][k];
+      if (mant == 0.0) {
+        out = Interval(0.0);
+      } else if (ex - e < -1000) {
+        const double tiny = std::ldexp(1.0, -1000);
+        out = mant > 0 ? Interval(0.0, tiny) : Interval(-tiny, 0.0);
+      } else {
+        const double lo = std::ldexp(mant, static_cast<int>(ex - e));
+        const double hi = std::nextafter(lo, mant > 0 ? 2.0 : -2.0);
+        out = mant > 0 ? Interval(lo, hi) : Interval(hi, lo);
+      }
+    }
   }
 
   std::vector<std::size_t> order(nf + 1);  // size_t: the key type of the point map
@@ -544,11 +786,14 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
     CGAL::Spatial_sort_traits_adapter_d<K4, PointMap> sort_traits(CGAL::make_property_map(dual));
     CGAL::spatial_sort(order.begin(), order.end(), sort_traits);
   }
-  Hull hull(4);
+  DualTraits traits;
+  traits.rows = &rows;
+  Hull hull(4, traits);
   Hull::Full_cell_handle hint;
   for (std::size_t i = 0; i < order.size(); ++i) {
-    const Hull::Vertex_handle v = hull.insert(dual[order[i]], hint);
-    v->data() = static_cast<std::uint32_t>(order[i]);
+    const std::uint32_t id = static_cast<std::uint32_t>(order[i]);
+    const Hull::Vertex_handle v = hull.insert(DualPoint{dual[id], id}, hint);
+    v->data() = id;
     hint = v->full_cell();
     if ((i & 63) == 63 && !report(0.1 + 0.7 * static_cast<double>(i) / order.size())) {
       return cancelled();
@@ -582,41 +827,59 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
   }
   const std::size_t nc = cells.size();
   st.hull_boundary_simplices = nc;
-  UnionFind cell_uf(nc);
+  // Merge the boundary simplices into true facets of the dual hull, one per vertex v of Q: from
+  // a simplex, compute v exactly (its four hyperplanes), then walk across ridges to every
+  // neighbour whose fourth hyperplane also passes through v (an exact integer test: exact
+  // coplanarity of the dual points, without a 5 x 5 rational determinant).
+  std::vector<std::uint32_t> cell_group(nc, kNone);
+  std::vector<std::uint32_t> group_cell;  // first cell of each group
+  std::vector<std::vector<std::uint32_t>> tight;
+  std::vector<std::array<Z, 4>> group_X;  // vertex of Q = X / D
+  std::vector<Z> group_D;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ridge_pairs;  // adjacent boundary cells
-  const K4::Orientation_d orientation = K4().orientation_d_object();
   for (std::uint32_t ci = 0; ci < nc; ++ci) {
     const Hull::Full_cell_handle c = cells[ci];
     for (int i = 0; i <= 4; ++i) {
       if (hull.is_infinite(c->vertex(i))) continue;
-      const Hull::Full_cell_handle n = c->neighbor(i);
-      const std::uint32_t ni = n->data();
-      if (ni <= ci) continue;  // each pair once (n is infinite: it shares the infinite vertex)
-      ridge_pairs.emplace_back(ci, ni);
-      std::array<K4::Point_d, 5> five;
-      int k = 0;
-      for (int j = 0; j <= 4; ++j) {
-        if (!hull.is_infinite(c->vertex(j))) five[k++] = c->vertex(j)->point();
-      }
-      five[4] = n->vertex(c->mirror_index(i))->point();
-      if (orientation(five.begin(), five.end()) == CGAL::ZERO) cell_uf.unite(ci, ni);
+      const std::uint32_t ni = c->neighbor(i)->data();
+      if (ni > ci) ridge_pairs.emplace_back(ci, ni);
     }
   }
-
-  // Groups = vertices of Q, with their tight sets I(v) (hyperplanes through the vertex).
-  std::vector<std::uint32_t> cell_group(nc, kNone);
-  std::vector<std::uint32_t> group_cell;  // first cell of each group
-  std::vector<std::vector<std::uint32_t>> tight;
-  for (std::uint32_t ci = 0; ci < nc; ++ci) {
-    const std::uint32_t r = cell_uf.find(ci);
-    if (cell_group[r] == kNone) {
-      cell_group[r] = static_cast<std::uint32_t>(group_cell.size());
-      group_cell.push_back(ci);
-      tight.emplace_back();
+  std::vector<std::uint32_t> stack;
+  for (std::uint32_t seed = 0; seed < nc; ++seed) {
+    if (cell_group[seed] != kNone) continue;
+    const std::uint32_t g = static_cast<std::uint32_t>(group_cell.size());
+    std::array<const Hyperplane*, 4> rows;
+    for (int r = 0; r < 4; ++r) rows[r] = &fp.planes[cell_ids[seed][r]];
+    std::array<Z, 4> X;
+    Z D;
+    if (!intersect4(rows, X, D)) {
+      return fail(scene_error(scene, Status::kInternal,
+                              "a boundary simplex of the dual hull is degenerate"));
     }
-    cell_group[ci] = cell_group[r];
-    auto& set = tight[cell_group[ci]];
-    set.insert(set.end(), cell_ids[ci].begin(), cell_ids[ci].end());
+    group_cell.push_back(seed);
+    tight.emplace_back();
+    cell_group[seed] = g;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const std::uint32_t a = stack.back();
+      stack.pop_back();
+      tight[g].insert(tight[g].end(), cell_ids[a].begin(), cell_ids[a].end());
+      const Hull::Full_cell_handle c = cells[a];
+      for (int i = 0; i <= 4; ++i) {
+        if (hull.is_infinite(c->vertex(i))) continue;
+        const Hull::Full_cell_handle n = c->neighbor(i);
+        const std::uint32_t ni = n->data();
+        if (cell_group[ni] != kNone) continue;
+        const std::uint32_t extra = n->vertex(c->mirror_index(i))->data();
+        if (passes_through(fp.planes[extra], X, D)) {
+          cell_group[ni] = g;
+          stack.push_back(ni);
+        }
+      }
+    }
+    group_X.push_back(std::move(X));
+    group_D.push_back(std::move(D));
   }
   for (auto& set : tight) {
     std::sort(set.begin(), set.end());
@@ -631,22 +894,15 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
   std::vector<std::uint32_t> vertex_of_group(ng);
   for (std::uint32_t i = 0; i < ng; ++i) vertex_of_group[by_tight[i]] = i;
 
-  // Vertex positions: solve four independent tight hyperplanes exactly, then round.
+  // Vertex positions: the exact X / D, rounded.
   res.vertices.resize(ng);
   res.radius.resize(ng);
   res.vertex_facets.resize(ng);
   for (std::uint32_t g = 0; g < ng; ++g) {
-    const std::array<std::uint32_t, 4>& ids = cell_ids[group_cell[g]];
-    std::array<std::array<Q, 5>, 4> m;
-    for (int r = 0; r < 4; ++r) {
-      const Hyperplane& h = fp.planes[ids[r]];
-      for (int k = 0; k < 4; ++k) m[r][k] = h.c[k];
-      m[r][4] = h.b;
-    }
     std::array<Q, 4> y;
-    if (!solve4(m, y)) {
-      return fail(scene_error(scene, Status::kInternal, "a boundary simplex of the dual hull is "
-                                                        "degenerate"));
+    for (int k = 0; k < 4; ++k) {
+      y[k] = Q(group_X[g][k], group_D[g]);
+      y[k].canonicalize();
     }
     const std::uint32_t v = vertex_of_group[g];
     res.vertices[v] = Eigen::Vector3d(y[0].get_d(), y[1].get_d(), y[2].get_d());

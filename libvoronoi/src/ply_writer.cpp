@@ -14,7 +14,8 @@ namespace voronoi {
 
 namespace {
 
-constexpr std::uint64_t kMaxCount = static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max());
+constexpr std::uint64_t kMaxCount =
+    static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max());
 
 Error invalid(std::string message) {
   Error e;
@@ -29,18 +30,22 @@ std::size_t value_count(const PlyValues& v) {
 
 const char* type_name(const PlyValues& v) {
   switch (v.index()) {
-    case 0: return "int";
-    case 1: return "uint";
-    case 2: return "float";
-    default: return "double";
+    case 0:
+      return "int";
+    case 1:
+      return "uint";
+    case 2:
+      return "float";
+    default:
+      return "double";
   }
 }
 
 bool valid_name(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
     if (!ok) return false;
   }
   return true;

@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/PLY.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
@@ -444,6 +445,31 @@ TEST(ConvexMedialAxis, HexagonalPrism) {
   EXPECT_TRUE(check_convex_medial_axis(s, r, 0));
 }
 
+// Scaling by a power of two is exact in doubles, and so is the whole computation: the medial axis
+// of the scaled polytope is the scaled medial axis, bit for bit, from 2^-600 to 2^600.
+TEST(ConvexMedialAxis, PowerOfTwoScalingIsBitExact) {
+  const Scene s = random_polytope(99, 1);
+  const ConvexMedialAxisResult r = run(s);
+  ASSERT_TRUE(r.error.ok()) << r.error.describe();
+  for (int k : {-600, -300, 300, 600}) {
+    SCOPED_TRACE("scale 2^" + std::to_string(k));
+    Scene scaled = s;
+    for (Vector3d& v : scaled.vertices) {
+      for (int a = 0; a < 3; ++a) v[a] = std::ldexp(v[a], k);
+    }
+    const ConvexMedialAxisResult rs = run(scaled);
+    ASSERT_TRUE(rs.error.ok()) << rs.error.describe();
+    ASSERT_EQ(rs.vertices.size(), r.vertices.size());
+    ASSERT_EQ(rs.sheets.size(), r.sheets.size());
+    ASSERT_EQ(rs.seams.size(), r.seams.size());
+    for (std::size_t v = 0; v < r.vertices.size(); ++v) {
+      for (int a = 0; a < 3; ++a) ASSERT_EQ(rs.vertices[v][a], std::ldexp(r.vertices[v][a], k));
+      ASSERT_EQ(rs.radius[v], std::ldexp(r.radius[v], k));
+    }
+    if (std::abs(k) <= 300) EXPECT_TRUE(check_convex_medial_axis(scaled, rs, 99));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // 200 random convex polytopes.
 
@@ -454,8 +480,7 @@ TEST(ConvexMedialAxis, RandomPolytopes) {
     const std::uint64_t seed = base + i;
     const int kind = i % 5;
     const Scene s = random_polytope(seed, kind);
-    SCOPED_TRACE("random polytope seed " + std::to_string(seed) + " kind " +
-                 std::to_string(kind));
+    SCOPED_TRACE("random polytope seed " + std::to_string(seed) + " kind " + std::to_string(kind));
     const ConvexMedialAxisResult r = run(s);
     ASSERT_TRUE(r.error.ok()) << "seed " << seed << ": " << r.error.describe();
     ASSERT_TRUE(check_convex_medial_axis(s, r, seed)) << "seed " << seed;
@@ -487,7 +512,7 @@ void expect_refused(const Scene& s, Status status, const std::string& why) {
 
 TEST(ConvexMedialAxis, LShapeIsRefused) {
   const std::vector<Eigen::Vector2d> l = {{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}};
-  const Scene s = prism(l, 3, 1.0, "lshape.off");  // caps fanned from the reflex corner
+  const Scene s = prism(l, 3, 1.0, "lshape.off");             // caps fanned from the reflex corner
   ASSERT_NEAR(vorotet_test::enclosed_volume(s), 3.0, 1e-12);  // a valid closed solid
   expect_refused(s, Status::kNotConvex, "L-shape");
 }
@@ -653,9 +678,8 @@ TEST(PlyWriter, EncodesVerticesFacesEdgesWithProperties) {
   EXPECT_EQ(h.elements[0], std::make_pair(std::string("vertex"), std::size_t{4}));
   EXPECT_EQ(h.elements[1], std::make_pair(std::string("face"), std::size_t{2}));
   EXPECT_EQ(h.elements[2], std::make_pair(std::string("edge"), std::size_t{1}));
-  EXPECT_EQ(h.properties.at("vertex"),
-            (std::vector<std::string>{"double x", "double y", "double z", "double radius",
-                                      "float weight"}));
+  EXPECT_EQ(h.properties.at("vertex"), (std::vector<std::string>{"double x", "double y", "double z",
+                                                                 "double radius", "float weight"}));
   EXPECT_EQ(h.properties.at("face"),
             (std::vector<std::string>{"list uchar int vertex_indices", "uint facet_a", "int tag"}));
   EXPECT_EQ(h.properties.at("edge"),
@@ -715,6 +739,29 @@ TEST(PlyWriter, RefusesInvalidSoups) {
   bad = soup;
   bad.vertices[0].x() = std::numeric_limits<double>::infinity();
   EXPECT_EQ(voronoi::encode_ply(bad, bytes).status, Status::kInvalidArgument);
+}
+
+// An independent reader (CGAL's PLY parser) reads the sheets back: same points, same polygons.
+TEST(PlyWriter, ReadableByCgalPlyReader) {
+  const Scene s = box({0, 0, 0}, {1, 2, 3}, "box123.off");
+  const ConvexMedialAxisResult r = run(s);
+  ASSERT_TRUE(r.error.ok());
+  std::string bytes;
+  ASSERT_TRUE(voronoi::encode_ply(medial::sheets_to_ply(r), bytes).ok());
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<K::Point_3> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  std::istringstream in(bytes, std::ios::binary);
+  ASSERT_TRUE(CGAL::IO::read_PLY(in, points, polygons));
+  ASSERT_EQ(points.size(), r.vertices.size());
+  for (std::size_t v = 0; v < points.size(); ++v) {
+    EXPECT_EQ(Vector3d(points[v].x(), points[v].y(), points[v].z()), r.vertices[v]);
+  }
+  ASSERT_EQ(polygons.size(), r.sheets.size());
+  for (std::size_t f = 0; f < polygons.size(); ++f) {
+    EXPECT_EQ(std::vector<std::uint32_t>(polygons[f].begin(), polygons[f].end()),
+              r.sheets[f].corners);
+  }
 }
 
 TEST(PlyWriter, WritesAtomicallyAndReportsIoErrors) {

@@ -46,17 +46,17 @@ struct ConvexMedialSeam {
 /// Counts and timings of one call.
 struct ConvexMedialAxisStats {
   std::uint64_t input_triangles = 0;
-  std::uint64_t facets = 0;              ///< polytope facets after exact coplanar merging
-  std::uint64_t polytope_vertices = 0;   ///< medial vertices with radius 0 (corners of the polytope)
-  std::uint64_t polytope_edges = 0;      ///< 1-faces of Q on t = 0
+  std::uint64_t facets = 0;             ///< polytope facets after exact coplanar merging
+  std::uint64_t polytope_vertices = 0;  ///< medial vertices with radius 0 (corners of the polytope)
+  std::uint64_t polytope_edges = 0;     ///< 1-faces of Q on t = 0
   std::uint64_t sheets = 0;
   std::uint64_t seams = 0;
-  std::uint64_t junctions = 0;           ///< medial vertices with radius > 0
-  std::uint64_t degenerate_junctions = 0;  ///< junctions equidistant to more than four facets
+  std::uint64_t junctions = 0;                ///< medial vertices with radius > 0
+  std::uint64_t degenerate_junctions = 0;     ///< junctions equidistant to more than four facets
   std::uint64_t hull_boundary_simplices = 0;  ///< 3-simplices on the boundary of the dual hull
-  std::uint64_t square_root_classes = 0;  ///< distinct square classes of |n|^2 (see the docs)
-  double seconds_check = 0.0;  ///< validation, convexity test and facet merging
-  double seconds_hull = 0.0;   ///< the 4D convex hull
+  std::uint64_t square_root_classes = 0;      ///< distinct square classes of |n|^2 (see the docs)
+  double seconds_check = 0.0;                 ///< validation, convexity test and facet merging
+  double seconds_hull = 0.0;                  ///< the 4D convex hull
   double seconds_faces = 0.0;  ///< merging simplices into faces, vertices, sheets and seams
   double seconds_total = 0.0;
 };
@@ -96,11 +96,13 @@ struct ConvexMedialAxisResult {
 ///   the polytope's faces (fans, diagonals, vertices inside faces or on edges); exactly coplanar
 ///   edge-adjacent triangles are merged into one facet.
 /// Cost: O(F V) for the convexity test (F facets, V vertices), the 4D hull of F + 1 points
-///   (expected O(F log F + K) for K faces of Q, at most O(F^2)), O(K log K) to extract faces.
+///   (expected O(F log F + K) for K faces of Q; K is O(F^2) at worst, linear on random polytopes),
+///   O(K log K) to extract the faces. 0.15 s for 1000 facets (docs/BENCHMARKS.md).
 /// Returns in error.status: kNoTriangles (empty scene), kBadIndex, kNonFiniteCoordinate,
 ///   kNotConvex (with the triangle or vertex that shows it, when there is one: degenerate
 ///   triangle, open or non-manifold edge, inconsistent orientation, several components, a vertex
-///   above a facet plane, no volume, a surface wrapping twice), kCancelled, kInternal, or kOk.
+///   above a facet plane, no volume, a surface wrapping twice), kInvalidArgument (more than 2^30
+///   triangles), kCancelled, kInternal, or kOk. The stats hold what was done before a failure.
 ConvexMedialAxisResult convex_medial_axis(const voronoi::Scene& scene,
                                           const ConvexMedialAxisOptions& options = {});
 

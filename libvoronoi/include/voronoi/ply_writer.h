@@ -42,13 +42,13 @@ enum class PlyCoordinates {
 /// Leave face_offsets empty for no faces (the `face` element is then omitted); leave edges
 /// empty for no edges (the `edge` element is then omitted).
 struct PlySoup {
-  std::vector<Eigen::Vector3d> vertices;         ///< #V positions
+  std::vector<Eigen::Vector3d> vertices;  ///< #V positions
   PlyCoordinates coordinates = PlyCoordinates::kDouble;
-  std::vector<PlyProperty> vertex_properties;    ///< each holds #V values
+  std::vector<PlyProperty> vertex_properties;  ///< each holds #V values
 
-  std::vector<std::uint32_t> face_offsets;       ///< #F+1 offsets into face_indices, [0] == 0
-  std::vector<std::uint32_t> face_indices;       ///< corners, indices into vertices
-  std::vector<PlyProperty> face_properties;      ///< each holds #F values
+  std::vector<std::uint32_t> face_offsets;   ///< #F+1 offsets into face_indices, [0] == 0
+  std::vector<std::uint32_t> face_indices;   ///< corners, indices into vertices
+  std::vector<PlyProperty> face_properties;  ///< each holds #F values
 
   std::vector<std::array<std::uint32_t, 2>> edges;  ///< #E pairs of vertex indices
   std::vector<PlyProperty> edge_properties;         ///< each holds #E values
