@@ -413,6 +413,8 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
   voronoi::FieldStats stats;
   if (o.method == "ours") {
     timing.run(o.repeats, [&](int) {
+      values.clear();  // the previous run's field must not count towards this run's peak
+      values.shrink_to_fit();
       voronoi::DistanceFieldOptions opt;
       opt.grid = g;
       opt.threads = o.threads;
