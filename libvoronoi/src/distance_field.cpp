@@ -96,28 +96,8 @@ void advance(Context& cx, std::size_t samples) {
   }
 }
 
-// Nearest site of p among `list` (which holds its label): same kernel and tie-break as the
-// brute force, hence the same answer bit for bit.
-struct Best {
-  double sq = std::numeric_limits<double>::infinity();
-  SiteId site = kNoSite;
-  SiteKind kind = SiteKind::kFace;
-  Vec3 point = Vec3::Zero();
-};
-Best nearest_in(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p) {
-  Best b;
-  for (SiteId id : list) {
-    double s;
-    Vec3 q;
-    if (!sites.candidate(id, p, s, q)) continue;
-    const SiteKind k = sites.kind(id);
-    if (b.site == kNoSite || label_less(s, k, id, b.sq, b.kind, b.site)) b = {s, id, k, q};
-  }
-  return b;
-}
-
 // -1 inside, +1 outside.
-int side_of(const Context& cx, const Vec3& p, const Best& b) {
+int side_of(const Context& cx, const Vec3& p, const SiteCandidate& b) {
   if (cx.opt.sign == SignMethod::kPseudonormal) {
     return (p - b.point).dot(cx.sites.pseudonormal(b.site)) < 0.0 ? -1 : 1;
   }
@@ -135,7 +115,7 @@ void corners_of(const GridSpec& g, const IBox& b, Vec3 (&c)[8]) {
 void fill_background(Context& cx, const IBox& b, const Vec3& probe, std::span<const SiteId> list) {
   float v = cx.out.background;
   if (cx.opt.signed_field) {
-    const Best best = nearest_in(cx.sites, list, probe);
+    const SiteCandidate best = cx.sites.nearest_among(list, probe);
     if (side_of(cx, probe, best) < 0) v = -v;
   }
   const auto& d = cx.out.grid.dims;
@@ -155,7 +135,7 @@ void evaluate_leaf(Context& cx, const IBox& b, std::span<const SiteId> list) {
     for (int j = b.lo[1]; j < b.hi[1]; ++j) {
       for (int i = b.lo[0]; i < b.hi[0]; ++i) {
         const Vec3 p = g.point(i, j, k);
-        const Best best = nearest_in(cx.sites, list, p);
+        const SiteCandidate best = cx.sites.nearest_among(list, p);
         const std::size_t idx = (std::size_t(k) * g.dims[1] + j) * g.dims[0] + i;
         double d = std::sqrt(best.sq);
         if (d > cx.band_length) {

@@ -13,27 +13,7 @@ namespace voronoi {
 
 namespace {
 
-struct Best {
-  double sq = std::numeric_limits<double>::infinity();
-  SiteId site = kNoSite;
-  SiteKind kind = SiteKind::kFace;
-  Vec3 point = Vec3::Zero();
-
-  void offer(const SiteSet& sites, SiteId id, const Vec3& p) {
-    double s;
-    Vec3 q;
-    if (!sites.candidate(id, p, s, q)) return;
-    const SiteKind k = sites.kind(id);
-    if (site == kNoSite || label_less(s, k, id, sq, kind, site)) {
-      sq = s;
-      site = id;
-      kind = k;
-      point = q;
-    }
-  }
-};
-
-Nearest finish(const SiteSet& sites, const Best& b) {
+Nearest finish(const SiteSet& sites, const SiteCandidate& b) {
   Nearest n;
   n.distance = std::sqrt(b.sq);
   n.signed_distance = n.distance;
@@ -48,8 +28,8 @@ Nearest finish(const SiteSet& sites, const Best& b) {
 }  // namespace
 
 Nearest nearest_brute_force(const SiteSet& sites, const Vec3& p) {
-  Best b;
-  for (SiteId id = 0; id < sites.size(); ++id) b.offer(sites, id, p);
+  SiteCandidate b;
+  for (SiteId id = 0; id < sites.size(); ++id) sites.offer(b, id, p);
   return finish(sites, b);
 }
 
@@ -146,8 +126,8 @@ struct NearestQuery::Impl {
     }
   }
 
-  Best query(const SiteSet& sites, const Vec3& p) const {
-    Best b;
+  SiteCandidate query(const SiteSet& sites, const Vec3& p) const {
+    SiteCandidate b;
     std::uint32_t stack[128];
     int top = 0;
     stack[top++] = 0;
@@ -156,7 +136,7 @@ struct NearestQuery::Impl {
       if (box_sq(node.box, p) > b.sq) continue;  // '>' keeps exact ties: they need the tie-break
       if (node.count > 0) {
         for (std::uint32_t i = node.first; i < node.first + node.count; ++i) {
-          b.offer(sites, order[i], p);
+          sites.offer(b, order[i], p);
         }
         continue;
       }
@@ -198,9 +178,8 @@ Nearest NearestQuery::nearest_unsigned(const Vec3& p) const {
     if (leaf != Cell::kNone) {
       // The leaf's set holds the label of every point of the leaf (sound labeling), so the
       // minimum over it is the brute-force answer, bit for bit.
-      Best b;
-      for (SiteId id : impl_->grid->labels(impl_->grid->cells()[leaf])) b.offer(*sites_, id, p);
-      return finish(*sites_, b);
+      return finish(*sites_,
+                    sites_->nearest_among(impl_->grid->labels(impl_->grid->cells()[leaf]), p));
     }
   }
   return finish(*sites_, impl_->query(*sites_, p));

@@ -204,4 +204,20 @@ bool SiteSet::candidate(SiteId id, const Vec3& p, double& sq, Vec3& point) const
   return false;
 }
 
+void SiteSet::offer(SiteCandidate& best, SiteId id, const Vec3& p) const {
+  double sq;
+  Vec3 q;
+  if (!candidate(id, p, sq, q)) return;
+  const SiteKind k = kind(id);
+  if (best.site == kNoSite || label_less(sq, k, id, best.sq, best.kind, best.site)) {
+    best = {sq, id, k, q};
+  }
+}
+
+SiteCandidate SiteSet::nearest_among(std::span<const SiteId> ids, const Vec3& p) const {
+  SiteCandidate best;
+  for (SiteId id : ids) offer(best, id, p);
+  return best;
+}
+
 }  // namespace voronoi

@@ -13,22 +13,12 @@ constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0,
 constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
 Corner nearest_corner(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p) {
+  const SiteCandidate b = sites.nearest_among(list, p);
   Corner c;
   c.position = p;
-  c.sq_distance = std::numeric_limits<double>::infinity();
-  SiteKind kind = SiteKind::kFace;
-  for (SiteId id : list) {
-    double s;
-    Vec3 q;
-    if (!sites.candidate(id, p, s, q)) continue;
-    const SiteKind k = sites.kind(id);
-    if (c.site == kNoSite || label_less(s, k, id, c.sq_distance, kind, c.site)) {
-      c.site = id;
-      c.sq_distance = s;
-      c.closest = q;
-      kind = k;
-    }
-  }
+  c.site = b.site;
+  c.sq_distance = b.sq;
+  c.closest = b.point;
   return c;
 }
 

@@ -149,21 +149,9 @@ WavefrontResult wavefront_labels(const TetGrid& grid) {
   for (std::size_t li = 0; li < leaves.size(); ++li) {
     for (auto c : cells[leaves[li]].corner) {
       if (r.corner_site[c] != kNoSite) continue;
-      double best = std::numeric_limits<double>::infinity();
-      SiteId site = kNoSite;
-      SiteKind kind = SiteKind::kFace;
-      for (SiteId id : r.leaf_labels[li]) {
-        double sq;
-        Vec3 q;
-        if (!sites.candidate(id, corners[c].position, sq, q)) continue;
-        if (site == kNoSite || label_less(sq, sites.kind(id), id, best, kind, site)) {
-          best = sq;
-          site = id;
-          kind = sites.kind(id);
-        }
-      }
-      r.corner_site[c] = site;
-      r.corner_sq_distance[c] = best;
+      const SiteCandidate b = sites.nearest_among(r.leaf_labels[li], corners[c].position);
+      r.corner_site[c] = b.site;
+      r.corner_sq_distance[c] = b.sq;
     }
   }
   return r;

@@ -24,6 +24,14 @@ struct Site {
   std::array<std::uint32_t, 3> v{};
 };
 
+/// The running nearest site of a query point: what every label search keeps.
+struct SiteCandidate {
+  double sq = std::numeric_limits<double>::infinity();  ///< squared distance
+  SiteId site = kNoSite;
+  SiteKind kind = SiteKind::kFace;
+  Vec3 point = Vec3::Zero();  ///< closest point, in the site's relative interior
+};
+
 /// The sites of a scene. Ids: vertices first (site id == scene vertex id), then edges (sorted by
 /// their vertex pair), then faces (in triangle order). A degenerate (zero-area, exact test)
 /// triangle contributes no face site (its edges cover it); duplicated triangles (same vertex
@@ -66,6 +74,13 @@ class SiteSet {
   /// site's relative interior (always for a vertex); `sq`, `point` receive it. Computed from the
   /// site's canonical vertex order, so every caller gets bitwise the same value.
   bool candidate(SiteId id, const Vec3& p, double& sq, Vec3& point) const;
+
+  /// Offers site `id` to the running best for p: taken when its interior candidate exists and
+  /// comes first in label_less order. The one place every label search decides.
+  void offer(SiteCandidate& best, SiteId id, const Vec3& p) const;
+  /// The label of p among `ids` (kNoSite when none has an interior candidate). Equals the
+  /// brute-force label bit for bit whenever `ids` holds it.
+  SiteCandidate nearest_among(std::span<const SiteId> ids, const Vec3& p) const;
 
   /// Unit angle-weighted pseudonormal (Baerentzen & Aanaes) of a site: a face's normal, an edge's
   /// mean of its faces' normals, a vertex's angle-weighted mean. Zero where undefined (an edge
