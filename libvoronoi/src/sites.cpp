@@ -189,6 +189,21 @@ double SiteSet::squared_distance(SiteId id, const Vec3& p) const {
   return 0.0;
 }
 
+Vec3 SiteSet::closest_point(SiteId id, const Vec3& p) const {
+  const Site& s = sites_[id];
+  const auto& X = *vertices_;
+  switch (s.kind) {
+    case SiteKind::kVertex: return X[s.v[0]];
+    case SiteKind::kEdge: {
+      double t = 0.0;
+      squared_distance_segment(p, X[s.v[0]], X[s.v[1]], &t);
+      return X[s.v[0]] + t * (X[s.v[1]] - X[s.v[0]]);
+    }
+    case SiteKind::kFace: return closest_on_triangle(p, X[s.v[0]], X[s.v[1]], X[s.v[2]]).point;
+  }
+  return p;
+}
+
 bool SiteSet::candidate(SiteId id, const Vec3& p, double& sq, Vec3& point) const {
   const Site& s = sites_[id];
   const auto& X = *vertices_;

@@ -100,13 +100,19 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   auto refine = options.refine;
   if (!refine) refine = [](const CellView& v) { return v.labels.size() > 1 && !v.exact(); };
 
+  std::vector<char> settled;
   auto run = [&] {
     for (;;) {
       // 1. Leaves the consumer wants refined (predicate evaluated in parallel, kept in order).
+      //    A leaf the predicate declined is not asked again (the predicate is a pure function
+      //    of the cell view, which stays the same while the cell stays a leaf).
       std::vector<char> want(leaves_.size(), 0);
+      settled.resize(cells_.size(), 0);
       tbb::parallel_for(std::size_t(0), leaves_.size(), [&](std::size_t i) {
         const Cell& c = cells_[leaves_[i]];
-        want[i] = c.depth < max_depth && refine(view(leaves_[i]));
+        if (settled[leaves_[i]] || c.depth >= max_depth) return;
+        want[i] = refine(view(leaves_[i]));
+        if (!want[i]) settled[leaves_[i]] = 1;
       });
       std::vector<std::uint32_t> new_cells;
       new_corners.clear();

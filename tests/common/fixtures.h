@@ -44,4 +44,13 @@ std::uint64_t seed_for(const std::string& test_name, std::uint64_t fallback = 20
 /// Random points in the box grown by `margin` times its diagonal.
 std::vector<Vec3> random_points(const Scene& s, std::size_t n, double margin, std::mt19937_64& rng);
 
+/// The paper's Figure 6 input: three triangles loosely forming a cone. They share the apex
+/// (0, 0, 1); their bases lie on the unit circle at different heights (tilted), with angular gaps
+/// between the triangles. Not closed, not coplanar anywhere.
+Scene cone_triangles();
+
+/// Four thin triangles around the z axis whose inner vertices (+-1, 0, 0), (0, +-1, 0) lie on one
+/// circle: the z axis is a degenerate Voronoi edge (four vertex sites equidistant along it).
+Scene cocircular_triangles();
+
 }  // namespace vorotet_test

@@ -69,6 +69,8 @@ class SiteSet {
 
   /// Squared distance from p to the closure of site `id` (convex and 1-Lipschitz after sqrt).
   double squared_distance(SiteId id, const Vec3& p) const;
+  /// Closest point of the closure of site `id` to p (the point squared_distance measures to).
+  Vec3 closest_point(SiteId id, const Vec3& p) const;
 
   /// Interior candidate: true when the closest point of the site's closure to p lies in the
   /// site's relative interior (always for a vertex); `sq`, `point` receive it. Computed from the

@@ -63,6 +63,7 @@ struct TetGridOptions {
   int base_cubes = 1;        ///< cubes along the longest domain axis at depth 0 (>= 1)
   int max_depth = 24;        ///< bisections below a root tet (3 per halving), <= 60
   /// Refine a leaf while this says yes (and depth < max_depth). Default: refine until exact.
+  /// Must be a pure, thread-safe function of the cell view: each leaf is asked once.
   std::function<bool(const CellView&)> refine;
   int threads = 0;           ///< 0: TBB's default; the grid never depends on it
 };

@@ -1,0 +1,259 @@
+// Flat facets and carriers (DESIGN.md, "Flat facets"), and the pair filters built on them.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "voronoi/polygonize.h"
+#include "voronoi/winding_number.h"
+
+namespace voronoi {
+
+std::string_view to_string(VoronoiFilter f) {
+  switch (f) {
+    case VoronoiFilter::kAll: return "all";
+    case VoronoiFilter::kFaces: return "faces";
+    case VoronoiFilter::kNonIncident: return "non-incident";
+    case VoronoiFilter::kMedial: return "medial";
+    case VoronoiFilter::kObjects: return "objects";
+  }
+  return "?";
+}
+
+std::optional<VoronoiFilter> parse_voronoi_filter(std::string_view name) {
+  for (VoronoiFilter f : {VoronoiFilter::kAll, VoronoiFilter::kFaces, VoronoiFilter::kNonIncident,
+                          VoronoiFilter::kMedial, VoronoiFilter::kObjects}) {
+    if (to_string(f) == name) return f;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+Vec3 face_normal(const SiteSet& sites, SiteId f) {
+  const Site& s = sites.site(f);
+  const Vec3& a = sites.point(s.v[0]);
+  return (sites.point(s.v[1]) - a).cross(sites.point(s.v[2]) - a).normalized();
+}
+
+// Position of vertex `v` in face f's vertex order, or -1.
+int corner_of(const Site& f, std::uint32_t v) {
+  for (int i = 0; i < 3; ++i) {
+    if (f.v[i] == v) return i;
+  }
+  return -1;
+}
+
+}  // namespace
+
+Carriers::Carriers(const SiteSet& sites, double angle_tolerance) : sites_(&sites) {
+  const std::uint32_t nf = sites.num_faces();
+  const SiteId f0 = sites.first_face();
+  std::vector<std::uint32_t> parent(nf);
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::vector<Vec3> normal(nf);
+  for (std::uint32_t i = 0; i < nf; ++i) normal[i] = face_normal(sites, f0 + i);
+
+  // Join faces across manifold edges when coplanar and consistently oriented.
+  for (SiteId e = sites.first_edge(); e < sites.first_face(); ++e) {
+    const auto faces = sites.edge_faces(e);
+    if (faces.size() != 2) continue;
+    const Site& es = sites.site(e);
+    const Site& fa = sites.site(faces[0]);
+    const Site& fb = sites.site(faces[1]);
+    // Consistent orientation: the edge runs in opposite directions in the two faces.
+    const int a0 = corner_of(fa, es.v[0]), a1 = corner_of(fa, es.v[1]);
+    const int b0 = corner_of(fb, es.v[0]), b1 = corner_of(fb, es.v[1]);
+    if (a0 < 0 || a1 < 0 || b0 < 0 || b1 < 0) continue;
+    const bool forward_a = (a0 + 1) % 3 == a1;
+    const bool forward_b = (b0 + 1) % 3 == b1;
+    if (forward_a == forward_b) continue;
+    const Vec3& na = normal[faces[0] - f0];
+    const Vec3& nb = normal[faces[1] - f0];
+    if (!(na.dot(nb) > 0.0) || na.cross(nb).norm() > angle_tolerance) continue;
+    const double len = (sites.point(es.v[1]) - sites.point(es.v[0])).norm();
+    const std::uint32_t far_a = fa.v[3 - a0 - a1], far_b = fb.v[3 - b0 - b1];
+    const Vec3& p = sites.point(es.v[0]);
+    if (std::abs(nb.dot(sites.point(far_a) - p)) > angle_tolerance * len) continue;
+    if (std::abs(na.dot(sites.point(far_b) - p)) > angle_tolerance * len) continue;
+    const std::uint32_t ra = find_root(parent, faces[0] - f0);
+    const std::uint32_t rb = find_root(parent, faces[1] - f0);
+    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+  }
+  // Facet ids in order of their lowest face.
+  face_facet_.assign(nf, 0);
+  std::vector<std::uint32_t> id_of_root(nf, 0xFFFFFFFFu);
+  std::uint32_t facets = 0;
+  for (std::uint32_t i = 0; i < nf; ++i) {
+    const std::uint32_t r = find_root(parent, i);
+    if (id_of_root[r] == 0xFFFFFFFFu) id_of_root[r] = facets++;
+    face_facet_[i] = id_of_root[r];
+  }
+  facet_first_.assign(facets + 1, 0);
+  for (std::uint32_t i = 0; i < nf; ++i) ++facet_first_[face_facet_[i] + 1];
+  for (std::uint32_t k = 0; k < facets; ++k) facet_first_[k + 1] += facet_first_[k];
+  facet_faces_.resize(nf);
+  std::vector<std::uint32_t> fill(facet_first_.begin(), facet_first_.end() - 1);
+  for (std::uint32_t i = 0; i < nf; ++i) facet_faces_[fill[face_facet_[i]]++] = f0 + i;
+
+  // Carriers: faces -> their facet; an edge between two faces of one facet -> that facet; a
+  // vertex all of whose edges are inside one facet -> that facet; everything else -> itself.
+  carrier_.resize(sites.size());
+  for (SiteId id = 0; id < sites.size(); ++id) carrier_[id] = id;
+  for (std::uint32_t i = 0; i < nf; ++i) carrier_[f0 + i] = face_facet_[i] | kFacetBit;
+  for (SiteId e = sites.first_edge(); e < sites.first_face(); ++e) {
+    const auto faces = sites.edge_faces(e);
+    if (faces.size() == 2 && face_facet_[faces[0] - f0] == face_facet_[faces[1] - f0]) {
+      carrier_[e] = face_facet_[faces[0] - f0] | kFacetBit;
+    }
+  }
+  for (SiteId v = 0; v < sites.num_vertices(); ++v) {
+    const auto edges = sites.vertex_edges(v);
+    if (edges.empty()) continue;
+    const std::uint32_t c = carrier_[edges[0]];
+    if (!(c & kFacetBit)) continue;
+    bool all = true;
+    for (SiteId e : edges) all = all && carrier_[e] == c;
+    if (all) carrier_[v] = c;
+  }
+}
+
+std::uint32_t Carriers::facet_of_face(SiteId face) const {
+  return face_facet_[face - sites_->first_face()];
+}
+
+bool Carriers::site_in_facet_closure(SiteId site, std::uint32_t facet) const {
+  switch (sites_->kind(site)) {
+    case SiteKind::kFace: return facet_of_face(site) == facet;
+    case SiteKind::kEdge:
+      for (SiteId f : sites_->edge_faces(site)) {
+        if (facet_of_face(f) == facet) return true;
+      }
+      return false;
+    case SiteKind::kVertex:
+      for (SiteId f : sites_->vertex_faces(site)) {
+        if (facet_of_face(f) == facet) return true;
+      }
+      return false;
+  }
+  return false;
+}
+
+namespace {
+// The face sites whose closure holds `id` (ascending): itself, its faces, or its vertex's faces.
+std::span<const SiteId> closure_faces(const SiteSet& sites, const SiteId& id) {
+  switch (sites.kind(id)) {
+    case SiteKind::kFace: return {&id, 1};
+    case SiteKind::kEdge: return sites.edge_faces(id);
+    case SiteKind::kVertex: return sites.vertex_faces(id);
+  }
+  return {};
+}
+}  // namespace
+
+bool Carriers::incident(SiteId a, SiteId b) const {
+  const std::uint32_t ca = carrier_[a], cb = carrier_[b];
+  if (ca == cb) return true;
+  // Two sites in the closure of one triangle: either one bounds the other, or their regions
+  // never share a sheet of positive area (docs/polygonize.md, "Pairs of one triangle").
+  {
+    const auto fa = closure_faces(*sites_, a);
+    const auto fb = closure_faces(*sites_, b);
+    auto i = fa.begin(), j = fb.begin();
+    while (i != fa.end() && j != fb.end()) {
+      if (*i == *j) return true;
+      if (*i < *j) {
+        ++i;
+      } else {
+        ++j;
+      }
+    }
+  }
+  const bool fa = ca & kFacetBit, fb = cb & kFacetBit;
+  if (fa && fb) return false;  // two different facets: neither closure holds the other (2D)
+  if (fa) return site_in_facet_closure(b, ca & ~kFacetBit);
+  if (fb) return site_in_facet_closure(a, cb & ~kFacetBit);
+  // Two plain sites (edges and vertices off every facet interior): one bounds the other.
+  const Site& sa = sites_->site(a);
+  const Site& sb = sites_->site(b);
+  if (sa.kind == SiteKind::kVertex && sb.kind == SiteKind::kEdge) {
+    return sb.v[0] == a || sb.v[1] == a;
+  }
+  if (sb.kind == SiteKind::kVertex && sa.kind == SiteKind::kEdge) {
+    return sa.v[0] == b || sa.v[1] == b;
+  }
+  return false;
+}
+
+PairFilter::PairFilter(const SiteSet& sites, VoronoiFilter filter, const WindingNumber* inside,
+                       double facet_angle_tolerance)
+    : sites_(&sites), kind_(filter), inside_(inside), carriers_(sites, facet_angle_tolerance) {}
+
+bool PairFilter::keep(SiteId a, SiteId b) const {
+  if (a == b) return false;
+  switch (kind_) {
+    case VoronoiFilter::kAll: return true;
+    case VoronoiFilter::kFaces:
+      return sites_->kind(a) == SiteKind::kFace && sites_->kind(b) == SiteKind::kFace;
+    case VoronoiFilter::kNonIncident:
+    case VoronoiFilter::kMedial: return !carriers_.incident(a, b);
+    case VoronoiFilter::kObjects: return sites_->owner(a) != sites_->owner(b);
+  }
+  return false;
+}
+
+bool PairFilter::keeps_any(std::span<const SiteId> labels) const {
+  const std::size_t n = labels.size();
+  if (n < 2) return false;
+  switch (kind_) {
+    case VoronoiFilter::kAll: return true;
+    case VoronoiFilter::kFaces: {
+      int faces = 0;
+      for (SiteId s : labels) faces += sites_->kind(s) == SiteKind::kFace;
+      return faces >= 2;
+    }
+    case VoronoiFilter::kObjects:
+      for (SiteId s : labels) {
+        if (sites_->owner(s) != sites_->owner(labels[0])) return true;
+      }
+      return false;
+    case VoronoiFilter::kNonIncident:
+    case VoronoiFilter::kMedial:
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = i + 1; j < n; ++j) {
+          if (!carriers_.incident(labels[i], labels[j])) return true;
+        }
+      }
+      return false;
+  }
+  return false;
+}
+
+bool PairFilter::cell_may_hold(const CellView& cell) const {
+  if (kind_ != VoronoiFilter::kMedial || inside_ == nullptr) return true;
+  // A corner farther from the scene than the cell's diameter sees the whole cell inside its
+  // empty ball: the cell is on that corner's side of the surface.
+  double diameter = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j) {
+      diameter = std::max(diameter, (cell.corners[i]->position - cell.corners[j]->position).norm());
+    }
+  }
+  for (int i = 0; i < 4; ++i) {
+    if (std::sqrt(cell.corners[i]->sq_distance) > 1.000001 * diameter) {
+      return inside_->inside(cell.corners[i]->position);
+    }
+  }
+  return true;
+}
+
+bool PairFilter::inside(const Vec3& p) const {
+  if (kind_ != VoronoiFilter::kMedial || inside_ == nullptr) return true;
+  return inside_->inside(p);
+}
+
+}  // namespace voronoi
