@@ -163,7 +163,7 @@ class Solver {
     VecK F;
     MatK J;
     double r = eval(u, F, &J);
-    for (int it = 0; it < 30 && r > 1e-3 * tol_; ++it) {
+    for (int it = 0; it < 16 && r > 1e-3 * tol_; ++it) {
       Eigen::FullPivLU<MatK> lu(J);
       if (!lu.isInvertible()) break;
       const VecK step = lu.solve(-F);
@@ -206,6 +206,15 @@ struct CellPoint {
 
 enum class CellStatus { kNoSurface, kCanonical, kNotCanonical };
 
+/// Edge and face points already solved by neighbouring cells (of one block of leaves). A point
+/// depends only on its element, so a hit gives the same bits as solving again.
+struct CachedPoint {
+  Vec3 position;
+  PointOrigin origin;
+  bool exact;
+};
+using ElementCache = std::unordered_map<PointKey, CachedPoint, PointKeyHash>;
+
 struct LocalTriangle {
   std::array<std::uint32_t, 3> v;  // indices into the cell's points (0..3 corners, 4..9 edges,
                                    // 10..13 faces, 14 cell)
@@ -218,8 +227,9 @@ class CellAnalysis {
   static constexpr int kCornerBase = 0, kEdgeBase = 4, kFaceBase = 10, kCellIndex = 14;
 
   CellAnalysis(const Solver& solver, const PairFilter& filter,
-               const std::array<const Corner*, 4>& corners, std::span<const SiteId> labels)
-      : solver_(solver), filter_(filter) {
+               const std::array<const Corner*, 4>& corners, std::span<const SiteId> labels,
+               ElementCache* cache = nullptr)
+      : solver_(solver), filter_(filter), cache_(cache) {
     // Canonical corner order: ascending keys, so shared elements compute the same bits.
     std::array<int, 4> order{0, 1, 2, 3};
     std::sort(order.begin(), order.end(),
@@ -346,20 +356,36 @@ class CellAnalysis {
   void solve_edge(int e, int i, int j) {
     CellPoint& p = pt_[kEdgeBase + e];
     const std::array<SiteId, 2> g{lab_[i], lab_[j]};
-    const double t = solver_.edge_root(c_[i]->position, c_[j]->position, g[0], g[1]);
     p.key.dim = 1;
     p.key.k = {c_[i]->key, c_[j]->key, 0, 0};
-    p.origin = PointOrigin::kEdge;
-    if (t == 0.0 || t == 1.0) {
-      p.position = (t == 0.0 ? c_[i] : c_[j])->position;
-      p.origin = PointOrigin::kCorner;
-    } else {
-      p.position = c_[i]->position + t * (c_[j]->position - c_[i]->position);
+    if (!from_cache(p)) {
+      const double t = solver_.edge_root(c_[i]->position, c_[j]->position, g[0], g[1]);
+      p.origin = PointOrigin::kEdge;
+      if (t == 0.0 || t == 1.0) {
+        p.position = (t == 0.0 ? c_[i] : c_[j])->position;
+        p.origin = PointOrigin::kCorner;
+      } else {
+        p.position = c_[i]->position + t * (c_[j]->position - c_[i]->position);
+      }
+      p.exact = true;
+      to_cache(p);
     }
     p.distance = solver_.dist(std::min(g[0], g[1]), p.position);
-    p.exact = true;
     p.valid = on_diagram(g, p.position, p.distance);
     p.present = true;
+  }
+
+  bool from_cache(CellPoint& p) const {
+    if (!cache_) return false;
+    auto it = cache_->find(p.key);
+    if (it == cache_->end()) return false;
+    p.position = it->second.position;
+    p.origin = it->second.origin;
+    p.exact = it->second.exact;
+    return true;
+  }
+  void to_cache(const CellPoint& p) const {
+    if (cache_) cache_->emplace(p.key, CachedPoint{p.position, p.origin, p.exact});
   }
 
   // A boundary point of the element (corner, edge or face point) that already solves its
@@ -385,6 +411,20 @@ class CellAnalysis {
   }
 
   void solve_face(int f) {
+    const int* fc = kFaces[f];
+    CellPoint& p = pt_[kFaceBase + f];
+    const std::array<SiteId, 3> g{lab_[fc[0]], lab_[fc[1]], lab_[fc[2]]};
+    p.key.dim = 2;
+    p.key.k = {c_[fc[0]]->key, c_[fc[1]]->key, c_[fc[2]]->key, 0};
+    if (from_cache(p)) {
+      finish_point(p, g);
+      return;
+    }
+    solve_face_uncached(f);
+    to_cache(p);
+  }
+
+  void solve_face_uncached(int f) {
     const int* fc = kFaces[f];
     CellPoint& p = pt_[kFaceBase + f];
     const std::array<SiteId, 3> g{lab_[fc[0]], lab_[fc[1]], lab_[fc[2]]};
@@ -608,6 +648,7 @@ class CellAnalysis {
 
   const Solver& solver_;
   const PairFilter& filter_;
+  ElementCache* cache_;
   std::array<const Corner*, 4> c_;
   std::array<SiteId, 4> lab_{};
   std::array<SiteId, 4> V_{kNoSite, kNoSite, kNoSite, kNoSite};
@@ -663,10 +704,11 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
         return it->second;
       };
       std::vector<LocalTriangle> tris;
+      ElementCache cache;
       const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
       for (std::size_t li = bi * kBlock; li < end; ++li) {
         const CellView v = grid.view(leaves[li]);
-        CellAnalysis cell(solver, filter, v.corners, v.labels);
+        CellAnalysis cell(solver, filter, v.corners, v.labels, &cache);
         int ff = 0, fc = 0;
         const CellStatus status = cell.solve(&ff, &fc);
         if (status == CellStatus::kNoSurface) continue;
