@@ -170,7 +170,7 @@ class Solver {
       if (!step.allFinite()) break;
       double lambda = 1.0;
       bool moved = false;
-      for (int k = 0; k < 12; ++k, lambda *= 0.5) {
+      for (int k = 0; k < 8; ++k, lambda *= 0.5) {
         const VecK un = u + lambda * step;
         VecK Fn;
         const double rn = eval(un, Fn, nullptr);
@@ -181,7 +181,11 @@ class Solver {
         }
       }
       if (!moved) break;
+      const double previous = r;
       r = eval(u, F, &J);
+      // Near a regular solution Newton gains digits every step; a solve that still creeps after
+      // a few steps is at a singular or missing solution (the cell then is not canonical).
+      if (it >= 4 && r > 0.25 * previous) break;
     }
     return r <= tol_;
   }
@@ -670,6 +674,75 @@ struct BlockOutput {
   std::uint64_t surface = 0, canonical = 0, fallback = 0, failed_faces = 0, failed_cells = 0;
 };
 
+// The medial filter's inside test, sheet component by sheet component. A true sheet never
+// crosses the surface (its points are at positive distance), so the triangles of one pair that
+// are connected through edges off the surface lie all inside or all outside: each component is
+// decided once, at the triangle farthest from the surface, and kept or dropped whole. Deciding
+// triangle by triangle instead tears holes where fallback triangles graze the surface.
+void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol) {
+  const std::size_t n = s.triangles.size();
+  std::vector<std::uint32_t> parent(n);
+  for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
+  auto root = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::unordered_map<PointKey, std::uint32_t, PointKeyHash> first;  // (pair, edge) -> triangle
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const auto& T = s.triangles[t];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t u = T.v[k], v = T.v[(k + 1) % 3];
+      if (s.points[u].distance <= tol && s.points[v].distance <= tol) continue;  // on the surface
+      PointKey key;
+      key.dim = 3;
+      key.k = {T.a, T.b, std::min(u, v), std::max(u, v)};
+      auto [it, inserted] = first.try_emplace(key, t);
+      if (!inserted) {
+        const std::uint32_t ra = root(it->second), rb = root(t);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+  }
+  // Representative of each component: the triangle whose nearest corner is farthest away.
+  std::vector<std::uint32_t> best(n, 0xFFFFFFFFu);
+  auto clearance = [&](std::uint32_t t) {
+    const auto& v = s.triangles[t].v;
+    return std::min({s.points[v[0]].distance, s.points[v[1]].distance, s.points[v[2]].distance});
+  };
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const std::uint32_t r = root(t);
+    if (best[r] == 0xFFFFFFFFu || clearance(t) > clearance(best[r])) best[r] = t;
+  }
+  std::vector<char> inside(n, 0);
+  for (std::uint32_t t = 0; t < n; ++t) {
+    if (root(t) != t) continue;
+    const auto& v = s.triangles[best[t]].v;
+    inside[t] = filter.inside((s.points[v[0]].position + s.points[v[1]].position +
+                               s.points[v[2]].position) / 3.0);
+  }
+  std::vector<VoronoiSurface::Triangle> kept;
+  for (std::uint32_t t = 0; t < n; ++t) {
+    if (inside[root(t)]) kept.push_back(s.triangles[t]);
+  }
+  s.triangles = std::move(kept);
+  // Drop the points nothing uses any more (keeping their order).
+  std::vector<std::uint32_t> index(s.points.size(), 0xFFFFFFFFu);
+  for (const auto& t : s.triangles) for (auto v : t.v) index[v] = 0;
+  for (const auto& g : s.segments) for (auto v : g.v) index[v] = 0;
+  for (const auto& x : s.vertices) index[x.v] = 0;
+  std::vector<VoronoiSurface::Point> points;
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    if (index[i] == 0) {
+      index[i] = static_cast<std::uint32_t>(points.size());
+      points.push_back(s.points[i]);
+    }
+  }
+  s.points = std::move(points);
+  for (auto& t : s.triangles) for (auto& v : t.v) v = index[v];
+  for (auto& g : s.segments) for (auto& v : g.v) v = index[v];
+  for (auto& x : s.vertices) x.v = index[x.v];
+}
+
 }  // namespace
 
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
@@ -724,18 +797,6 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
         tris.clear();
         cell.triangles(tris);
         for (const LocalTriangle& t : tris) {
-          if (filter.kind() == VoronoiFilter::kMedial) {
-            // Inside the solid: the centroid is, or a corner is on the surface or inside (the
-            // sheets meet the surface at creases; a triangle there must not leave a gap).
-            const Vec3 centroid = (cell.point(t.v[0]).position + cell.point(t.v[1]).position +
-                                   cell.point(t.v[2]).position) / 3.0;
-            bool keep = filter.inside(centroid);
-            for (int k = 0; k < 3 && !keep; ++k) {
-              const CellPoint& q = cell.point(t.v[k]);
-              keep = q.distance <= solver.tol() || filter.inside(q.position);
-            }
-            if (!keep) continue;
-          }
           VoronoiSurface::Triangle T;
           for (int k = 0; k < 3; ++k) T.v[k] = add(cell.point(t.v[k]));
           if (T.v[0] == T.v[1] || T.v[1] == T.v[2] || T.v[0] == T.v[2]) continue;
@@ -810,6 +871,7 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
     st.failed_face_solves += b.failed_faces;
     st.failed_cell_solves += b.failed_cells;
   }
+  if (filter.kind() == VoronoiFilter::kMedial) keep_inside_sheets(surface, filter, solver.tol());
   if (stats) {
     st.cells = grid.cells().size();
     st.leaves = leaves.size();

@@ -669,6 +669,37 @@ TEST(PolygonizeSlow, FandiskNonIncident) {
   EXPECT_EQ(w.duplicate_triangles, 0u) << why;
 }
 
+// CGAL demo meshes (libcgal-demo, unpacked by scripts/setup.sh), small enough for every run:
+// a CAD-like part, a pipe, a knob, a star, under the non-incident and medial filters. Every
+// exact vertex on its bisector with no site nearer, feet in their sites, sheets watertight in
+// the sense of the diagram and consistently oriented.
+TEST(PolygonizeDemo, SmallMeshes) {
+  const auto paths = vorotet_test::demo_meshes({"part", "pipe", "dragknob", "star"});
+  if (paths.empty()) GTEST_SKIP() << "data/cgal demo meshes missing (scripts/setup.sh)";
+  for (const auto& path : paths) {
+    for (auto f : {VoronoiFilter::kNonIncident, VoronoiFilter::kMedial}) {
+      SCOPED_TRACE(path + " " + std::string(to_string(f)));
+      auto rr = read_scene(std::span<const std::string>(&path, 1));
+      ASSERT_TRUE(rr.error.ok()) << rr.error.message;
+      Diagram d(std::move(rr.scene), opts(f, 6, 6), true);
+      ASSERT_GT(d.surface.triangles.size(), 0u) << stats_line(d);
+      std::size_t exact = 0;
+      for (const auto& t : d.surface.triangles) exact += !t.fallback;
+      EXPECT_GT(exact, 0u) << stats_line(d);
+      const DiagramReport r = d.check();
+      const std::string why = stats_line(d) + "\n" + vorotet_test::summary(r);
+      EXPECT_EQ(r.bisectors.violations, 0u) << why;
+      EXPECT_EQ(r.bisectors.inexact_points, 0u) << why;
+      EXPECT_LE(r.bisectors.max_gap, 1e-9) << why;
+      EXPECT_LE(r.bisectors.max_nearer, 1e-9) << why;
+      EXPECT_EQ(r.junctions.violations, 0u) << why;
+      EXPECT_EQ(r.watertight.violations, 0u) << why;
+      EXPECT_EQ(r.watertight.nonmanifold_edges, 0u) << why;
+      EXPECT_EQ(r.orientation.inconsistent_edges, 0u) << why;
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // The validators themselves must be able to fail: corrupt a good diagram and see each one react.
 // Fallback cells lie along Voronoi edges (1D) while canonical cells stop refining: one more
