@@ -7,5 +7,6 @@ vorotet_target_defaults(medial)
 target_include_directories(medial
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(medial PUBLIC voronoi PRIVATE TBB::tbb CGAL::CGAL CGAL::Eigen3_support
-                      OpenMeshCore)
+# OpenMesh is public: half-edge meshes (medial::TriMesh) are part of the API.
+target_link_libraries(medial PUBLIC voronoi OpenMeshCore PRIVATE TBB::tbb CGAL::CGAL
+                      CGAL::Eigen3_support)
