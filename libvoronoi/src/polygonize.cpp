@@ -227,6 +227,9 @@ class Solver {
         }
       }
       if (!moved) break;
+      // Far outside the element (barycentric coordinates below -1): the solution, if any, is
+      // not this element's; the caller would reject it anyway.
+      if (u.minCoeff() < -1.0 || u.sum() > 2.0) break;
       const double previous = r;
       r = eval(u, F, &J);
       // Near a regular solution Newton gains digits every step; a solve that still creeps after
