@@ -456,6 +456,11 @@ class CellAnalysis {
     return false;
   }
 
+  // True when site s is nearer to the point than the point's own generators.
+  bool nearer(SiteId s, const CellPoint& p) const {
+    return solver_.dist(s, p.position) < p.distance - solver_.tol();
+  }
+
   template <std::size_t N>
   void finish_point(CellPoint& p, const std::array<SiteId, N>& g) const {
     p.distance = solver_.dist(*std::min_element(g.begin(), g.end()), p.position);
@@ -506,7 +511,11 @@ class CellAnalysis {
       return u[0] >= -eps && u[1] >= -eps && u[0] + u[1] <= 1.0 + eps;
     };
     Eigen::Vector2d u = to_u(start);
-    bool solved = solver_.newton<2>(g, o, E, u) && inside(u);
+    // The Voronoi edge crosses the face simply only if each edge point has its third site
+    // farther than its two: otherwise a third region cuts the edge, no canonical cell can use
+    // this face, and the (costly, usually failing) solve is skipped for the estimate.
+    const bool simple = !nearer(g[2], pt_[e01]) && !nearer(g[1], pt_[e02]) && !nearer(g[0], pt_[e12]);
+    bool solved = simple && solver_.newton<2>(g, o, E, u) && inside(u);
     if (!solved) {
       // Points on the input surface: where an edge generator crosses the face's plane.
       for (SiteId s : g) {
@@ -560,7 +569,20 @@ class CellAnalysis {
       return u.minCoeff() >= -eps && u.sum() <= 1.0 + eps;
     };
     Vec3 u = Einv * (start - o);
-    bool solved = solver_.newton<3>(g, o, E, u) && inside(u);
+    // As for faces: solve only when every face point is exact with the fourth site farther,
+    // and every edge point has the other two sites farther (what a canonical cell needs).
+    bool simple = true;
+    for (int f = 0; f < 4 && simple; ++f) {
+      const int* fc = kFaces[f];
+      const int missing = 6 - fc[0] - fc[1] - fc[2];
+      simple = pt_[kFaceBase + f].exact && !nearer(lab_[missing], pt_[kFaceBase + f]);
+    }
+    for (int e = 0; e < 6 && simple; ++e) {
+      for (int k = 0; k < 4 && simple; ++k) {
+        if (k != kEdges[e][0] && k != kEdges[e][1]) simple = !nearer(lab_[k], pt_[kEdgeBase + e]);
+      }
+    }
+    bool solved = simple && solver_.newton<3>(g, o, E, u) && inside(u);
     if (!solved) {
       for (SiteId s : g) {  // a Voronoi vertex at an input vertex
         if (solver_.sites().kind(s) != SiteKind::kVertex) continue;
