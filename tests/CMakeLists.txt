@@ -6,7 +6,7 @@ file(GLOB test_common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/comm
 add_library(vorotet_test_common STATIC ${test_common_sources})
 vorotet_target_defaults(vorotet_test_common)
 target_include_directories(vorotet_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vorotet_test_common PUBLIC vorotet::voronoi vorotet::medial GTest::gtest)
+target_link_libraries(vorotet_test_common PUBLIC vorotet::voronoi vorotet::medial GTest::gtest PRIVATE CGAL::CGAL)
 target_compile_definitions(vorotet_test_common PUBLIC
   VOROTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VOROTET_DATA="${PROJECT_SOURCE_DIR}/data"
@@ -44,3 +44,4 @@ endif()
 vorotet_test(test_tet_grid LABEL unit SOURCES voronoi/test_tet_grid.cpp)
 vorotet_test(test_polygonize LABEL unit SOURCES voronoi/test_polygonize.cpp)
 vorotet_test(test_equidistant LABEL unit SOURCES medial/test_equidistant.cpp)
+vorotet_test(test_mesh_validators LABEL unit SOURCES medial/test_mesh_validators.cpp LIBS CGAL::CGAL)
