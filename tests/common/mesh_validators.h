@@ -30,8 +30,7 @@ struct SoupMesh {
 };
 
 /// The mesh's vertices (by index, deleted ones included so indices stay valid) and its
-/// non-deleted faces, in face-index order. Note that medial::TriMesh has OpenMesh's default
-/// float (Vec3f) points: positions are float-rounded (~6e-8 relative) before they get here.
+/// non-deleted faces, in face-index order (medial::TriMesh stores double-precision points).
 SoupMesh to_soup(const medial::TriMesh& mesh);
 
 /// The scene's welded vertices and triangles (all objects together).

@@ -13,7 +13,13 @@
 
 namespace medial {
 
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<>;
+/// Half-edge triangle meshes with double-precision points and normals (OpenMesh's default
+/// traits store float32, which would round every exact vertex to ~6e-8 relative).
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec3d Point;
+  typedef OpenMesh::Vec3d Normal;
+};
+using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 
 struct EquidistantResult {
   voronoi::Error error;
