@@ -200,10 +200,15 @@ bool PairFilter::keep(SiteId a, SiteId b) const {
     case VoronoiFilter::kFaces:
       return sites_->kind(a) == SiteKind::kFace && sites_->kind(b) == SiteKind::kFace;
     case VoronoiFilter::kNonIncident:
-    case VoronoiFilter::kMedial: return !carriers_.incident(a, b);
+    case VoronoiFilter::kMedial:
+      return !flat(a) && !flat(b) && !carriers_.incident(a, b);
     case VoronoiFilter::kObjects: return sites_->owner(a) != sites_->owner(b);
   }
   return false;
+}
+
+bool PairFilter::flat(SiteId id) const {
+  return sites_->kind(id) != SiteKind::kFace && carriers_.in_facet(id);
 }
 
 bool PairFilter::keeps_any(std::span<const SiteId> labels) const {
@@ -224,8 +229,9 @@ bool PairFilter::keeps_any(std::span<const SiteId> labels) const {
     case VoronoiFilter::kNonIncident:
     case VoronoiFilter::kMedial:
       for (std::size_t i = 0; i < n; ++i) {
+        if (flat(labels[i])) continue;
         for (std::size_t j = i + 1; j < n; ++j) {
-          if (!carriers_.incident(labels[i], labels[j])) return true;
+          if (!flat(labels[j]) && !carriers_.incident(labels[i], labels[j])) return true;
         }
       }
       return false;

@@ -74,6 +74,10 @@ class PairFilter {
   const Carriers& carriers() const { return carriers_; }
   /// True when the sheet between a and b is kept (before the medial inside test).
   bool keep(SiteId a, SiteId b) const;
+  /// An edge or vertex inside a flat facet (a diagonal, a fan centre): its region is a
+  /// half-plane or a ray, without volume, so it has no sheet of positive area with any site;
+  /// `non-incident` and `medial` drop its pairs.
+  bool flat(SiteId id) const;
   /// True when some pair of `labels` is kept.
   bool keeps_any(std::span<const SiteId> labels) const;
   /// False when the cell provably holds nothing the filter keeps beyond the pairs (kMedial: the
