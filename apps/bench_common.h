@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <iostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -190,6 +191,20 @@ inline std::string update_markdown_section(const std::filesystem::path& path, st
     return "cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message();
   }
   return {};
+}
+
+/// Prints `md` and, unless `doc` is empty, writes it as the `name` section of `doc`.
+/// Returns the process exit code (1 when the document could not be written).
+inline int publish_section(const std::string& doc, const std::string& name, const std::string& md) {
+  std::cout << md;
+  if (doc.empty()) return 0;
+  const std::string err = update_markdown_section(doc, name, md);
+  if (!err.empty()) {
+    std::cerr << name << ": " << err << "\n";
+    return 1;
+  }
+  std::cerr << name << ": wrote the " << name << " section of " << doc << "\n";
+  return 0;
 }
 
 }  // namespace vorotet_bench

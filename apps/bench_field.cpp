@@ -1102,16 +1102,7 @@ int run_parent(const Options& o, const std::string& command) {
     }
   }
   const std::string md = report(o, R, command, mesh_info, load_start);
-  std::cout << md;
-  if (!o.no_doc && !o.doc.empty()) {
-    const std::string err = vorotet_bench::update_markdown_section(o.doc, "bench_field", md);
-    if (!err.empty()) {
-      std::cerr << "bench_field: " << err << "\n";
-      return 1;
-    }
-    std::cerr << "bench_field: wrote the bench_field section of " << o.doc << "\n";
-  }
-  return 0;
+  return vorotet_bench::publish_section(o.no_doc ? std::string() : o.doc, "bench_field", md);
 }
 
 }  // namespace

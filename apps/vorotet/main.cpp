@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   register_nearest(app, g);
   register_distance(app, g);
   register_convex_medial(app, g);
+  register_voronoi(app, g);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,753 @@
+// bench_voronoi: the Voronoi diagram of triangles (voronoi::voronoi_diagram: adaptive tet grid
+// refined by voronoi_refinement, then polygonize) on the paper's workloads and on CAD-like
+// parts. Rewrites the bench_voronoi section of docs/BENCHMARKS.md.
+//
+// Workloads (docs/voronoi.md, "Paper reproduction", says what each input is):
+//   fig6   the paper's Figure 6: three triangles loosely forming a cone, filter faces, a uniform
+//          grid of 20 cubes along the longest domain axis (the paper: 20^3 corners), the same
+//          grid adaptively refined (depth 12 below it), and the uniform grid with filter all
+//          (the paper's figure hides the vertex and edge bisectors; its count may include them).
+//   fig7   the paper's Figure 7: two linked triangulated tori (768 triangles each), filter
+//          objects (the surface equidistant to the two), adaptive.
+//   sec7   the paper's section 7 workload: a 2,032-triangle closed torus (127 x 8 quads), the
+//          full diagram (filter all) on a uniform grid with 50 cells across the bbox plus 5 on
+//          each side (15 base cubes, depth 6 = two halvings, domain set explicitly), 1 thread
+//          (and 2).
+//   parts  filter non-incident, adaptive, on CGAL's fandisk (data/cgal/fandisk.off) and the
+//          generated bracket and flange (apps/bench_parts.h), with the finest cell L / N for
+//          N = 48, 96, 192 (L = longest bbox side): domain = bbox grown by L / 12 on each side,
+//          7 base cubes, max_depth 9, 12, 15; 1 and 2 threads.
+//
+// Every configuration runs in a child process of this binary (`--one ...`), under `timeout`, so
+// a run that exceeds --cap seconds is killed and reported as capped (finer resolutions of that
+// mesh are then skipped as capped too). A child repeats its run --repeats times (fewer when
+// another run would end more than --cap seconds after the first began) and reports the median; it
+// also hashes the encoded sheet PLY so the parent can check that 1 and 2 threads give the same
+// bytes.
+#include <sys/wait.h>
+#include <tbb/global_control.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench_common.h"
+#include "bench_parts.h"
+#include "voronoi/defects.h"
+#include "voronoi/ply_writer.h"
+#include "voronoi/polygonize.h"
+#include "voronoi/scene.h"
+#include "voronoi/sites.h"
+
+namespace {
+
+using voronoi::Scene;
+using voronoi::SiteSet;
+using voronoi::Vec3;
+using vorotet_bench::median;
+using vorotet_bench::Stopwatch;
+
+// ------------------------------------------------------------------------------------------
+// Inputs generated in code (also written as OFF files by --write-inputs, for the CLI).
+
+/// Appends `other` to `scene` as new objects (vertices are not shared between objects).
+void append(Scene& scene, const Scene& other) {
+  const auto v0 = static_cast<std::uint32_t>(scene.vertices.size());
+  const auto t0 = static_cast<std::uint32_t>(scene.triangles.size());
+  const auto o0 = static_cast<std::uint32_t>(scene.objects.size());
+  const auto f0 = static_cast<std::uint32_t>(scene.files.size());
+  scene.files.insert(scene.files.end(), other.files.begin(), other.files.end());
+  scene.vertices.insert(scene.vertices.end(), other.vertices.begin(), other.vertices.end());
+  for (voronoi::Object o : other.objects) {
+    o.file += f0;
+    o.first_triangle += t0;
+    scene.objects.push_back(o);
+  }
+  for (std::size_t t = 0; t < other.triangles.size(); ++t) {
+    const auto& tri = other.triangles[t];
+    scene.triangles.push_back({tri[0] + v0, tri[1] + v0, tri[2] + v0});
+    scene.triangle_object.push_back(other.triangle_object[t] + o0);
+    voronoi::TriangleSource s = other.triangle_source[t];
+    s.file += f0;
+    scene.triangle_source.push_back(s);
+  }
+}
+
+/// A closed torus (outward oriented) of major radius R, tube radius r, n x m quads (two
+/// triangles each, 2 n m triangles), in the plane through `centre` spanned by unit vectors u, v
+/// (axis u x v).
+Scene make_torus(const std::string& name, double R, double r, int n, int m, const Vec3& centre,
+                 const Vec3& u, const Vec3& v) {
+  const Vec3 w = u.cross(v);
+  Scene s;
+  s.files = {name + ".generated"};
+  auto idx = [&](int i, int j) { return std::uint32_t((i % n) * m + (j % m)); };
+  for (int i = 0; i < n; ++i) {
+    const double th = 2.0 * std::numbers::pi * double(i) / double(n);
+    const Vec3 radial = std::cos(th) * u + std::sin(th) * v;
+    for (int j = 0; j < m; ++j) {
+      const double ph = 2.0 * std::numbers::pi * double(j) / double(m);
+      s.vertices.push_back(centre + (R + r * std::cos(ph)) * radial + r * std::sin(ph) * w);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < m; ++j) {
+      // (i, j) -> (i+1, j) -> (i+1, j+1) -> (i, j+1) is counter-clockwise seen from outside.
+      s.triangles.push_back({idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)});
+      s.triangles.push_back({idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)});
+    }
+  }
+  s.objects = {{name, 0, 0, static_cast<std::uint32_t>(s.triangles.size())}};
+  s.triangle_object.assign(s.triangles.size(), 0);
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    s.triangle_source.push_back({0, static_cast<std::int64_t>(t), 0});
+  }
+  return s;
+}
+
+/// Figure 6: three triangles loosely forming a cone around the z axis (apex region near
+/// z = 0.9, base on the unit circle at z = 0). Triangle k covers the angles 120 k +- 50 degrees
+/// (20-degree gaps between neighbours) and its top corner is pulled 0.1 off the axis towards
+/// its own middle, so no two triangles touch. Normals point outward.
+Scene make_cone3() {
+  Scene s;
+  s.files = {"cone3.generated"};
+  const double deg = std::numbers::pi / 180.0;
+  for (int k = 0; k < 3; ++k) {
+    const double c = 120.0 * k * deg;
+    const Vec3 top(0.1 * std::cos(c), 0.1 * std::sin(c), 0.9);
+    const Vec3 a(std::cos(c - 50 * deg), std::sin(c - 50 * deg), 0.0);
+    const Vec3 b(std::cos(c + 50 * deg), std::sin(c + 50 * deg), 0.0);
+    const auto v0 = static_cast<std::uint32_t>(s.vertices.size());
+    s.vertices.insert(s.vertices.end(), {a, b, top});
+    s.triangles.push_back({v0, v0 + 1, v0 + 2});
+  }
+  s.objects = {{"cone3", 0, 0, 3}};
+  s.triangle_object.assign(3, 0);
+  for (std::int64_t t = 0; t < 3; ++t) s.triangle_source.push_back({0, t, 0});
+  return s;
+}
+
+/// Section 7: a closed torus of exactly 2,032 triangles (127 x 8 quads), R = 1, r = 0.35.
+Scene make_torus2032() {
+  return make_torus("torus2032", 1.0, 0.35, 127, 8, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
+}
+
+/// Figure 7: two linked tori (R = 1, r = 0.3, 32 x 12 quads = 768 triangles each): A in the
+/// xy plane around the origin, B in the xz plane around (1, 0, 0), so each passes through the
+/// other's hole with a clearance of 0.4.
+Scene make_tori() {
+  Scene s = make_torus("torus_a", 1.0, 0.3, 32, 12, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
+  append(s, make_torus("torus_b", 1.0, 0.3, 32, 12, Vec3(1.0, 0.0, 0.0), Vec3::UnitX(),
+                       Vec3::UnitZ()));
+  return s;
+}
+
+bool write_off(const std::string& path, const Scene& s, std::uint32_t object) {
+  const voronoi::Object& o = s.objects[object];
+  std::map<std::uint32_t, std::uint32_t> local;
+  std::vector<std::uint32_t> verts;
+  for (std::uint32_t t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
+    for (std::uint32_t v : s.triangles[t]) {
+      if (local.try_emplace(v, std::uint32_t(verts.size())).second) verts.push_back(v);
+    }
+  }
+  std::ofstream out(path);
+  out << "OFF\n" << verts.size() << " " << o.triangle_count << " 0\n";
+  out.precision(17);
+  for (std::uint32_t v : verts) {
+    const Vec3& p = s.vertices[v];
+    out << p.x() << " " << p.y() << " " << p.z() << "\n";
+  }
+  for (std::uint32_t t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
+    const auto& tri = s.triangles[t];
+    out << "3 " << local[tri[0]] << " " << local[tri[1]] << " " << local[tri[2]] << "\n";
+  }
+  return bool(out);
+}
+
+// ------------------------------------------------------------------------------------------
+// Configurations.
+
+struct Options {
+  bool quick = false;
+  int repeats = 3;
+  double cap = 120.0;
+  std::vector<std::string> jobs{"fig6", "fig7", "sec7", "parts"};
+  std::vector<std::string> meshes;
+  std::vector<int> resolutions;
+  std::vector<int> threads{1, 2};
+  std::string data_dir;
+  std::string doc;
+  bool no_doc = false;
+  std::string write_inputs;
+  // Child.
+  std::string one;
+  std::string mesh;
+  int n = 0;
+  int child_threads = 1;
+};
+
+std::string source_root() {
+  return std::filesystem::path(__FILE__).parent_path().parent_path().string();
+}
+
+bool load_mesh(const Options& o, const std::string& name, Scene& scene, std::string& error) {
+  if (name == "bracket") {
+    scene = vorotet_bench::make_bracket();
+  } else if (name == "flange") {
+    scene = vorotet_bench::make_flange();
+  } else {
+    std::string path = name;
+    if (!std::filesystem::exists(path)) path = o.data_dir + "/" + name + ".off";
+    const std::vector<std::string> paths{path};
+    voronoi::ReadResult r = voronoi::read_scene(paths);
+    if (!r.error.ok()) {
+      error = r.error.describe() + " (scripts/setup.sh unpacks the CGAL demo meshes)";
+      return false;
+    }
+    scene = std::move(r.scene);
+  }
+  return true;
+}
+
+/// Domain = bbox grown by `cells` finest cells of size (longest bbox side) / n on every side.
+Eigen::AlignedBox3d grown_bbox(const Scene& s, int n, double cells) {
+  Eigen::AlignedBox3d b = s.bbox();
+  const double h = (b.max() - b.min()).maxCoeff() / n;
+  b.min() -= Vec3::Constant(cells * h);
+  b.max() += Vec3::Constant(cells * h);
+  return b;
+}
+
+/// Scene and options of one configuration; false (with `error`) when unknown or unreadable.
+bool configure(const Options& o, const std::string& job, const std::string& mesh, int n,
+               Scene& scene, voronoi::VoronoiOptions& v, std::string& error) {
+  v = voronoi::VoronoiOptions{};
+  if (job == "fig6u" || job == "fig6a" || job == "fig6all") {
+    scene = make_cone3();
+    v.filter = job == "fig6all" ? voronoi::VoronoiFilter::kAll : voronoi::VoronoiFilter::kFaces;
+    v.margin = 0.05;
+    v.resolution = 20;
+    v.uniform = job != "fig6a";
+    v.max_depth = v.uniform ? 0 : 12;
+    return true;
+  }
+  if (job == "fig7") {
+    scene = make_tori();
+    v.filter = voronoi::VoronoiFilter::kObjects;
+    v.margin = 0.05;
+    v.resolution = 20;
+    v.max_depth = 9;
+    return true;
+  }
+  if (job == "sec7") {
+    scene = make_torus2032();
+    v.filter = voronoi::VoronoiFilter::kAll;
+    v.uniform = true;
+    v.resolution = 15;  // 15 base cubes of 4 finest cells = 60 = 50 + 2 * 5
+    v.max_depth = 6;    // two halvings
+    v.domain = grown_bbox(scene, 50, 5.0);
+    return true;
+  }
+  if (job == "parts") {
+    if (!load_mesh(o, mesh, scene, error)) return false;
+    int C = 0;  // halvings below the base cubes: 6 * 2^C = n
+    while (6 * (1 << C) < n) ++C;
+    if (6 * (1 << C) != n) {
+      error = "parts: N must be 6 * 2^k (48, 96, 192, ...), got " + std::to_string(n);
+      return false;
+    }
+    v.filter = voronoi::VoronoiFilter::kNonIncident;
+    v.domain = grown_bbox(scene, 12, 1.0);  // (7/6) L long: 7 base cubes of L/6
+    v.resolution = 7;
+    v.max_depth = 3 * C;
+    return true;
+  }
+  error = "unknown job " + job;
+  return false;
+}
+
+// ------------------------------------------------------------------------------------------
+// Child: one configuration, repeated.
+
+using Record = std::map<std::string, std::string>;
+
+std::string num(double v, int digits = 6) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+/// Side of the finest cubes the options allow: domain longest side / (resolution 2^(depth/3)).
+double finest_cell(const Scene& s, const voronoi::VoronoiOptions& v) {
+  Eigen::AlignedBox3d box = v.domain;
+  if (box.isEmpty()) {
+    box = s.bbox();
+    box.min() -= Vec3::Constant(v.margin * s.diagonal());
+    box.max() += Vec3::Constant(v.margin * s.diagonal());
+  }
+  return (box.max() - box.min()).maxCoeff() / v.resolution / std::ldexp(1.0, v.max_depth / 3);
+}
+
+int run_child(const Options& o) {
+  Scene scene;
+  voronoi::VoronoiOptions v;
+  std::string error;
+  if (!configure(o, o.one, o.mesh, o.n, scene, v, error)) {
+    std::cerr << "bench_voronoi: " << error << "\n";
+    return 2;
+  }
+  const SiteSet sites(scene);
+  v.polygonize.threads = o.child_threads;
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            std::size_t(o.child_threads));
+  std::vector<double> total, grid, extract;
+  voronoi::PolygonizeStats stats;
+  voronoi::VoronoiSurface surface;
+  Stopwatch budget;
+  for (int r = 0; r < o.repeats; ++r) {
+    // Another run only when it should end within --cap seconds of the first run's start.
+    if (r > 0 && budget.seconds() + total.back() > o.cap) break;
+    surface = voronoi::VoronoiSurface{};  // release the previous run's output first
+    Stopwatch w;
+    stats = voronoi::PolygonizeStats{};
+    surface = voronoi::voronoi_diagram(sites, v, &stats);
+    total.push_back(w.seconds());
+    grid.push_back(stats.seconds_grid);
+    extract.push_back(stats.seconds_extract);
+  }
+  std::string bytes;
+  const voronoi::Error e = voronoi::encode_ply(voronoi::sheets_to_ply(surface, sites), bytes);
+  if (!e.ok()) {
+    std::cerr << "bench_voronoi: sheets_to_ply gave an invalid soup: " << e.describe() << "\n";
+    return 1;
+  }
+  std::size_t not_exact = 0;
+  for (const auto& p : surface.points) not_exact += !p.exact;
+  std::size_t fallback_triangles = 0;
+  for (const auto& t : surface.triangles) fallback_triangles += t.fallback;
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016zx", std::hash<std::string>{}(bytes));
+  Record rec{{"input_triangles", std::to_string(scene.triangles.size())},
+             {"sites", std::to_string(sites.size())},
+             {"runs", std::to_string(total.size())},
+             {"seconds", num(median(total))},
+             {"seconds_grid", num(median(grid))},
+             {"seconds_extract", num(median(extract))},
+             {"cells", std::to_string(stats.cells)},
+             {"leaves", std::to_string(stats.leaves)},
+             {"surface_cells", std::to_string(stats.surface_cells)},
+             {"canonical_cells", std::to_string(stats.canonical_cells)},
+             {"fallback_cells", std::to_string(stats.fallback_cells)},
+             {"failed_face_solves", std::to_string(stats.failed_face_solves)},
+             {"failed_cell_solves", std::to_string(stats.failed_cell_solves)},
+             {"triangles", std::to_string(stats.triangles)},
+             {"fallback_triangles", std::to_string(fallback_triangles)},
+             {"segments", std::to_string(stats.segments)},
+             {"vertices", std::to_string(stats.vertices)},
+             {"points", std::to_string(surface.points.size())},
+             {"points_not_exact", std::to_string(not_exact)},
+             {"finest_cell", num(finest_cell(scene, v))},
+             {"peak_rss", std::to_string(vorotet_bench::peak_rss_bytes())},
+             {"ply_hash", hash}};
+  std::ostringstream s;
+  s << "RESULT";
+  for (const auto& [k, val] : rec) s << ' ' << k << '=' << val;
+  std::cout << s.str() << std::endl;
+  return 0;
+}
+
+// ------------------------------------------------------------------------------------------
+// Parent.
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string self_exe() {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("bench_voronoi") : p.string();
+}
+
+struct Result {
+  Record rec;
+  bool capped = false;
+  bool failed = false;
+};
+
+Result run_config(const Options& o, const std::string& job, const std::string& mesh, int n,
+                  int threads) {
+  std::ostringstream cmd;
+  // The child stops repeating after --cap seconds; `timeout` kills one run longer than that.
+  // One run may take --cap seconds; the rest (sites, PLY encoding) gets 30 s more.
+  cmd << "timeout " << int(std::ceil(o.cap)) + 30 << " " << quote(self_exe()) << " --one " << job
+      << " --mesh " << quote(mesh.empty() ? "-" : mesh) << " --n " << n << " --child-threads "
+      << threads << " --repeats " << o.repeats << " --cap " << o.cap << " --data "
+      << quote(o.data_dir);
+  std::cerr << "  " << job << (mesh.empty() ? "" : " " + mesh)
+            << (n ? " N=" + std::to_string(n) : "") << " threads=" << threads << " ... "
+            << std::flush;
+  Stopwatch w;
+  Result res;
+  FILE* pipe = popen(cmd.str().c_str(), "r");
+  if (!pipe) {
+    res.failed = true;
+    return res;
+  }
+  char buf[8192];
+  std::string out;
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = pclose(pipe);
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("RESULT ", 0) != 0) continue;
+    std::istringstream kv(line.substr(7));
+    std::string tok;
+    while (kv >> tok) {
+      const auto eq = tok.find('=');
+      if (eq != std::string::npos) res.rec[tok.substr(0, eq)] = tok.substr(eq + 1);
+    }
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 124) {
+    res.capped = true;
+    res.rec.clear();
+    std::cerr << "capped at " << o.cap << " s\n";
+  } else if (status != 0) {
+    res.failed = true;
+    res.rec.clear();
+    std::cerr << "FAILED (" << status << "): " << cmd.str() << "\n";
+  } else {
+    std::cerr << res.rec["seconds"] << " s median of " << res.rec["runs"] << " runs ("
+              << num(w.seconds(), 3) << " s for the child process)\n";
+  }
+  return res;
+}
+
+double get(const Record& r, const std::string& key) {
+  const auto it = r.find(key);
+  if (it == r.end()) return std::nan("");
+  try {
+    return std::stod(it->second);
+  } catch (...) {
+    return std::nan("");
+  }
+}
+
+std::string cell(const Result& r, const std::string& key, int digits = 3) {
+  if (r.capped) return "> cap";
+  if (r.failed) return "failed";
+  const double v = get(r.rec, key);
+  return std::isnan(v) ? "—" : num(v, digits);
+}
+
+std::string ratio(double a, double b, int digits = 3) {
+  if (std::isnan(a) || std::isnan(b) || b <= 0) return "—";
+  return num(a / b, digits) + "×";
+}
+
+std::string report(const Options& o, std::map<std::string, Result>& R, const std::string& command,
+                   const std::vector<std::string>& mesh_info, const std::string& load_start) {
+  auto key = [](const std::string& job, const std::string& mesh, int n, int t) {
+    return job + "|" + mesh + "|" + std::to_string(n) + "|" + std::to_string(t);
+  };
+  auto at = [&](const std::string& job, const std::string& mesh, int n, int t) -> Result& {
+    return R[key(job, mesh, n, t)];
+  };
+  auto want = [&](const std::string& j) {
+    return std::find(o.jobs.begin(), o.jobs.end(), j) != o.jobs.end();
+  };
+  auto same = [&](const Result& a, const Result& b) {
+    if (a.rec.empty() || b.rec.empty()) return std::string("—");
+    return std::string(a.rec.at("ply_hash") == b.rec.at("ply_hash") ? "yes" : "**NO**");
+  };
+  std::ostringstream md;
+  md << "## bench_voronoi: Voronoi diagram of triangles (`voronoi::voronoi_diagram`)\n\n";
+  md << "Produced by `" << command << "` on " << vorotet_bench::today_utc() << " (machine: "
+     << vorotet_bench::machine_description() << "; load average " << load_start
+     << " before, " << vorotet_bench::load_average() << " after). Times are wall-clock medians "
+     << "of up to " << o.repeats << " runs (fewer when they would take more than " << o.cap
+     << " s together; a run longer than that is killed and shown as \"> cap\", and the "
+        "finer resolutions of that mesh are skipped), grid + "
+        "extraction, sites built beforehand. \"same bytes\": the sheet PLY of 2 threads equals "
+        "that of 1 thread byte for byte. Inputs and settings: docs/voronoi.md.\n\n";
+  const int t1 = o.threads.front();
+  const int t2 = o.threads.back();
+
+  if (want("sec7")) {
+    const Result& a = at("sec7", "", 0, t1);
+    const Result& b = at("sec7", "", 0, t2);
+    md << "### Paper section 7 workload: 2,032-triangle torus, full diagram, uniform grid\n\n";
+    md << "Closed torus of 127 x 8 quads (R = 1, r = 0.35), filter `all`, uniform grid of 50 "
+          "cells across the bbox plus 5 on each side (15 base cubes, depth 6, domain set "
+          "explicitly: 60 x 60 x 24 cubes of 6 Kuhn tetrahedra).\n\n";
+    md << "| | input triangles | cells | leaves | surface cells | fallback cells | triangles | "
+          "segments | vertices | seconds, " << t1 << " thread | grid s | extract s | seconds, "
+       << t2 << " threads | same bytes |\n";
+    md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    md << "| ours | " << cell(a, "input_triangles", 9) << " | " << cell(a, "cells", 9) << " | "
+       << cell(a, "leaves", 9) << " | " << cell(a, "surface_cells", 9) << " | "
+       << cell(a, "fallback_cells", 9) << " | " << cell(a, "triangles", 9) << " | "
+       << cell(a, "segments", 9) << " | " << cell(a, "vertices", 9) << " | "
+       << cell(a, "seconds") << " | " << cell(a, "seconds_grid") << " | "
+       << cell(a, "seconds_extract") << " | " << cell(b, "seconds") << " | " << same(a, b)
+       << " |\n";
+    md << "| paper (SGI Indy, 133 MHz R4600) | 2,032 | 189,546 traversed | — | — | — | 333,801 | "
+          "— | — | 114 (1.9 min) | — | — | — | — |\n\n";
+    const double s = get(a.rec, "seconds");
+    md << "Target: 0.25 s on 1 thread — "
+       << (std::isnan(s) ? std::string("not measured")
+                         : (s <= 0.25 ? "met (" : "missed by " + num(s / 0.25, 3) + "× (") +
+                               num(s, 3) + " s)")
+       << ".\n\n";
+  }
+
+  if (want("fig6") || want("fig7")) {
+    md << "### Paper figures 6 and 7\n\n";
+    md << "| workload | filter | grid | cells | leaves | surface cells | canonical | fallback "
+          "cells | triangles | segments | vertices | seconds, " << t1 << " thread | paper |\n";
+    md << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+    auto row = [&](const std::string& name, const std::string& filter, const std::string& grid,
+                   const Result& r, const std::string& paper) {
+      md << "| " << name << " | " << filter << " | " << grid << " | " << cell(r, "cells", 9)
+         << " | " << cell(r, "leaves", 9) << " | " << cell(r, "surface_cells", 9) << " | "
+         << cell(r, "canonical_cells", 9) << " | " << cell(r, "fallback_cells", 9) << " | "
+         << cell(r, "triangles", 9) << " | " << cell(r, "segments", 9) << " | "
+         << cell(r, "vertices", 9) << " | " << cell(r, "seconds") << " | " << paper << " |\n";
+    };
+    if (want("fig6")) {
+      row("Fig. 6: three triangles (cone)", "faces", "uniform, 20 cubes, depth 0",
+          at("fig6u", "", 0, t1), "7,633 triangles in 20,334 cells, 9.1 s");
+      row("Fig. 6: three triangles (cone)", "faces", "adaptive, 20 cubes, depth 12",
+          at("fig6a", "", 0, t1), "—");
+      row("Fig. 6: three triangles (cone)", "all", "uniform, 20 cubes, depth 0",
+          at("fig6all", "", 0, t1), "(the paper's count likely includes these: 7,633)");
+    }
+    if (want("fig7")) {
+      row("Fig. 7: two linked tori (2 x 768)", "objects", "adaptive, 20 cubes, depth 9",
+          at("fig7", "", 0, t1), "no counts given");
+    }
+    md << "\n";
+  }
+
+  if (want("parts")) {
+    md << "### Non-incident diagram of CAD-like parts (adaptive)\n\n";
+    md << "| mesh | triangles | sites | source |\n|---|---:|---:|---|\n";
+    for (const auto& line : mesh_info) md << line << "\n";
+    md << "\nFinest cell L / N (L = longest bbox side): domain = bbox grown by L / 12 per side, 7 "
+          "base cubes, max_depth 9, 12, 15 for N = 48, 96, 192.\n\n";
+    md << "| mesh | N | cells | leaves | surface cells | fallback cells | failed face / cell "
+          "solves | triangles | segments | vertices | " << t1 << " thread s | grid s | extract s | "
+       << t2 << " threads s | speedup | same bytes | peak MiB |\n";
+    md << "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
+    for (const auto& m : o.meshes) {
+      for (int n : o.resolutions) {
+        const Result& a = at("parts", m, n, t1);
+        const Result& b = at("parts", m, n, t2);
+        const Result& c = a.rec.empty() ? b : a;
+        md << "| " << m << " | " << n << " | " << cell(c, "cells", 9) << " | "
+           << cell(c, "leaves", 9) << " | " << cell(c, "surface_cells", 9) << " | "
+           << cell(c, "fallback_cells", 9) << " | " << cell(c, "failed_face_solves", 9) << " / "
+           << cell(c, "failed_cell_solves", 9) << " | " << cell(c, "triangles", 9) << " | "
+           << cell(c, "segments", 9) << " | " << cell(c, "vertices", 9) << " | "
+           << cell(a, "seconds") << " | " << cell(a, "seconds_grid") << " | "
+           << cell(a, "seconds_extract") << " | " << cell(b, "seconds") << " | "
+           << ratio(get(a.rec, "seconds"), get(b.rec, "seconds")) << " | " << same(a, b) << " | "
+           << (c.rec.empty() ? std::string("—")
+                             : num(get(c.rec, "peak_rss") / (1024.0 * 1024.0), 4))
+           << " |\n";
+      }
+    }
+    md << "\n";
+    // Growth between consecutive resolutions (both measured on t1 threads).
+    if (o.resolutions.size() >= 2) {
+      md << "Growth between consecutive resolutions (" << t1
+         << " thread): a surface-bound cost grows like the output triangles (about 4× per "
+            "halving of the cell); a volume-bound one like 8×.\n\n";
+      md << "| mesh | N → 2N | time ratio | triangles ratio | cells ratio | fallback cells ratio "
+            "|\n";
+      md << "|---|---|---:|---:|---:|---:|\n";
+      for (const auto& m : o.meshes) {
+        for (std::size_t i = 0; i + 1 < o.resolutions.size(); ++i) {
+          const int lo = o.resolutions[i], hi = o.resolutions[i + 1];
+          const Result& a = at("parts", m, lo, t1);
+          const Result& b = at("parts", m, hi, t1);
+          md << "| " << m << " | " << lo << " → " << hi << " | "
+             << (b.capped ? std::string("> cap") : ratio(get(b.rec, "seconds"), get(a.rec, "seconds")))
+             << " | " << ratio(get(b.rec, "triangles"), get(a.rec, "triangles")) << " | "
+             << ratio(get(b.rec, "cells"), get(a.rec, "cells")) << " | "
+             << ratio(get(b.rec, "fallback_cells"), get(a.rec, "fallback_cells")) << " |\n";
+        }
+      }
+      md << "\n";
+    }
+  }
+  return md.str();
+}
+
+int run_parent(Options& o, const std::string& command) {
+  const std::string load_start = vorotet_bench::load_average();
+  std::map<std::string, Result> R;
+  auto want = [&](const std::string& j) {
+    return std::find(o.jobs.begin(), o.jobs.end(), j) != o.jobs.end();
+  };
+  auto run = [&](const std::string& job, const std::string& mesh, int n, int t) {
+    R[job + "|" + mesh + "|" + std::to_string(n) + "|" + std::to_string(t)] =
+        run_config(o, job, mesh, n, t);
+    return R[job + "|" + mesh + "|" + std::to_string(n) + "|" + std::to_string(t)];
+  };
+  const int t1 = o.threads.front(), t2 = o.threads.back();
+  if (want("sec7")) {
+    std::cerr << "section 7:\n";
+    run("sec7", "", 0, t1);
+    if (t2 != t1) run("sec7", "", 0, t2);
+  }
+  if (want("fig6")) {
+    std::cerr << "figure 6:\n";
+    run("fig6u", "", 0, t1);
+    run("fig6a", "", 0, t1);
+    run("fig6all", "", 0, t1);
+  }
+  if (want("fig7")) {
+    std::cerr << "figure 7:\n";
+    run("fig7", "", 0, t1);
+  }
+  std::vector<std::string> mesh_info;
+  if (want("parts")) {
+    for (const auto& m : o.meshes) {
+      Scene scene;
+      std::string error;
+      if (!load_mesh(o, m, scene, error)) {
+        std::cerr << "bench_voronoi: " << error << "\n";
+        return 2;
+      }
+      const SiteSet sites(scene);
+      const bool generated = m == "bracket" || m == "flange";
+      mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
+                          std::to_string(sites.size()) + " | " +
+                          (generated ? "generated (apps/bench_parts.h)"
+                                     : "CGAL demo (data/cgal/" + m + ".off)") +
+                          " |");
+      std::cerr << m << ":\n";
+      bool capped = false;  // a finer N than a capped one would be capped too
+      for (int n : o.resolutions) {
+        for (int t : o.threads) {
+          if (capped) {
+            Result r;
+            r.capped = true;
+            R["parts|" + m + "|" + std::to_string(n) + "|" + std::to_string(t)] = r;
+            continue;
+          }
+          if (run("parts", m, n, t).capped && t == t1) capped = true;
+        }
+      }
+    }
+  }
+  const std::string md = report(o, R, command, mesh_info, load_start);
+  return vorotet_bench::publish_section(o.no_doc ? std::string() : o.doc, "bench_voronoi", md);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  o.data_dir = source_root() + "/data/cgal";
+  CLI::App app{"bench_voronoi: Voronoi diagrams of triangles on the paper's workloads and parts"};
+  app.add_flag("--quick", o.quick,
+               "smoke run: section 7 and figure 6 only, bracket at N = 48, 1 run, no doc");
+  app.add_option("--repeats", o.repeats, "runs per configuration (median reported)")
+      ->check(CLI::Range(1, 100));
+  app.add_option("--cap", o.cap, "seconds per configuration before it is cut (default 120)")
+      ->check(CLI::Range(1.0, 86400.0));
+  app.add_option("--jobs", o.jobs, "which workloads: fig6, fig7, sec7, parts")->delimiter(',');
+  app.add_option("--meshes", o.meshes,
+                 "parts: CGAL demo names in --data, mesh paths, or bracket / flange")
+      ->delimiter(',');
+  app.add_option("--resolutions", o.resolutions, "parts: N = 6 * 2^k (48, 96, 192, ...)")
+      ->delimiter(',');
+  app.add_option("--threads", o.threads, "thread counts (first and last are compared)")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 256));
+  app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
+  app.add_option("--doc", o.doc,
+                 "markdown file whose bench_voronoi section is rewritten (default "
+                 "docs/BENCHMARKS.md of the source tree; none for --quick)");
+  app.add_flag("--no-doc", o.no_doc, "print the report only");
+  app.add_option("--write-inputs", o.write_inputs,
+                 "write the generated inputs (cone3, torus2032, torus_a, torus_b, bracket, "
+                 "flange) as OFF files into this directory and exit");
+  // Internal: one configuration in this process.
+  app.add_option("--one", o.one, "internal: run one job (fig6u, fig6a, fig6all, fig7, sec7, parts)");
+  app.add_option("--mesh", o.mesh, "internal: mesh of --one parts");
+  app.add_option("--n", o.n, "internal: N of --one parts");
+  app.add_option("--child-threads", o.child_threads, "internal: threads of --one");
+  CLI11_PARSE(app, argc, argv);
+
+  if (!o.write_inputs.empty()) {
+    std::filesystem::create_directories(o.write_inputs);
+    const Scene tori = make_tori();
+    const std::vector<std::pair<std::string, std::pair<Scene, std::uint32_t>>> files{
+        {"cone3", {make_cone3(), 0}},
+        {"torus2032", {make_torus2032(), 0}},
+        {"torus_a", {tori, 0}},
+        {"torus_b", {tori, 1}},
+        {"bracket", {vorotet_bench::make_bracket(), 0}},
+        {"flange", {vorotet_bench::make_flange(), 0}}};
+    for (const auto& [name, so] : files) {
+      const std::string path = o.write_inputs + "/" + name + ".off";
+      if (!write_off(path, so.first, so.second)) {
+        std::cerr << "bench_voronoi: cannot write " << path << "\n";
+        return 1;
+      }
+      std::cerr << path << ": " << so.first.objects[so.second].triangle_count << " triangles\n";
+    }
+    {  // The section 7 domain, for `vorotet voronoi --domain $(cat DIR/torus2032.domain)`.
+      voronoi::VoronoiOptions v;
+      Scene scene;
+      std::string error;
+      configure(o, "sec7", "", 0, scene, v, error);
+      std::ofstream out(o.write_inputs + "/torus2032.domain");
+      out.precision(17);
+      out << v.domain.min().x() << " " << v.domain.min().y() << " " << v.domain.min().z() << " "
+          << v.domain.max().x() << " " << v.domain.max().y() << " " << v.domain.max().z() << "\n";
+      std::cerr << o.write_inputs << "/torus2032.domain: the section 7 domain (bbox + 5 cells of "
+                << "bbox / 50 per side)\n";
+    }
+    const std::string bad = vorotet_bench::verify_part(make_torus2032());
+    std::cerr << "torus2032: " << (bad.empty() ? "closed, manifold, oriented, no "
+                                                 "self-intersections"
+                                               : "INVALID: " + bad)
+              << "\n";
+    return bad.empty() ? 0 : 1;
+  }
+  if (!o.one.empty()) {
+    if (o.mesh == "-") o.mesh.clear();
+    return run_child(o);
+  }
+  if (o.quick) {
+    if (!app.count("--repeats")) o.repeats = 1;
+    if (!app.count("--jobs")) o.jobs = {"sec7", "fig6", "parts"};
+    if (o.meshes.empty()) o.meshes = {"bracket"};
+    if (o.resolutions.empty()) o.resolutions = {48};
+  }
+  if (o.meshes.empty()) o.meshes = {"fandisk", "bracket", "flange"};
+  if (o.resolutions.empty()) o.resolutions = {48, 96, 192};
+  std::sort(o.resolutions.begin(), o.resolutions.end());
+  if (o.doc.empty() && !o.quick) o.doc = source_root() + "/docs/BENCHMARKS.md";
+  return run_parent(o, vorotet_bench::command_line(argc, argv));
+}

@@ -1,0 +1,286 @@
+// vorotet voronoi FILE... [--filter all|faces|non-incident|medial|objects] [--resolution N]
+//                [--max-depth D] [--margin M | --domain X0 Y0 Z0 X1 Y1 Z1] [--uniform]
+//                [--threads T] -o OUT.ply
+//                [--edges EDGES.ply]: the Voronoi diagram of the scene's sites (vertices, edges,
+// faces) polygonized on the adaptive tetrahedral grid (docs/voronoi.md), as a labeled binary PLY
+// soup of bisector sheets plus an optional PLY of Voronoi edges and vertices.
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "scene_loading.h"
+#include "voronoi/defects.h"
+#include "voronoi/polygonize.h"
+
+namespace vorotet_cli {
+namespace {
+
+struct VoronoiArgs {
+  SceneInput input;
+  std::string filter = "all";
+  int resolution = 16;
+  int max_depth = 12;
+  double margin = 0.05;
+  std::vector<double> domain;  // xmin ymin zmin xmax ymax zmax, or empty
+  bool uniform = false;
+  int threads = 0;
+  std::string output;
+  std::string edges;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+voronoi::Error usage(const std::string& message) {
+  return {voronoi::Status::kInvalidArgument, "", 0, -1, "", message};
+}
+
+/// The --domain box, or an empty box.
+Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
+  if (a.domain.size() != 6) return {};
+  return Eigen::AlignedBox3d(Eigen::Vector3d(a.domain[0], a.domain[1], a.domain[2]),
+                             Eigen::Vector3d(a.domain[3], a.domain[4], a.domain[5]));
+}
+
+/// Cells a grid of these options starts with (6 Kuhn tetrahedra per base cube), times the
+/// 2^max_depth leaves per root of a uniform grid: what the options ask the memory to hold.
+double planned_cells(const voronoi::Scene& scene, const VoronoiArgs& a) {
+  Eigen::AlignedBox3d box = domain_of(a);
+  if (box.isEmpty()) {
+    box = scene.bbox();
+    const double pad = a.margin * scene.diagonal();
+    box.min() -= Eigen::Vector3d::Constant(pad);
+    box.max() += Eigen::Vector3d::Constant(pad);
+  }
+  const Eigen::Vector3d ext = box.max() - box.min();
+  const double h0 = ext.maxCoeff() / a.resolution;
+  double roots = 6.0;
+  for (int k = 0; k < 3; ++k) roots *= std::max(1.0, std::ceil(ext[k] / h0 - 1e-9));
+  return a.uniform ? roots * std::ldexp(2.0, a.max_depth) : roots;  // leaves + interior cells
+}
+
+std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
+                       const voronoi::SiteSet& sites, const voronoi::VoronoiSurface& surface,
+                       const voronoi::PolygonizeStats& s, double seconds_read,
+                       double seconds_write, double seconds_total,
+                       std::optional<bool> closed) {
+  Json j;
+  j.begin_object();
+  j.value("command", "voronoi");
+  j.begin_array("files");
+  for (const auto& f : a.input.files) j.value("", f);
+  j.end_array();
+  j.value("filter", a.filter)
+      .value("resolution", a.resolution)
+      .value("max_depth", a.max_depth)
+      .value("margin", a.margin);
+  if (!a.domain.empty()) {
+    j.begin_array("domain");
+    for (double x : a.domain) j.value("", x);
+    j.end_array();
+  }
+  j.value("uniform", a.uniform)
+      .value("threads", a.threads);
+  if (closed) j.value("closed", *closed);
+  j.value("input_triangles", scene.triangles.size())
+      .value("sites", sites.size())
+      .value("cells", s.cells)
+      .value("leaves", s.leaves)
+      .value("surface_cells", s.surface_cells)
+      .value("canonical_cells", s.canonical_cells)
+      .value("fallback_cells", s.fallback_cells)
+      .value("failed_face_solves", s.failed_face_solves)
+      .value("failed_cell_solves", s.failed_cell_solves)
+      .value("points", surface.points.size())
+      .value("triangles", s.triangles)
+      .value("segments", s.segments)
+      .value("vertices", s.vertices);
+  j.begin_object("seconds")
+      .value("read", seconds_read)
+      .value("grid", s.seconds_grid)
+      .value("extract", s.seconds_extract)
+      .value("write", seconds_write)
+      .value("total", seconds_total)
+      .end_object();
+  j.end_object();
+  return j.str();
+}
+
+void run(VoronoiArgs& a, Global& g) {
+  const auto t_start = Clock::now();
+  const std::optional<voronoi::VoronoiFilter> filter = voronoi::parse_voronoi_filter(a.filter);
+  if (!filter) {
+    g.exit_code = report(usage("unknown --filter '" + a.filter +
+                               "': use all, faces, non-incident, medial or objects"));
+    return;
+  }
+  if (a.resolution < 1) {
+    g.exit_code = report(usage("--resolution must be >= 1 (base cubes along the longest domain "
+                               "axis), got " + std::to_string(a.resolution)));
+    return;
+  }
+  if (a.max_depth < 0 || a.max_depth > 60) {
+    g.exit_code = report(usage("--max-depth must be in [0, 60] (bisections below a base cube's "
+                               "tetrahedra, 3 per halving), got " + std::to_string(a.max_depth)));
+    return;
+  }
+  if (!(a.margin >= 0.0) || !std::isfinite(a.margin)) {
+    g.exit_code = report(usage("--margin must be a finite number >= 0 (relative to the bbox "
+                               "diagonal L)"));
+    return;
+  }
+  if (!a.domain.empty()) {
+    bool ok = a.domain.size() == 6;
+    for (double x : a.domain) ok = ok && std::isfinite(x);
+    for (int k = 0; ok && k < 3; ++k) ok = a.domain[k] < a.domain[k + 3];
+    if (!ok) {
+      g.exit_code = report(usage("--domain wants six finite numbers XMIN YMIN ZMIN XMAX YMAX ZMAX "
+                                 "with each min < max"));
+      return;
+    }
+  }
+  if (a.threads < 0) {
+    g.exit_code = report(usage("--threads must be >= 0 (0: all cores), got " +
+                               std::to_string(a.threads)));
+    return;
+  }
+  if (!a.edges.empty() && a.edges == a.output) {
+    g.exit_code = report(usage("--edges must name another file than -o"));
+    return;
+  }
+
+  // Fail before the (possibly long) computation when an output cannot be written.
+  for (const std::string* out : {&a.output, &a.edges}) {
+    if (out->empty()) continue;
+    const std::filesystem::path dir = std::filesystem::path(*out).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      g.exit_code = report({voronoi::Status::kIoError, *out, 0, -1, "",
+                            "output directory '" + dir.string() + "' does not exist"});
+      return;
+    }
+  }
+
+  auto rr = load_scene(a.input, g);
+  if (!rr) return;
+  const double seconds_read = since(t_start);
+  const voronoi::Scene& scene = rr->scene;
+  const double cells = planned_cells(scene, a);
+  if (cells > 2.0e9) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", cells);
+    g.exit_code = report(usage(std::string("the grid would need about ") + buf +
+                               " cells (more than 2e9): lower --resolution" +
+                               (a.uniform ? " or --max-depth" : "")));
+    return;
+  }
+  const voronoi::SiteSet sites(scene);
+
+  voronoi::VoronoiOptions opt;
+  opt.filter = *filter;
+  opt.resolution = a.resolution;
+  opt.max_depth = a.max_depth;
+  opt.margin = a.margin;
+  opt.domain = domain_of(a);
+  opt.uniform = a.uniform;
+  opt.polygonize.threads = a.threads;
+
+  voronoi::PolygonizeStats stats;
+  std::optional<bool> closed;
+  if (*filter == voronoi::VoronoiFilter::kMedial) {
+    voronoi::DefectOptions dopt;
+    dopt.check_self_intersections = false;  // only closedness is reported here
+    const voronoi::DefectReport d = voronoi::analyze_defects(scene, sites, dopt);
+    closed = d.scene.closed();
+    if (!d.scene.closed()) {
+      std::string names;
+      for (const auto& f : a.input.files) names += (names.empty() ? "" : ", ") + f;
+      std::fprintf(stderr,
+                   "vorotet voronoi: warning: %s: not closed (%llu boundary edges, %llu "
+                   "non-manifold edges); the medial filter takes 'inside' as generalized winding "
+                   "number >= 1/2, which is only a guess near the holes\n",
+                   names.c_str(), static_cast<unsigned long long>(d.scene.boundary_edges),
+                   static_cast<unsigned long long>(d.scene.non_manifold_edges));
+    }
+  }
+  // voronoi_diagram builds the medial filter's inside test itself (the certified generalized
+  // winding number of the face sites, voronoi/winding_number.h); its time is in seconds.grid.
+  const voronoi::VoronoiSurface surface = voronoi::voronoi_diagram(sites, opt, &stats);
+
+  const auto t_write = Clock::now();
+  if (voronoi::Error e = voronoi::write_ply(a.output, voronoi::sheets_to_ply(surface, sites));
+      !e.ok()) {
+    g.exit_code = report(e);
+    return;
+  }
+  if (!a.edges.empty()) {
+    if (voronoi::Error e = voronoi::write_ply(a.edges, voronoi::edges_to_ply(surface, sites));
+        !e.ok()) {
+      std::error_code ec;
+      std::filesystem::remove(a.output, ec);  // never leave half of the output
+      g.exit_code = report(e);
+      return;
+    }
+  }
+  const double seconds_write = since(t_write);
+  const double seconds_total = since(t_start);
+  if (!g.quiet) {
+    std::fprintf(stderr,
+                 "vorotet voronoi: %s, %llu cells (%llu leaves, %llu fallback): %llu triangles, "
+                 "%llu Voronoi-edge segments, %llu Voronoi vertices -> %s%s%s in %.3f s\n",
+                 a.filter.c_str(), static_cast<unsigned long long>(stats.cells),
+                 static_cast<unsigned long long>(stats.leaves),
+                 static_cast<unsigned long long>(stats.fallback_cells),
+                 static_cast<unsigned long long>(stats.triangles),
+                 static_cast<unsigned long long>(stats.segments),
+                 static_cast<unsigned long long>(stats.vertices), a.output.c_str(),
+                 a.edges.empty() ? "" : " and ", a.edges.c_str(), seconds_total);
+  }
+  g.exit_code = write_stats(g, stats_json(a, scene, sites, surface, stats, seconds_read,
+                                          seconds_write, seconds_total, closed));
+}
+
+}  // namespace
+
+void register_voronoi(CLI::App& app, Global& g) {
+  auto args = std::make_shared<VoronoiArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "voronoi", "Voronoi diagram of the triangles (bisector sheets with their generators), as PLY");
+  add_scene_input(*sub, args->input);
+  sub->add_option("--filter", args->filter,
+                  "Which sheets: all, faces (face-face pairs only), non-incident (no pair where "
+                  "one site bounds the other), medial (non-incident, inside the solid), objects "
+                  "(between different objects: equidistant surfaces); default all");
+  sub->add_option("--resolution", args->resolution,
+                  "Base cubes along the longest domain axis (>= 1, default 16)");
+  sub->add_option("--max-depth", args->max_depth,
+                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 12): "
+                  "the finest cell is domain / (resolution * 2^(D/3))");
+  sub->add_option("--margin", args->margin,
+                  "Domain = bbox grown by M * L on every side, L = bbox diagonal (default 0.05)");
+  sub->add_option("--domain", args->domain,
+                  "Domain box XMIN YMIN ZMIN XMAX YMAX ZMAX (overrides --margin); base cubes of "
+                  "side (longest domain side) / N cover it from its min corner")
+      ->expected(6);
+  sub->add_flag("--uniform", args->uniform,
+                "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
+  sub->add_option("--threads", args->threads, "Worker threads (0: all cores); same output");
+  sub->add_option("-o,--output", args->output,
+                  "Sheets: binary PLY triangles with site_a/site_b, kinds, objects, fallback per "
+                  "face; distance and exact per vertex")
+      ->required();
+  sub->add_option("--edges", args->edges,
+                  "Voronoi edges: binary PLY edges with site_a/site_b/site_c, and per-vertex "
+                  "generators (4 at a Voronoi vertex)");
+  add_global_options(*sub, g);
+  sub->callback([args, &g] { run(*args, g); });
+}
+
+}  // namespace vorotet_cli
