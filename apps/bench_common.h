@@ -9,12 +9,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <map>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -205,6 +208,87 @@ inline int publish_section(const std::string& doc, const std::string& name, cons
   }
   std::cerr << name << ": wrote the " << name << " section of " << doc << "\n";
   return 0;
+}
+
+// ------------------------------------------------------------------------------------------
+// The parent/child protocol of the benchmark programs: each configuration runs in a child
+// process (a fresh heap for peak memory, a kill for a run past its cap), which prints one line
+// "RESULT key=value ...".
+
+using Record = std::map<std::string, std::string>;
+
+/// Prints `r` as the child's RESULT line.
+inline void emit_record(const Record& r) {
+  std::ostringstream s;
+  s << "RESULT";
+  for (const auto& [k, v] : r) s << ' ' << k << '=' << v;
+  std::cout << s.str() << std::endl;
+}
+
+/// Runs the shell command `cmd`, collecting the key=value pairs of its RESULT lines into `rec`.
+/// Returns the pclose status (-1 when the command could not be started).
+inline int run_child_command(const std::string& cmd, Record& rec) {
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return -1;
+  char buf[8192];
+  std::string out;
+  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
+  const int status = pclose(pipe);
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("RESULT ", 0) != 0) continue;
+    std::istringstream kv(line.substr(7));
+    std::string tok;
+    while (kv >> tok) {
+      const auto eq = tok.find('=');
+      if (eq != std::string::npos) rec[tok.substr(0, eq)] = tok.substr(eq + 1);
+    }
+  }
+  return status;
+}
+
+/// The number stored under `key`, or `fallback` when missing or not a number.
+inline double get_number(const Record& r, const std::string& key, double fallback = std::nan("")) {
+  const auto it = r.find(key);
+  if (it == r.end()) return fallback;
+  try {
+    return std::stod(it->second);
+  } catch (...) {
+    return fallback;
+  }
+}
+
+/// `v` with `digits` significant digits (%g).
+inline std::string num(double v, int digits = 6) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+/// "a/b×", or "—" when either is missing or b is not positive.
+inline std::string ratio(double a, double b, int digits = 3) {
+  if (std::isnan(a) || std::isnan(b) || b <= 0) return "—";
+  return num(a / b, digits) + "×";
+}
+
+/// `s` quoted for /bin/sh.
+inline std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+/// This program's path (for re-running itself as a child), or `fallback`.
+inline std::string self_exe(const std::string& fallback) {
+  std::error_code ec;
+  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? fallback : p.string();
+}
+
+/// The source tree's root (this header is apps/bench_common.h; CMake passes absolute paths).
+inline std::string source_root() {
+  return std::filesystem::path(__FILE__).parent_path().parent_path().string();
 }
 
 }  // namespace vorotet_bench

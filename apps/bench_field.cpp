@@ -56,7 +56,14 @@ namespace {
 using voronoi::Scene;
 using voronoi::SiteSet;
 using voronoi::Vec3;
+using vorotet_bench::emit_record;
+using vorotet_bench::get_number;
 using vorotet_bench::median;
+using vorotet_bench::num;
+using vorotet_bench::ratio;
+using vorotet_bench::Record;
+using vorotet_bench::shell_quote;
+using vorotet_bench::source_root;
 using vorotet_bench::Stopwatch;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -88,21 +95,6 @@ struct Options {
 };
 
 /// One child's answer: flat key -> value strings ("RESULT k=v k=v ..." on its stdout).
-using Record = std::map<std::string, std::string>;
-
-void emit(const Record& r) {
-  std::ostringstream s;
-  s << "RESULT";
-  for (const auto& [k, v] : r) s << ' ' << k << '=' << v;
-  std::cout << s.str() << std::endl;
-}
-
-std::string num(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
 double cpu_seconds() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -112,12 +104,6 @@ double cpu_seconds() {
 
 // ------------------------------------------------------------------------------------------
 // Scenes.
-
-std::string source_root() {
-  // __FILE__ is apps/bench_field.cpp under the source tree (CMake passes absolute paths).
-  const std::filesystem::path p = std::filesystem::path(__FILE__).parent_path().parent_path();
-  return p.string();
-}
 
 bool is_generated(const std::string& name) { return name == "bracket" || name == "flange"; }
 
@@ -739,51 +725,24 @@ int run_child(const Options& o) {
     std::cerr << "bench_field: " << e.what() << "\n";
     return 1;
   }
-  emit(rec);
+  emit_record(rec);
   return 0;
 }
 
 // ------------------------------------------------------------------------------------------
 // Parent.
 
-std::string self_exe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("bench_field") : p.string();
-}
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 /// Runs one configuration as a child process; returns its record (empty on failure).
 Record run_config(const Options& o, const std::string& job, const std::string& mesh,
                   const std::string& method, int resolution, int threads) {
   std::ostringstream cmd;
-  cmd << quote(self_exe()) << " --one " << job << " --mesh " << quote(mesh) << " --method "
-      << method << " --resolution " << resolution << " --threads " << threads << " --repeats "
-      << o.repeats << " --check-samples " << o.check_samples << " --queries " << o.queries
-      << " --seed " << o.seed << " --data " << quote(o.data_dir);
-  FILE* pipe = popen(cmd.str().c_str(), "r");
+  cmd << shell_quote(vorotet_bench::self_exe("bench_field")) << " --one " << job << " --mesh "
+      << shell_quote(mesh) << " --method " << method << " --resolution " << resolution
+      << " --threads " << threads << " --repeats " << o.repeats << " --check-samples "
+      << o.check_samples << " --queries " << o.queries << " --seed " << o.seed << " --data "
+      << shell_quote(o.data_dir);
   Record rec;
-  if (!pipe) return rec;
-  char buf[8192];
-  std::string out;
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int status = pclose(pipe);
-  std::istringstream lines(out);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.rfind("RESULT ", 0) != 0) continue;
-    std::istringstream kv(line.substr(7));
-    std::string tok;
-    while (kv >> tok) {
-      const auto eq = tok.find('=');
-      if (eq != std::string::npos) rec[tok.substr(0, eq)] = tok.substr(eq + 1);
-    }
-  }
+  const int status = vorotet_bench::run_child_command(cmd.str(), rec);
   if (status != 0) {
     std::cerr << "bench_field: child failed (" << status << "): " << cmd.str() << "\n";
     rec.clear();
@@ -791,33 +750,18 @@ Record run_config(const Options& o, const std::string& job, const std::string& m
   return rec;
 }
 
-double get(const Record& r, const std::string& key, double fallback = std::nan("")) {
-  const auto it = r.find(key);
-  if (it == r.end()) return fallback;
-  try {
-    return std::stod(it->second);
-  } catch (...) {
-    return fallback;
-  }
-}
-
 std::string cell(const Record& r, const std::string& key, int digits = 3) {
-  const double v = get(r, key);
+  const double v = get_number(r, key);
   return std::isnan(v) ? "—" : num(v, digits);
-}
-
-std::string ratio(double num_, double den, int digits = 3) {
-  if (std::isnan(num_) || std::isnan(den) || den <= 0) return "—";
-  return num(num_ / den, digits) + "×";
 }
 
 /// "wall× / cpu×": speedup of b over a by wall-clock and by CPU seconds.
 std::string speedups(const Record& peer, const Record& ours) {
-  return ratio(get(peer, "seconds"), get(ours, "seconds")) + " / " +
-         ratio(get(peer, "cpu_seconds"), get(ours, "cpu_seconds"));
+  return ratio(get_number(peer, "seconds"), get_number(ours, "seconds")) + " / " +
+         ratio(get_number(peer, "cpu_seconds"), get_number(ours, "cpu_seconds"));
 }
 
-double added(const Record& r) { return get(r, "peak_rss") - get(r, "rss_before"); }
+double added(const Record& r) { return get_number(r, "peak_rss") - get_number(r, "rss_before"); }
 
 std::string mib(double bytes) {
   return std::isnan(bytes) ? "—" : num(bytes / (1024.0 * 1024.0), 4);
@@ -927,9 +871,10 @@ std::string report(const Options& o, const Results& R, const std::string& comman
     const Record& e = R.at("query", m, "embree", 0, 1);
     md << "| " << m << " | " << cell(a, "build_s") << " | " << cell(a, "qps", 4) << " | "
        << cell(c, "qps", 4) << " | " << cell(e, "qps", 4) << " | "
-       << ratio(get(a, "qps"), get(c, "qps")) << " | " << ratio(get(a, "qps"), get(e, "qps"))
-       << " | " << cell(a, "max_err_rel", 2) << " | " << cell(c, "max_err_rel", 2) << " | "
-       << cell(e, "max_err_rel", 2) << " | " << cell(a, "wrong_site", 6) << " |\n";
+       << ratio(get_number(a, "qps"), get_number(c, "qps")) << " | "
+       << ratio(get_number(a, "qps"), get_number(e, "qps")) << " | " << cell(a, "max_err_rel", 2)
+       << " | " << cell(c, "max_err_rel", 2) << " | " << cell(e, "max_err_rel", 2) << " | "
+       << cell(a, "wrong_site", 6) << " |\n";
   }
   md << "\n";
 
@@ -942,10 +887,11 @@ std::string report(const Options& o, const Results& R, const std::string& comman
     const Record& a1 = R.at("dense", m, "ours", top, 1);
     const Record& a = R.at("dense", m, "ours", top, T);
     md << "| " << m << " | " << cell(a1, "seconds") << " | " << cell(a, "seconds") << " | "
-       << ratio(get(a1, "seconds"), get(a, "seconds")) << " | "
-       << ratio(get(a, "cpu_seconds"), get(a1, "cpu_seconds")) << " | " << mib(get(a, "peak_rss"))
-       << " | " << mib(added(a)) << " | " << mib(get(a, "field_bytes")) << " | "
-       << ratio(added(a), get(a, "field_bytes")) << " | " << cell(a, "leaves", 9) << " | "
+       << ratio(get_number(a1, "seconds"), get_number(a, "seconds")) << " | "
+       << ratio(get_number(a, "cpu_seconds"), get_number(a1, "cpu_seconds")) << " | "
+       << mib(get_number(a, "peak_rss")) << " | " << mib(added(a)) << " | "
+       << mib(get_number(a, "field_bytes")) << " | "
+       << ratio(added(a), get_number(a, "field_bytes")) << " | " << cell(a, "leaves", 9) << " | "
        << cell(a, "mean_set") << " | " << cell(a, "max_set", 6) << " | " << cell(a, "exact_share")
        << " | " << cell(a, "labeling_s") << " | " << cell(a, "evaluation_s") << " |\n";
   }
@@ -990,16 +936,16 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   md << "### Targets (issue 3)\n\n";
   line("dense N=" + std::to_string(top) + " speedup vs Embree", 20,
        worst([&](const std::string& m) {
-         return get(R.at("dense", m, "embree", top, T), "seconds") /
-                get(R.at("dense", m, "ours", top, T), "seconds");
+         return get_number(R.at("dense", m, "embree", top, T), "seconds") /
+                get_number(R.at("dense", m, "ours", top, T), "seconds");
        }));
   line("dense N=" + std::to_string(top) + " speedup vs CGAL", 50, worst([&](const std::string& m) {
-         return get(R.at("dense", m, "cgal", top, T), "seconds") /
-                get(R.at("dense", m, "ours", top, T), "seconds");
+         return get_number(R.at("dense", m, "cgal", top, T), "seconds") /
+                get_number(R.at("dense", m, "ours", top, T), "seconds");
        }));
   line("band: OpenVDB time ÷ ours (≥ 1)", 1, worst([&](const std::string& m) {
-         return get(R.at("band", m, "openvdb", top, T), "seconds") /
-                get(R.at("band", m, "ours", top, T), "seconds");
+         return get_number(R.at("band", m, "openvdb", top, T), "seconds") /
+                get_number(R.at("band", m, "ours", top, T), "seconds");
        }));
   {
     double wrong = 0;
@@ -1008,7 +954,8 @@ std::string report(const Options& o, const Results& R, const std::string& comman
       const Record& a = R.at("band", m, "ours", top, T);
       if (a.empty()) continue;
       any = true;
-      wrong += get(a, "missing", 0) + get(a, "wrong_value", 0) + get(a, "wrong_closest", 0);
+      wrong += get_number(a, "missing", 0) + get_number(a, "wrong_value", 0) +
+               get_number(a, "wrong_closest", 0);
     }
     md << "- band: wrong samples of ours: "
        << (any ? num(wrong, 9) + " (target 0) — " + (wrong == 0 ? "met" : "missed")
@@ -1016,25 +963,25 @@ std::string report(const Options& o, const Results& R, const std::string& comman
        << "\n";
   }
   line("random queries ours ÷ Embree", 4, worst([&](const std::string& m) {
-         return get(R.at("query", m, "ours", 0, 1), "qps") /
-                get(R.at("query", m, "embree", 0, 1), "qps");
+         return get_number(R.at("query", m, "ours", 0, 1), "qps") /
+                get_number(R.at("query", m, "embree", 0, 1), "qps");
        }));
   line("thread scaling 1→" + std::to_string(T), 1.8, worst([&](const std::string& m) {
-         return get(R.at("dense", m, "ours", top, 1), "seconds") /
-                get(R.at("dense", m, "ours", top, T), "seconds");
+         return get_number(R.at("dense", m, "ours", top, 1), "seconds") /
+                get_number(R.at("dense", m, "ours", top, T), "seconds");
        }));
   line("thread scaling bound from CPU time (" + std::to_string(T) + " × CPU 1t ÷ CPU " +
            std::to_string(T) + "t)",
        1.8, worst([&](const std::string& m) {
-         return T * get(R.at("dense", m, "ours", top, 1), "cpu_seconds") /
-                get(R.at("dense", m, "ours", top, T), "cpu_seconds");
+         return T * get_number(R.at("dense", m, "ours", top, 1), "cpu_seconds") /
+                get_number(R.at("dense", m, "ours", top, T), "cpu_seconds");
        }));
   {
     double w = -kInf;
     std::string at;
     for (const auto& m : o.meshes) {
       const Record& a = R.at("dense", m, "ours", top, T);
-      const double v = added(a) / get(a, "field_bytes");
+      const double v = added(a) / get_number(a, "field_bytes");
       if (!std::isnan(v) && v > w) {
         w = v;
         at = m;

@@ -55,7 +55,14 @@ namespace {
 using voronoi::Scene;
 using voronoi::SiteSet;
 using voronoi::Vec3;
+using vorotet_bench::emit_record;
+using vorotet_bench::get_number;
 using vorotet_bench::median;
+using vorotet_bench::num;
+using vorotet_bench::ratio;
+using vorotet_bench::Record;
+using vorotet_bench::shell_quote;
+using vorotet_bench::source_root;
 using vorotet_bench::Stopwatch;
 
 // ------------------------------------------------------------------------------------------
@@ -199,10 +206,6 @@ struct Options {
   int child_threads = 1;
 };
 
-std::string source_root() {
-  return std::filesystem::path(__FILE__).parent_path().parent_path().string();
-}
-
 bool load_mesh(const Options& o, const std::string& name, Scene& scene, std::string& error) {
   if (name == "bracket") {
     scene = vorotet_bench::make_bracket();
@@ -282,14 +285,6 @@ bool configure(const Options& o, const std::string& job, const std::string& mesh
 // ------------------------------------------------------------------------------------------
 // Child: one configuration, repeated.
 
-using Record = std::map<std::string, std::string>;
-
-std::string num(double v, int digits = 6) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
-}
-
 /// Side of the finest cubes the options allow: domain longest side / (resolution 2^(depth/3)).
 double finest_cell(const Scene& s, const voronoi::VoronoiOptions& v) {
   Eigen::AlignedBox3d box = v.domain;
@@ -362,27 +357,12 @@ int run_child(const Options& o) {
              {"finest_cell", num(finest_cell(scene, v))},
              {"peak_rss", std::to_string(vorotet_bench::peak_rss_bytes())},
              {"ply_hash", hash}};
-  std::ostringstream s;
-  s << "RESULT";
-  for (const auto& [k, val] : rec) s << ' ' << k << '=' << val;
-  std::cout << s.str() << std::endl;
+  emit_record(rec);
   return 0;
 }
 
 // ------------------------------------------------------------------------------------------
 // Parent.
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string self_exe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("bench_voronoi") : p.string();
-}
 
 struct Result {
   Record rec;
@@ -395,35 +375,16 @@ Result run_config(const Options& o, const std::string& job, const std::string& m
   std::ostringstream cmd;
   // The child stops repeating after --cap seconds; `timeout` kills one run longer than that.
   // One run may take --cap seconds; the rest (sites, PLY encoding) gets 30 s more.
-  cmd << "timeout " << int(std::ceil(o.cap)) + 30 << " " << quote(self_exe()) << " --one " << job
-      << " --mesh " << quote(mesh.empty() ? "-" : mesh) << " --n " << n << " --child-threads "
-      << threads << " --repeats " << o.repeats << " --cap " << o.cap << " --data "
-      << quote(o.data_dir);
+  cmd << "timeout " << int(std::ceil(o.cap)) + 30 << " "
+      << shell_quote(vorotet_bench::self_exe("bench_voronoi")) << " --one " << job << " --mesh "
+      << shell_quote(mesh.empty() ? "-" : mesh) << " --n " << n << " --child-threads " << threads
+      << " --repeats " << o.repeats << " --cap " << o.cap << " --data " << shell_quote(o.data_dir);
   std::cerr << "  " << job << (mesh.empty() ? "" : " " + mesh)
             << (n ? " N=" + std::to_string(n) : "") << " threads=" << threads << " ... "
             << std::flush;
   Stopwatch w;
   Result res;
-  FILE* pipe = popen(cmd.str().c_str(), "r");
-  if (!pipe) {
-    res.failed = true;
-    return res;
-  }
-  char buf[8192];
-  std::string out;
-  while (std::fgets(buf, sizeof buf, pipe)) out += buf;
-  const int status = pclose(pipe);
-  std::istringstream lines(out);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.rfind("RESULT ", 0) != 0) continue;
-    std::istringstream kv(line.substr(7));
-    std::string tok;
-    while (kv >> tok) {
-      const auto eq = tok.find('=');
-      if (eq != std::string::npos) res.rec[tok.substr(0, eq)] = tok.substr(eq + 1);
-    }
-  }
+  const int status = vorotet_bench::run_child_command(cmd.str(), res.rec);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 124) {
     res.capped = true;
     res.rec.clear();
@@ -439,26 +400,11 @@ Result run_config(const Options& o, const std::string& job, const std::string& m
   return res;
 }
 
-double get(const Record& r, const std::string& key) {
-  const auto it = r.find(key);
-  if (it == r.end()) return std::nan("");
-  try {
-    return std::stod(it->second);
-  } catch (...) {
-    return std::nan("");
-  }
-}
-
 std::string cell(const Result& r, const std::string& key, int digits = 3) {
   if (r.capped) return "> cap";
   if (r.failed) return "failed";
-  const double v = get(r.rec, key);
+  const double v = get_number(r.rec, key);
   return std::isnan(v) ? "—" : num(v, digits);
-}
-
-std::string ratio(double a, double b, int digits = 3) {
-  if (std::isnan(a) || std::isnan(b) || b <= 0) return "—";
-  return num(a / b, digits) + "×";
 }
 
 std::string report(const Options& o, std::map<std::string, Result>& R, const std::string& command,
@@ -478,8 +424,8 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
   };
   std::ostringstream md;
   md << "## bench_voronoi: Voronoi diagram of triangles (`voronoi::voronoi_diagram`)\n\n";
-  md << "Produced by `" << command << "` on " << vorotet_bench::today_utc() << " (machine: "
-     << vorotet_bench::machine_description() << "; load average " << load_start
+  md << "Produced by `" << command << "` on " << vorotet_bench::today_utc()
+     << " (machine: " << vorotet_bench::machine_description() << "; load average " << load_start
      << " before, " << vorotet_bench::load_average() << " after). Times are wall-clock medians "
      << "of up to " << o.repeats << " runs (fewer when they would take more than " << o.cap
      << " s together; a run longer than that is killed and shown as \"> cap\", and the "
@@ -497,19 +443,18 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
           "cells across the bbox plus 5 on each side (15 base cubes, depth 6, domain set "
           "explicitly: 60 x 60 x 24 cubes of 6 Kuhn tetrahedra).\n\n";
     md << "| | input triangles | cells | leaves | surface cells | fallback cells | triangles | "
-          "segments | vertices | seconds, " << t1 << " thread | grid s | extract s | seconds, "
-       << t2 << " threads | same bytes |\n";
+          "segments | vertices | seconds, "
+       << t1 << " thread | grid s | extract s | seconds, " << t2 << " threads | same bytes |\n";
     md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     md << "| ours | " << cell(a, "input_triangles", 9) << " | " << cell(a, "cells", 9) << " | "
        << cell(a, "leaves", 9) << " | " << cell(a, "surface_cells", 9) << " | "
        << cell(a, "fallback_cells", 9) << " | " << cell(a, "triangles", 9) << " | "
-       << cell(a, "segments", 9) << " | " << cell(a, "vertices", 9) << " | "
-       << cell(a, "seconds") << " | " << cell(a, "seconds_grid") << " | "
-       << cell(a, "seconds_extract") << " | " << cell(b, "seconds") << " | " << same(a, b)
-       << " |\n";
+       << cell(a, "segments", 9) << " | " << cell(a, "vertices", 9) << " | " << cell(a, "seconds")
+       << " | " << cell(a, "seconds_grid") << " | " << cell(a, "seconds_extract") << " | "
+       << cell(b, "seconds") << " | " << same(a, b) << " |\n";
     md << "| paper (SGI Indy, 133 MHz R4600) | 2,032 | 189,546 traversed | — | — | — | 333,801 | "
           "— | — | 114 (1.9 min) | — | — | — | — |\n\n";
-    const double s = get(a.rec, "seconds");
+    const double s = get_number(a.rec, "seconds");
     md << "Target: 0.25 s on 1 thread — "
        << (std::isnan(s) ? std::string("not measured")
                          : (s <= 0.25 ? "met (" : "missed by " + num(s / 0.25, 3) + "× (") +
@@ -520,7 +465,8 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
   if (want("fig6") || want("fig7")) {
     md << "### Paper figures 6 and 7\n\n";
     md << "| workload | filter | grid | cells | leaves | surface cells | canonical | fallback "
-          "cells | triangles | segments | vertices | seconds, " << t1 << " thread | paper |\n";
+          "cells | triangles | segments | vertices | seconds, "
+       << t1 << " thread | paper |\n";
     md << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
     auto row = [&](const std::string& name, const std::string& filter, const std::string& grid,
                    const Result& r, const std::string& paper) {
@@ -552,8 +498,9 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
     md << "\nFinest cell L / N (L = longest bbox side): domain = bbox grown by L / 12 per side, 7 "
           "base cubes, max_depth 9, 12, 15 for N = 48, 96, 192.\n\n";
     md << "| mesh | N | cells | leaves | surface cells | fallback cells | failed face / cell "
-          "solves | triangles | segments | vertices | " << t1 << " thread s | grid s | extract s | "
-       << t2 << " threads s | speedup | same bytes | peak MiB |\n";
+          "solves | triangles | segments | vertices | "
+       << t1 << " thread s | grid s | extract s | " << t2
+       << " threads s | speedup | same bytes | peak MiB |\n";
     md << "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|\n";
     for (const auto& m : o.meshes) {
       for (int n : o.resolutions) {
@@ -567,9 +514,10 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
            << cell(c, "segments", 9) << " | " << cell(c, "vertices", 9) << " | "
            << cell(a, "seconds") << " | " << cell(a, "seconds_grid") << " | "
            << cell(a, "seconds_extract") << " | " << cell(b, "seconds") << " | "
-           << ratio(get(a.rec, "seconds"), get(b.rec, "seconds")) << " | " << same(a, b) << " | "
+           << ratio(get_number(a.rec, "seconds"), get_number(b.rec, "seconds")) << " | "
+           << same(a, b) << " | "
            << (c.rec.empty() ? std::string("—")
-                             : num(get(c.rec, "peak_rss") / (1024.0 * 1024.0), 4))
+                             : num(get_number(c.rec, "peak_rss") / (1024.0 * 1024.0), 4))
            << " |\n";
       }
     }
@@ -588,10 +536,12 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
           const Result& a = at("parts", m, lo, t1);
           const Result& b = at("parts", m, hi, t1);
           md << "| " << m << " | " << lo << " → " << hi << " | "
-             << (b.capped ? std::string("> cap") : ratio(get(b.rec, "seconds"), get(a.rec, "seconds")))
-             << " | " << ratio(get(b.rec, "triangles"), get(a.rec, "triangles")) << " | "
-             << ratio(get(b.rec, "cells"), get(a.rec, "cells")) << " | "
-             << ratio(get(b.rec, "fallback_cells"), get(a.rec, "fallback_cells")) << " |\n";
+             << (b.capped ? std::string("> cap")
+                          : ratio(get_number(b.rec, "seconds"), get_number(a.rec, "seconds")))
+             << " | " << ratio(get_number(b.rec, "triangles"), get_number(a.rec, "triangles"))
+             << " | " << ratio(get_number(b.rec, "cells"), get_number(a.rec, "cells")) << " | "
+             << ratio(get_number(b.rec, "fallback_cells"), get_number(a.rec, "fallback_cells"))
+             << " |\n";
         }
       }
       md << "\n";
@@ -638,11 +588,11 @@ int run_parent(Options& o, const std::string& command) {
       }
       const SiteSet sites(scene);
       const bool generated = m == "bracket" || m == "flange";
-      mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
-                          std::to_string(sites.size()) + " | " +
-                          (generated ? "generated (apps/bench_parts.h)"
-                                     : "CGAL demo (data/cgal/" + m + ".off)") +
-                          " |");
+      mesh_info.push_back(
+          "| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
+          std::to_string(sites.size()) + " | " +
+          (generated ? "generated (apps/bench_parts.h)" : "CGAL demo (data/cgal/" + m + ".off)") +
+          " |");
       std::cerr << m << ":\n";
       bool capped = false;  // a finer N than a capped one would be capped too
       for (int n : o.resolutions) {
@@ -692,7 +642,8 @@ int main(int argc, char** argv) {
                  "write the generated inputs (cone3, torus2032, torus_a, torus_b, bracket, "
                  "flange) as OFF files into this directory and exit");
   // Internal: one configuration in this process.
-  app.add_option("--one", o.one, "internal: run one job (fig6u, fig6a, fig6all, fig7, sec7, parts)");
+  app.add_option("--one", o.one,
+                 "internal: run one job (fig6u, fig6a, fig6all, fig7, sec7, parts)");
   app.add_option("--mesh", o.mesh, "internal: mesh of --one parts");
   app.add_option("--n", o.n, "internal: N of --one parts");
   app.add_option("--child-threads", o.child_threads, "internal: threads of --one");
@@ -729,9 +680,10 @@ int main(int argc, char** argv) {
                 << "bbox / 50 per side)\n";
     }
     const std::string bad = vorotet_bench::verify_part(make_torus2032());
-    std::cerr << "torus2032: " << (bad.empty() ? "closed, manifold, oriented, no "
-                                                 "self-intersections"
-                                               : "INVALID: " + bad)
+    std::cerr << "torus2032: "
+              << (bad.empty() ? "closed, manifold, oriented, no "
+                                "self-intersections"
+                              : "INVALID: " + bad)
               << "\n";
     return bad.empty() ? 0 : 1;
   }
