@@ -26,9 +26,13 @@
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
+#include "voronoi/union_find.h"
+
 namespace medial {
 
 namespace {
+
+using voronoi::UnionFind;
 
 using voronoi::Error;
 using voronoi::Scene;
@@ -214,25 +218,6 @@ Error triangle_error(const Scene& scene, Status status, std::uint32_t t, std::st
   }
   return e;
 }
-
-// ---------------------------------------------------------------------------------------------
-// Union-find with path halving; roots are the smallest member so numbering is deterministic.
-
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[a] = b;
-  }
-};
 
 // ---------------------------------------------------------------------------------------------
 // The polytope: validation, exact facet merging, exact convexity test.

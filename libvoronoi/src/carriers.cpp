@@ -1,9 +1,9 @@
 // Flat facets and carriers (DESIGN.md, "Flat facets"), and the pair filters built on them.
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "voronoi/polygonize.h"
+#include "voronoi/union_find.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -29,11 +29,6 @@ std::optional<VoronoiFilter> parse_voronoi_filter(std::string_view name) {
 
 namespace {
 
-std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-
 Vec3 face_normal(const SiteSet& sites, SiteId f) {
   const Site& s = sites.site(f);
   const Vec3& a = sites.point(s.v[0]);
@@ -53,8 +48,7 @@ int corner_of(const Site& f, std::uint32_t v) {
 Carriers::Carriers(const SiteSet& sites, double angle_tolerance) : sites_(&sites) {
   const std::uint32_t nf = sites.num_faces();
   const SiteId f0 = sites.first_face();
-  std::vector<std::uint32_t> parent(nf);
-  std::iota(parent.begin(), parent.end(), 0u);
+  UnionFind facets_of(nf);
   std::vector<Vec3> normal(nf);
   for (std::uint32_t i = 0; i < nf; ++i) normal[i] = face_normal(sites, f0 + i);
 
@@ -80,16 +74,14 @@ Carriers::Carriers(const SiteSet& sites, double angle_tolerance) : sites_(&sites
     const Vec3& p = sites.point(es.v[0]);
     if (std::abs(nb.dot(sites.point(far_a) - p)) > angle_tolerance * len) continue;
     if (std::abs(na.dot(sites.point(far_b) - p)) > angle_tolerance * len) continue;
-    const std::uint32_t ra = find_root(parent, faces[0] - f0);
-    const std::uint32_t rb = find_root(parent, faces[1] - f0);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    facets_of.unite(faces[0] - f0, faces[1] - f0);
   }
   // Facet ids in order of their lowest face.
   face_facet_.assign(nf, 0);
   std::vector<std::uint32_t> id_of_root(nf, 0xFFFFFFFFu);
   std::uint32_t facets = 0;
   for (std::uint32_t i = 0; i < nf; ++i) {
-    const std::uint32_t r = find_root(parent, i);
+    const std::uint32_t r = facets_of.find(i);
     if (id_of_root[r] == 0xFFFFFFFFu) id_of_root[r] = facets++;
     face_facet_[i] = id_of_root[r];
   }

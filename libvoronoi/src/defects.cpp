@@ -1,11 +1,12 @@
 #include "voronoi/defects.h"
 
 #include <algorithm>
-#include <numeric>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+
+#include "voronoi/union_find.h"
 
 namespace voronoi {
 namespace {
@@ -13,19 +14,6 @@ namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
 
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 // Do two faces meet anywhere but in the features they share? Exact.
 bool faces_intersect(const std::array<std::uint32_t, 3>& f, const std::array<std::uint32_t, 3>& g,

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "voronoi/union_find.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -752,12 +753,8 @@ struct BlockOutput {
 // triangle by triangle instead tears holes where fallback triangles graze the surface.
 void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol) {
   const std::size_t n = s.triangles.size();
-  std::vector<std::uint32_t> parent(n);
-  for (std::uint32_t i = 0; i < n; ++i) parent[i] = i;
-  auto root = [&](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  UnionFind components(n);
+  auto root = [&](std::uint32_t x) { return components.find(x); };
   std::unordered_map<PointKey, std::uint32_t, PointKeyHash> first;  // (pair, edge) -> triangle
   for (std::uint32_t t = 0; t < n; ++t) {
     const auto& T = s.triangles[t];
@@ -768,10 +765,7 @@ void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol)
       key.dim = 3;
       key.k = {T.a, T.b, std::min(u, v), std::max(u, v)};
       auto [it, inserted] = first.try_emplace(key, t);
-      if (!inserted) {
-        const std::uint32_t ra = root(it->second), rb = root(t);
-        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-      }
+      if (!inserted) components.unite(it->second, t);
     }
   }
   // Representative of each component: the triangle whose nearest corner is farthest away.

@@ -18,12 +18,15 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
+#include "voronoi/union_find.h"
+
 namespace vorotet_test {
 
 namespace {
 
 using Vec3 = Eigen::Vector3d;
 using Face = std::array<std::uint32_t, 3>;
+using voronoi::UnionFind;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 
@@ -34,21 +37,6 @@ bool valid_face(const SoupMesh& m, const Face& f) {
 }
 bool repeated(const Face& f) { return f[0] == f[1] || f[1] == f[2] || f[0] == f[2]; }
 
-struct UnionFind {
-  std::vector<std::uint32_t> parent;
-  explicit UnionFind(std::size_t n) : parent(n) {
-    for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<std::uint32_t>(i);
-  }
-  std::uint32_t find(std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void unite(std::uint32_t a, std::uint32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-};
 
 /// Components of the faces that are valid and have three distinct indices, joined through
 /// shared vertices. component[f] = index (ordered by first face), or -1 for skipped faces.
