@@ -29,16 +29,20 @@ struct TwoBoxes {
   Scene scene = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1.2, 0.9)),
                                        vorotet_test::box(Vec3(1.6, 0.1, -0.2), Vec3(2.5, 1.0, 0.8))});
   SiteSet sites{scene};
+
+  /// The objects-filter diagram of the two boxes.
+  VoronoiSurface diagram(int resolution, int max_depth) const {
+    VoronoiOptions o;
+    o.filter = VoronoiFilter::kObjects;
+    o.resolution = resolution;
+    o.max_depth = max_depth;
+    return voronoi_diagram(sites, o);
+  }
 };
 
 TEST(Equidistant, TwoBoxesManifoldEquidistantOriented) {
   TwoBoxes b;
-  VoronoiOptions o;
-  o.filter = VoronoiFilter::kObjects;
-  o.resolution = 8;
-  o.max_depth = 9;
-  PolygonizeStats stats;
-  const VoronoiSurface s = voronoi_diagram(b.sites, o, &stats);
+  const VoronoiSurface s = b.diagram(8, 9);
   const medial::EquidistantResult r = medial::equidistant_mesh(s, b.sites, 0, 1);
   ASSERT_TRUE(r.error.ok()) << r.error.message;
   ASSERT_GT(r.triangles, 100u);
@@ -85,11 +89,7 @@ TEST(Equidistant, TwoBoxesManifoldEquidistantOriented) {
 
 TEST(Equidistant, RejectsBadObjectsAndWritesFormats) {
   TwoBoxes b;
-  VoronoiOptions o;
-  o.filter = VoronoiFilter::kObjects;
-  o.resolution = 4;
-  o.max_depth = 6;
-  const VoronoiSurface s = voronoi_diagram(b.sites, o);
+  const VoronoiSurface s = b.diagram(4, 6);
   EXPECT_EQ(medial::equidistant_mesh(s, b.sites, 0, 0).error.status, Status::kInvalidArgument);
   EXPECT_EQ(medial::equidistant_mesh(s, b.sites, 0, 7).error.status, Status::kInvalidArgument);
   const auto r = medial::equidistant_mesh(s, b.sites, 1, 0);
