@@ -652,47 +652,37 @@ class CellAnalysis {
     if (nV_ == 4) {
       for (int k = 0; k < nfab; ++k) seg[ns++] = {kFaceBase + faces_ab[k], kCellIndex};
     }
-    // Chain into a loop over distinct keys (snapped points share keys).
+    // Chain into a loop. Every point is its own element (keys are never merged), so each point
+    // of the polygon lies on exactly two of its segments.
+    if (ns == 0) return;
     std::array<int, 8> loop;
     int nl = 0;
     std::array<bool, 8> used{};
-    auto same = [&](int x, int y) { return pt_[x].key == pt_[y].key; };
-    int first = -1;
-    for (int s = 0; s < ns; ++s) {
-      if (!same(seg[s][0], seg[s][1])) {
-        first = s;
-        break;
-      }
-    }
-    if (first < 0) return;
-    loop[nl++] = seg[first][0];
-    int cur = seg[first][1];
-    used[first] = true;
-    for (int guard = 0; guard < ns && !same(cur, loop[0]); ++guard) {
+    loop[nl++] = seg[0][0];
+    int cur = seg[0][1];
+    used[0] = true;
+    while (cur != loop[0]) {
+      if (nl == ns) return;  // not a closed loop: nothing sound to emit
       loop[nl++] = cur;
       int next = -1;
       for (int s = 0; s < ns && next < 0; ++s) {
-        if (used[s] || same(seg[s][0], seg[s][1])) continue;
-        if (same(seg[s][0], cur)) next = seg[s][1];
-        else if (same(seg[s][1], cur)) next = seg[s][0];
+        if (used[s]) continue;
+        if (seg[s][0] == cur) next = seg[s][1];
+        else if (seg[s][1] == cur) next = seg[s][0];
         if (next >= 0) used[s] = true;
       }
-      if (next < 0) return;  // not a closed loop: nothing sound to emit
+      if (next < 0) return;
       cur = next;
     }
-    if (!same(cur, loop[0]) || nl < 3) return;
+    if (nl < 3) return;
     // Orientation: the loop's area vector (Newell) points from the lower site's corners to the
     // higher site's; the triangles follow the loop, so a sheet is consistently oriented.
     const SiteId a = std::min(A, B), b = std::max(A, B);
     Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
-    for (int i = 0; i < 4; ++i) {
-      if (lab_[i] == a) ca += c_[i]->position;
-      if (lab_[i] == b) cb += c_[i]->position;
-    }
     int na = 0, nb = 0;
     for (int i = 0; i < 4; ++i) {
-      na += lab_[i] == a;
-      nb += lab_[i] == b;
+      if (lab_[i] == a) ca += c_[i]->position, ++na;
+      if (lab_[i] == b) cb += c_[i]->position, ++nb;
     }
     const Vec3 dir = cb / nb - ca / na;
     // The area vector is taken over the elements' centroids (the midpoint polygon of marching
@@ -864,7 +854,6 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
         for (const LocalTriangle& t : tris) {
           VoronoiSurface::Triangle T;
           for (int k = 0; k < 3; ++k) T.v[k] = add(cell.point(t.v[k]));
-          if (T.v[0] == T.v[1] || T.v[1] == T.v[2] || T.v[0] == T.v[2]) continue;
           T.a = t.a;
           T.b = t.b;
           T.fallback = fallback || !cell.point(t.v[0]).exact || !cell.point(t.v[1]).exact ||
@@ -872,7 +861,7 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
           out.triangles.push_back(T);
         }
         cell.segments([&](int x, int y, const std::array<SiteId, 3>& g) {
-          if (!cell.keeps_any_of(g) || cell.point(x).key == cell.point(y).key) return;
+          if (!cell.keeps_any_of(g)) return;
           if (filter.kind() == VoronoiFilter::kMedial &&
               !filter.inside(0.5 * (cell.point(x).position + cell.point(y).position))) {
             return;
