@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -101,6 +102,45 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   if (!refine) refine = [](const CellView& v) { return v.labels.size() > 1 && !v.exact(); };
 
   std::vector<char> settled;
+  // Leaf cells around each corner, kept up to date by split(): the leaves that share an edge
+  // are the leaves around one of its ends holding the other.
+  std::vector<std::vector<std::uint32_t>> around(corners_.size());
+  auto attach = [&](std::uint32_t c) {
+    if (around.size() < corners_.size()) around.resize(corners_.size());
+    for (std::uint32_t v : cells_[c].corner) around[v].push_back(c);
+  };
+  for (std::uint32_t c = 0; c < cells_.size(); ++c) attach(c);
+  std::deque<std::uint32_t> work;
+  std::vector<std::uint32_t> new_cells;
+  // Bisects leaf c; queues its children and every leaf that shares the bisected edge (its
+  // midpoint now hangs on them).
+  auto split = [&](std::uint32_t c) {
+    const std::uint32_t p = cells_[c].corner[0], q = cells_[c].corner[cells_[c].tag];
+    for (std::uint32_t v : cells_[c].corner) {
+      auto& list = around[v];
+      list.erase(std::find(list.begin(), list.end(), c));
+    }
+    bisect(c, new_cells, new_corners);
+    const std::uint32_t first = cells_[c].first_child;
+    attach(first);
+    attach(first + 1);
+    work.push_back(first);
+    work.push_back(first + 1);
+    for (std::uint32_t o : around[p]) {
+      const auto& oc = cells_[o].corner;
+      if (std::find(oc.begin(), oc.end(), q) != oc.end()) work.push_back(o);
+    }
+  };
+  auto hanging = [&](std::uint32_t c) {
+    for (const auto& e : kEdges) {
+      const auto a = corner_coords(corners_[cells_[c].corner[e[0]]].key);
+      const auto b = corner_coords(corners_[cells_[c].corner[e[1]]].key);
+      if (((a[0] + b[0]) | (a[1] + b[1]) | (a[2] + b[2])) & 1u) continue;
+      const CornerKey mid = corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2);
+      if (corner_index_.count(mid)) return true;
+    }
+    return false;
+  };
   auto run = [&] {
     for (;;) {
       // 1. Leaves the consumer wants refined (predicate evaluated in parallel, kept in order).
@@ -114,31 +154,20 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
         want[i] = refine(view(leaves_[i]));
         if (!want[i]) settled[leaves_[i]] = 1;
       });
-      std::vector<std::uint32_t> new_cells;
+      new_cells.clear();
       new_corners.clear();
       for (std::size_t i = 0; i < leaves_.size(); ++i) {
-        if (want[i]) bisect(leaves_[i], new_cells, new_corners);
+        if (want[i]) split(leaves_[i]);
       }
       if (new_cells.empty()) break;
       // 2. Conforming closure: bisect every leaf with a corner at the midpoint of one of its
-      //    edges (a hanging vertex), until there is none. Sequential, in index order.
-      for (bool changed = true; changed;) {
-        changed = false;
-        const std::size_t n = cells_.size();
-        for (std::uint32_t c = 0; c < n; ++c) {
-          if (!cells_[c].leaf()) continue;
-          for (const auto& e : kEdges) {
-            const auto a = corner_coords(corners_[cells_[c].corner[e[0]]].key);
-            const auto b = corner_coords(corners_[cells_[c].corner[e[1]]].key);
-            if (((a[0] + b[0]) | (a[1] + b[1]) | (a[2] + b[2])) & 1u) continue;
-            const CornerKey mid = corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2);
-            if (corner_index_.count(mid)) {
-              bisect(c, new_cells, new_corners);
-              changed = true;
-              break;
-            }
-          }
-        }
+      //    edges (a hanging vertex), until there is none. A leaf can only get one where a
+      //    bisection made it (the queued leaves), so only those are looked at; sequential, in
+      //    queue order.
+      while (!work.empty()) {
+        const std::uint32_t c = work.front();
+        work.pop_front();
+        if (cells_[c].leaf() && hanging(c)) split(c);
       }
       // 3. Label the new cells, parents before children (ascending depth), in parallel within
       //    a depth; then the new corners from the set of the cell that created them.
