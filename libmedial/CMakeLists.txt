@@ -8,5 +8,5 @@ target_include_directories(medial
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # OpenMesh is public: half-edge meshes (medial::TriMesh) are part of the API.
-target_link_libraries(medial PUBLIC voronoi OpenMeshCore PRIVATE TBB::tbb CGAL::CGAL
+target_link_libraries(medial PUBLIC voronoi OpenMeshCore PRIVATE OpenMeshTools TBB::tbb CGAL::CGAL
                       CGAL::Eigen3_support)

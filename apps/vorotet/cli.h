@@ -69,5 +69,6 @@ void register_nearest(CLI::App& app, Global& g);
 void register_distance(CLI::App& app, Global& g);
 void register_convex_medial(CLI::App&, Global&);
 void register_voronoi(CLI::App&, Global&);
+void register_offset(CLI::App&, Global&);
 
 }  // namespace vorotet_cli

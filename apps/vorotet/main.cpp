@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   register_distance(app, g);
   register_convex_medial(app, g);
   register_voronoi(app, g);
+  register_offset(app, g);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -55,6 +55,42 @@ if ! "$vorotet" voronoi "$cube" --resolution 2 --max-depth 3 -o "$tmp/v.ply" --e
   echo "FAIL: voronoi good run"
   fail=1
 fi
+# vorotet offset / shell: bad options and inputs exit 2 and leave no output.
+for args in "--distance 0" "--distance abc" "--distance 2%%" "--distance 0.1 --tolerance 0" \
+            "--distance 0.1 --resolution 0" "--distance 0.1 --max-depth 61" \
+            "--distance 0.1 --threads -1"; do
+  # shellcheck disable=SC2086
+  err="$("$vorotet" offset "$cube" $args -o "$tmp/o.ply" 2>&1)"
+  code=$?
+  if [[ $code -ne 2 || -e "$tmp/o.ply" || -z "$err" ]]; then
+    echo "FAIL: offset $args: exit $code, stderr: $err"
+    fail=1
+  fi
+done
+err="$("$vorotet" offset "$cube" --distance 0.1 -o "$tmp/o.xyz" 2>&1)"
+[[ $? -eq 2 && ! -e "$tmp/o.xyz" ]] || { echo "FAIL: offset unknown format: $err"; fail=1; }
+err="$("$vorotet" offset "$bad_file" --distance 0.1 -o "$tmp/o.ply" 2>&1)"
+code=$?
+[[ $code -eq 2 && "$err" == *"$bad_file"* && ! -e "$tmp/o.ply" ]] || { echo "FAIL: offset bad file: exit $code, stderr: $err"; fail=1; }
+printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n' >"$tmp/open.off"
+err="$("$vorotet" offset "$tmp/open.off" --distance=-0.1 -o "$tmp/o.ply" 2>&1)"
+code=$?
+[[ $code -eq 2 && "$err" == *"open.off"* && ! -e "$tmp/o.ply" ]] || { echo "FAIL: inward offset of an open surface: exit $code, stderr: $err"; fail=1; }
+err="$("$vorotet" shell "$tmp/open.off" --thickness 0.1 -o "$tmp/o.ply" 2>&1)"
+[[ $? -eq 2 && ! -e "$tmp/o.ply" ]] || { echo "FAIL: shell of an open surface: $err"; fail=1; }
+err="$("$vorotet" shell "$cube" --thickness=-0.1 -o "$tmp/o.ply" 2>&1)"
+[[ $? -eq 2 && ! -e "$tmp/o.ply" ]] || { echo "FAIL: shell with negative thickness: $err"; fail=1; }
+"$vorotet" offset "$cube" --distance 0.1 -o /nonexistent/dir/o.ply >/dev/null 2>&1
+[[ $? -ne 0 ]] || { echo "FAIL: offset into a missing directory"; fail=1; }
+if ! "$vorotet" offset "$cube" --distance=-5% -o "$tmp/o.off" --stats "$tmp/o.json" --quiet ||
+   ! grep -q '"triangles"' "$tmp/o.json" || [[ ! -s "$tmp/o.off" ]]; then
+  echo "FAIL: offset good run"
+  fail=1
+fi
+if ! "$vorotet" shell "$cube" --thickness 5% -o "$tmp/s.stl" --quiet || [[ ! -s "$tmp/s.stl" ]]; then
+  echo "FAIL: shell good run"
+  fail=1
+fi
 ls -A "$tmp" | grep -q tmp && { echo "FAIL: temporary file left behind"; fail=1; }
 rm -rf "$tmp"
 exit $fail

@@ -38,8 +38,11 @@ EquidistantResult equidistant_mesh(const voronoi::VoronoiSurface& surface,
                                    const voronoi::SiteSet& sites, std::uint32_t object_a,
                                    std::uint32_t object_b);
 
-/// Writes `mesh` by the path's extension (.off, .obj, .ply binary, .stl binary) through
-/// OpenMesh, atomically (a failed write leaves no file). kIoError / kInvalidArgument on failure.
+/// Writes `mesh` by the path's extension, atomically (a failed write leaves no file): .ply
+/// (binary, double coordinates, the persistent "distance", "exact" and "fallback" properties),
+/// .off and .obj (17 significant digits), .stl (binary float32 by the format, through OpenMesh).
+/// OpenMesh's own PLY/OFF/OBJ writers would round coordinates to float32.
+/// kIoError / kInvalidArgument on failure.
 voronoi::Error write_mesh(const std::string& path, const TriMesh& mesh);
 
 }  // namespace medial

@@ -1,0 +1,225 @@
+// vorotet offset FILE... --distance R|P% [--tolerance T] [--resolution N] [--max-depth D]
+//                [--threads T] -o OUT.ply|off|obj|stl : the offset surface (docs/offset.md).
+// vorotet shell FILE --thickness T|P% [...] -o OUT : the hollow shell between a part and its
+// inward offset, as one closed mesh.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "cli.h"
+#include "medial/offset.h"
+#include "scene_loading.h"
+
+namespace vorotet_cli {
+namespace {
+
+struct OffsetArgs {
+  SceneInput input;
+  std::string distance;  // a length, or a percentage of L ("2%")
+  double tolerance = 1e-3;
+  int resolution = 8;
+  int max_depth = 36;
+  int threads = 0;
+  bool no_merge = false;
+  std::string output;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+voronoi::Error usage(const std::string& message) {
+  return {voronoi::Status::kInvalidArgument, "", 0, -1, "", message};
+}
+
+/// "0.5" -> 0.5 (absolute); "2%" -> 0.02 L. nullopt when it is not a finite number.
+std::optional<double> parse_length(const std::string& text, double L) {
+  if (text.empty()) return std::nullopt;
+  const bool percent = text.back() == '%';
+  const std::string number = percent ? text.substr(0, text.size() - 1) : text;
+  char* end = nullptr;
+  const double v = std::strtod(number.c_str(), &end);
+  if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return percent ? v / 100.0 * L : v;
+}
+
+void run(const OffsetArgs& a, Global& g, bool is_shell) {
+  const auto t_start = Clock::now();
+  const char* name = is_shell ? "shell" : "offset";
+  const char* what = is_shell ? "--thickness" : "--distance";
+  if (!(a.tolerance > 0.0) || !std::isfinite(a.tolerance)) {
+    g.exit_code =
+        report(usage("--tolerance must be a finite number > 0 (relative to the bbox "
+                     "diagonal L)"));
+    return;
+  }
+  if (a.resolution < 1) {
+    g.exit_code = report(usage("--resolution must be >= 1, got " + std::to_string(a.resolution)));
+    return;
+  }
+  if (a.max_depth < 0 || a.max_depth > 60) {
+    g.exit_code =
+        report(usage("--max-depth must be in [0, 60], got " + std::to_string(a.max_depth)));
+    return;
+  }
+  if (a.threads < 0) {
+    g.exit_code = report(usage("--threads must be >= 0 (0: all cores)"));
+    return;
+  }
+  if (!parse_length(a.distance, 1.0)) {
+    g.exit_code = report(usage(std::string(what) +
+                               " wants a length or a percentage of the bbox "
+                               "diagonal (e.g. 0.5 or 2%), got '" +
+                               a.distance + "'"));
+    return;
+  }
+  {
+    const std::filesystem::path dir = std::filesystem::path(a.output).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      g.exit_code = report({voronoi::Status::kIoError, a.output, 0, -1, "",
+                            "output directory '" + dir.string() + "' does not exist"});
+      return;
+    }
+    std::string ext = std::filesystem::path(a.output).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".stl") {
+      g.exit_code = report({voronoi::Status::kInvalidArgument, a.output, 0, -1, "",
+                            "unknown mesh format '" + ext + "' (use .ply, .off, .obj or .stl)"});
+      return;
+    }
+  }
+  auto rr = load_scene(a.input, g);
+  if (!rr) return;
+  const voronoi::Scene& scene = rr->scene;
+  const double L = scene.diagonal();
+  const double length = *parse_length(a.distance, L);
+  if (length == 0.0 || (is_shell && length <= 0.0)) {
+    g.exit_code = report(usage(std::string(what) + (is_shell ? " must be > 0" : " must not be 0")));
+    return;
+  }
+  medial::OffsetOptions opt;
+  opt.tolerance = a.tolerance;
+  opt.resolution = a.resolution;
+  opt.max_depth = a.max_depth;
+  opt.threads = a.threads;
+  opt.merge_flat = !a.no_merge;
+  const medial::OffsetResult r =
+      is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
+  if (!r.error.ok()) {
+    voronoi::Error e = r.error;
+    if (e.file.empty() && a.input.files.size() == 1) e.file = a.input.files[0];
+    g.exit_code = report(e);
+    return;
+  }
+  if (r.stats.rejected > 0) {
+    std::fprintf(stderr,
+                 "vorotet %s: warning: %llu triangles were not 2-manifold and were left out: the "
+                 "mesh has small holes there (a known bug, docs/offset.md)\n",
+                 name, static_cast<unsigned long long>(r.stats.rejected));
+  }
+  const auto t_write = Clock::now();
+  if (voronoi::Error e = medial::write_mesh(a.output, r.mesh); !e.ok()) {
+    g.exit_code = report(e);
+    return;
+  }
+  const double seconds_write = since(t_write);
+  const medial::OffsetStats& s = r.stats;
+  if (!g.quiet) {
+    std::fprintf(stderr,
+                 "vorotet %s: %s at %.6g (%.3g%% of L)%s: %llu triangles, %llu vertices "
+                 "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
+                 name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
+                 s.tube ? ", open input: tube" : "", static_cast<unsigned long long>(s.triangles),
+                 static_cast<unsigned long long>(s.vertices),
+                 static_cast<unsigned long long>(s.crease_cells),
+                 static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(),
+                 since(t_start));
+  }
+  Json j;
+  j.begin_object();
+  j.value("command", name);
+  j.begin_array("files");
+  for (const auto& f : a.input.files) j.value("", f);
+  j.end_array();
+  j.value(is_shell ? "thickness" : "distance", length)
+      .value("L", L)
+      .value("tolerance", a.tolerance)
+      .value("resolution", a.resolution)
+      .value("max_depth", a.max_depth)
+      .value("tube", s.tube)
+      .value("input_triangles", scene.triangles.size())
+      .value("cells", s.cells)
+      .value("leaves", s.leaves)
+      .value("surface_cells", s.surface_cells)
+      .value("crease_cells", s.crease_cells)
+      .value("fallback_cells", s.fallback_cells)
+      .value("inexact_vertices", s.inexact_vertices)
+      .value("rejected_triangles", s.rejected)
+      .value("vertices", s.vertices)
+      .value("triangles", s.triangles);
+  j.begin_object("seconds")
+      .value("grid", s.seconds_grid)
+      .value("extract", s.seconds_extract)
+      .value("offset", s.seconds_total)
+      .value("write", seconds_write)
+      .value("total", since(t_start))
+      .end_object();
+  j.end_object();
+  g.exit_code = write_stats(g, j.str());
+}
+
+void add_common(CLI::App* sub, OffsetArgs& a) {
+  sub->add_option("--tolerance", a.tolerance,
+                  "Largest wanted distance from the output's faces to the true offset, "
+                  "relative to the bbox diagonal L (default 1e-3)");
+  sub->add_option("--resolution", a.resolution,
+                  "Base cubes along the longest domain axis (>= 1, default 8)");
+  sub->add_option("--max-depth", a.max_depth,
+                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 36)");
+  sub->add_option("--threads", a.threads, "Worker threads (0: all cores); same output");
+  sub->add_flag("--no-merge", a.no_merge,
+                "Keep the grid's triangles in flat regions (no exact-vertex decimation)");
+  sub->add_option("-o,--output", a.output,
+                  "Output mesh: .ply (binary, per-vertex 'exact'), .off, .obj or .stl")
+      ->required();
+}
+
+}  // namespace
+
+void register_offset(CLI::App& app, Global& g) {
+  auto args = std::make_shared<OffsetArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "offset",
+      "Offset surface at a distance: outward (> 0) or inward (< 0) for closed solids, "
+      "a tube around open surfaces");
+  add_scene_input(*sub, args->input);
+  sub->add_option("--distance", args->distance,
+                  "Signed offset distance: a length, or a percentage of the bbox diagonal (2%)")
+      ->required()
+      ->allow_extra_args(false);
+  add_common(sub, *args);
+  add_global_options(*sub, g);
+  sub->callback([args, &g] { run(*args, g, false); });
+
+  auto sargs = std::make_shared<OffsetArgs>();
+  CLI::App* ssub = app.add_subcommand(
+      "shell", "Hollow shell of a closed solid: its surface and its inward offset, one mesh");
+  add_scene_input(*ssub, sargs->input);
+  ssub->add_option("--thickness", sargs->distance,
+                   "Wall thickness: a length, or a percentage of the bbox diagonal (2%)")
+      ->required();
+  add_common(ssub, *sargs);
+  add_global_options(*ssub, g);
+  ssub->callback([sargs, &g] { run(*sargs, g, true); });
+}
+
+}  // namespace vorotet_cli

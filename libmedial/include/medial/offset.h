@@ -1,0 +1,73 @@
+// Offset surfaces of solids and surfaces, extracted from the labeled tetrahedral grid with every
+// vertex at the exact distance and creases on the Voronoi sheets. docs/offset.md.
+//
+// A closed solid's offset at distance r is the signed iso-surface d = r (outward, r > 0) or
+// d = -|r| (inward, r < 0); an open surface, which has no inside, gets the closed tube |d| = |r|.
+// The grid is refined only where the iso-surface passes; in a leaf, every vertex is a root of
+// d - |r| on a tet edge (exact), a crease point d_A = d_B = |r| on a tet face (on the Voronoi
+// sheet of two non-incident sites), or a corner d_A = d_B = d_C = |r| inside the tet.
+#pragma once
+
+#include <cstdint>
+
+#include "medial/equidistant.h"
+#include "voronoi/scene.h"
+#include "voronoi/status.h"
+
+namespace medial {
+
+struct OffsetOptions {
+  /// Largest wanted distance between the output's faces and the true offset, relative to the
+  /// bbox diagonal L (> 0). Cells on curved parts of the offset (around edges and vertices) are
+  /// refined until their pieces are that close; flat parts are not refined by it.
+  double tolerance = 1e-3;
+  int resolution = 8;  ///< base cubes along the longest domain axis (>= 1)
+  int max_depth = 36;  ///< bisections below a base cube's tetrahedra (3 per halving), <= 60
+  int threads = 0;     ///< 0: TBB's default; the output never depends on it
+  double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
+  /// Merge flat regions into few large triangles (half-edge collapses that keep every vertex
+  /// exact and move no face off its plane by more than ~3e-7 L).
+  bool merge_flat = true;
+};
+
+struct OffsetStats {
+  bool tube = false;        ///< the input was not closed: |d| = |r| around it
+  std::uint64_t cells = 0;  ///< grid cells (interior and leaves)
+  std::uint64_t leaves = 0;
+  std::uint64_t surface_cells = 0;     ///< leaves the offset crosses
+  std::uint64_t crease_cells = 0;      ///< of those, with a crease point on a face or inside
+  std::uint64_t fallback_cells = 0;    ///< of those, with an estimated (inexact) point or a missed
+                                       ///< crease (face or cell solve failed, or the depth limit)
+  std::uint64_t inexact_vertices = 0;  ///< vertices not solved exactly (cell centroids)
+  /// Triangles OpenMesh refused (an edge would get a third face): the mesh has holes there.
+  /// 0 on every test shape; a few dozen in 10^5 on CGAL's `part` and `dragknob` (a known bug,
+  /// docs/offset.md). Callers should check it.
+  std::uint64_t rejected = 0;
+  std::uint64_t vertices = 0;
+  std::uint64_t triangles = 0;
+  double seconds_grid = 0.0;
+  double seconds_extract = 0.0;
+  double seconds_total = 0.0;
+};
+
+struct OffsetResult {
+  voronoi::Error error;
+  /// Closed, consistently oriented (normals point out of the offset solid); per-vertex
+  /// "exact" (int 0/1, persistent): 1 when the vertex solves its equations to 1e-11 L.
+  TriMesh mesh;
+  OffsetStats stats;
+};
+
+/// The offset of `scene` at signed `distance` (scene units, != 0, finite). Closed solids (every
+/// object closed) are offset outward or inward; otherwise the tube of radius |distance| is
+/// built, and a negative distance fails with kInvalidArgument. Several objects are one union.
+OffsetResult offset(const voronoi::Scene& scene, double distance,
+                    const OffsetOptions& options = {});
+
+/// The hollow shell of a closed solid: its surface and its inward offset at `thickness` (> 0),
+/// the latter reversed so every normal points out of the shell's material. Fails with
+/// kInvalidArgument for an open input or a non-positive thickness.
+OffsetResult shell(const voronoi::Scene& scene, double thickness,
+                   const OffsetOptions& options = {});
+
+}  // namespace medial

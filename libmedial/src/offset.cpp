@@ -1,0 +1,869 @@
+// Offsets on the labeled tetrahedral grid (docs/offset.md). One mechanism for every case: the
+// offset is the zero set of f = s d - r (s the side of the solid, +1 for a tube), polygonized
+// leaf by leaf like marching tetrahedra, with the polygon's boundary split on each tet face where
+// two non-incident sites take over (a crease) and the polygon triangulated around its crease
+// points. Every point is a function of its element (edge, face) alone, so neighbouring leaves
+// agree and the mesh is welded by element keys: watertight and the same for any thread count.
+#include "medial/offset.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <OpenMesh/Core/System/omstream.hh>
+#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
+
+#include "voronoi/defects.h"
+#include "voronoi/polygonize.h"
+#include "voronoi/tet_grid.h"
+#include "voronoi/winding_number.h"
+
+namespace medial {
+
+using voronoi::Corner;
+using voronoi::CornerKey;
+using voronoi::Error;
+using voronoi::SiteCandidate;
+using voronoi::SiteId;
+using voronoi::SiteKind;
+using voronoi::SiteSet;
+using voronoi::Status;
+using voronoi::Vec3;
+
+namespace {
+
+/// Global key of an output point: a tet edge (two corner keys), a tet face with a site pair
+/// (three corner keys, two sites), or a leaf (its cell index).
+struct Key {
+  std::uint64_t k[3] = {0, 0, 0};
+  std::uint32_t s[2] = {0, 0};
+  std::uint8_t kind = 0;
+  bool operator==(const Key& o) const {
+    return kind == o.kind && k[0] == o.k[0] && k[1] == o.k[1] && k[2] == o.k[2] && s[0] == o.s[0] &&
+           s[1] == o.s[1];
+  }
+};
+bool key_less(const Key& a, const Key& b) {
+  return std::tie(a.kind, a.k[0], a.k[1], a.k[2], a.s[0], a.s[1]) <
+         std::tie(b.kind, b.k[0], b.k[1], b.k[2], b.s[0], b.s[1]);
+}
+struct KeyHash {
+  std::size_t operator()(const Key& x) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull * (x.kind + 1);
+    for (std::uint64_t v : {x.k[0], x.k[1], x.k[2], std::uint64_t(x.s[0]) << 32 | x.s[1]}) {
+      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+/// A point of a leaf's offset polygon.
+struct Item {
+  Key key;
+  Vec3 x = Vec3::Zero();
+  SiteId site = voronoi::kNoSite;  ///< nearest site (a root's; the smaller of a face point's)
+  SiteId label[2] = {voronoi::kNoSite, voronoi::kNoSite};  ///< the crease pair, if any
+  bool crease = false;                                     ///< on two non-incident sites' sheet
+  bool exact = true;
+};
+
+struct BlockOutput {
+  std::vector<Item> points;
+  std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::uint64_t surface = 0, crease = 0, fallback = 0;
+};
+
+double elapsed(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// What every leaf needs: the sites, the crease relation, the target and the side test.
+class Context {
+ public:
+  Context(const SiteSet& sites, const voronoi::PairFilter& creases, double r, bool tube,
+          voronoi::SignMethod method, const voronoi::WindingNumber* wn, double L)
+      : sites(sites),
+        creases(creases),
+        r(r),
+        R(std::abs(r)),
+        tube(tube),
+        method(method),
+        wn(wn),
+        tol(1e-11 * L),
+        snap(1e-10 * L) {}
+
+  const SiteSet& sites;
+  const voronoi::PairFilter& creases;
+  const double r, R;
+  const bool tube;
+  const voronoi::SignMethod method;
+  const voronoi::WindingNumber* wn;
+  const double tol;   ///< residual of an accepted solve
+  const double snap;  ///< a crease point this close to a root is that root
+
+  /// Side of x (-1 inside the solid), given its nearest site.
+  int side(const Vec3& x, SiteId site, const Vec3& closest, double sq) const {
+    if (tube || sq == 0.0) return 1;
+    if (method == voronoi::SignMethod::kPseudonormal) {
+      return (x - closest).dot(sites.pseudonormal(site)) >= 0.0 ? 1 : -1;
+    }
+    return wn->inside(x) ? -1 : 1;
+  }
+  int side(const Corner& c) const { return side(c.position, c.site, c.closest, c.sq_distance); }
+
+  bool crease_pair(SiteId a, SiteId b) const {
+    return a != b && a != voronoi::kNoSite && b != voronoi::kNoSite && creases.keep(a, b);
+  }
+};
+
+/// The offset polygon of one leaf and its triangulation.
+class Leaf {
+ public:
+  /// `side`: the corners' sides (-1 inside the solid).
+  Leaf(const Context& cx, const voronoi::CellView& view, std::uint32_t cell,
+       const std::array<int, 4>& side)
+      : cx_(cx), view_(view), cell_(cell) {
+    for (int i = 0; i < 4; ++i) {
+      s_[i] = side[i];
+      f_[i] = s_[i] * std::sqrt(view.corners[i]->sq_distance) - cx.r;
+    }
+  }
+
+  /// Builds the polygon; false when the offset does not cross the leaf.
+  bool build(std::unordered_map<Key, Item, KeyHash>& cache) {
+    int neg = 0;
+    for (int i = 0; i < 4; ++i) neg += f_[i] < 0.0;
+    if (neg == 0 || neg == 4) return false;
+    touching_ = s_[0] != s_[1] || s_[0] != s_[2] || s_[0] != s_[3];
+    // Crossing edges in cyclic order (consecutive ones share a tet face).
+    std::array<std::array<int, 2>, 4> cyc;
+    int m = 0;
+    if (neg == 1 || neg == 3) {
+      int i = 0;
+      while ((f_[i] < 0.0) == (neg == 3)) ++i;  // the corner on its own side
+      for (int j = 0; j < 4; ++j) {
+        if (j != i) cyc[m++] = {i, j};
+      }
+    } else {
+      int a[2], b[2], na = 0, nb = 0;
+      for (int i = 0; i < 4; ++i) (f_[i] < 0.0 ? a[na++] : b[nb++]) = i;
+      cyc = {{{a[0], b[0]}, {a[0], b[1]}, {a[1], b[1]}, {a[1], b[0]}}};
+      m = 4;
+    }
+    // Orientation from the midpoint polygon (never degenerate): normal towards f > 0.
+    Vec3 n = Vec3::Zero(), dir = Vec3::Zero();
+    std::array<Vec3, 4> mid;
+    for (int e = 0; e < m; ++e) mid[e] = 0.5 * (pos(cyc[e][0]) + pos(cyc[e][1]));
+    for (int e = 0; e < m; ++e) n += (mid[e] - mid[0]).cross(mid[(e + 1) % m] - mid[0]);
+    for (int i = 0; i < 4; ++i) dir += (f_[i] < 0.0 ? -1.0 / neg : 1.0 / (4 - neg)) * pos(i);
+    if (n.dot(dir) < 0.0) std::reverse(cyc.begin(), cyc.begin() + m);
+
+    std::array<Item, 4> roots;
+    for (int e = 0; e < m; ++e) roots[e] = root(cyc[e][0], cyc[e][1], cache);
+    // Each boundary segment (roots e, e + 1) lies on one tet face; where the two roots' labels
+    // form a crease pair, the crease crosses that face: insert its point, or mark the root it
+    // coincides with.
+    std::array<std::vector<Item>, 4> between;
+    for (int e = 0; e < m; ++e) {
+      const int e1 = (e + 1) % m;
+      Item& p = roots[e];
+      Item& q = roots[e1];
+      if (!cx_.crease_pair(p.site, q.site)) continue;
+      int corner[3], nc = 0;
+      for (int c : {cyc[e][0], cyc[e][1], cyc[e1][0], cyc[e1][1]}) {
+        if (std::find(corner, corner + nc, c) == corner + nc) corner[nc++] = c;
+      }
+      // Solved in the order of the root keys, so both leaves of the face get the same chain.
+      std::vector<Item> chain;
+      const bool forward = key_less(p.key, q.key);
+      const Item& lo = forward ? p : q;
+      const Item& hi = forward ? q : p;
+      if (!face_chain(corner, lo.site, lo.x, hi.site, hi.x, 2, cache, chain)) {
+        fallback_ = true;  // the crease is cut on this face (counted)
+      }
+      if (!forward) std::reverse(chain.begin(), chain.end());
+      for (const Item& fp : chain) {
+        if ((fp.x - p.x).norm() <= cx_.snap) {
+          mark_crease(p, fp);
+        } else if ((fp.x - q.x).norm() <= cx_.snap) {
+          mark_crease(q, fp);
+        } else {
+          between[e].push_back(fp);
+        }
+      }
+    }
+    for (int e = 0; e < m; ++e) {
+      items_.push_back(roots[e]);
+      items_.insert(items_.end(), between[e].begin(), between[e].end());
+    }
+    return true;
+  }
+
+  /// Triangles over the polygon's items (indices into items()), oriented like the polygon.
+  void triangulate(std::vector<std::array<int, 3>>& out) {
+    const int n = static_cast<int>(items_.size());
+    std::vector<int> creases;
+    for (int i = 0; i < n; ++i) {
+      if (items_[i].crease) creases.push_back(i);
+    }
+    auto fan = [&](int apex, int from, int count) {  // apex, items from+1 .. from+count
+      for (int k = 0; k + 1 < count; ++k) {
+        out.push_back({apex, (from + 1 + k) % n, (from + 2 + k) % n});
+      }
+    };
+    if (creases.size() <= 1) {
+      const int apex = creases.empty() ? 0 : creases[0];
+      fan(apex, apex, n - 1);
+    } else if (creases.size() == 2) {
+      const int a = creases[0], b = creases[1];
+      fan(a, a, b - a);        // a, a+1, ..., b
+      fan(b, b, n - (b - a));  // b, b+1, ..., a (wrapping)
+    } else {
+      Item c = centre(creases);
+      if (c.exact) {
+        items_.push_back(c);
+        for (int i = 0; i < n; ++i) out.push_back({n, i, (i + 1) % n});
+      } else {
+        // No exact corner: fan from the first crease point, so every vertex stays exact (the
+        // corner is cut by the fan; counted as a fallback cell).
+        fan(creases[0], creases[0], n - 1);
+      }
+    }
+  }
+
+  const std::vector<Item>& items() const { return items_; }
+  bool crease() const {
+    for (const Item& it : items_) {
+      if (it.crease) return true;
+    }
+    return false;
+  }
+  bool fallback() const { return fallback_ || touching_; }
+
+ private:
+  const Vec3& pos(int i) const { return view_.corners[i]->position; }
+  CornerKey ckey(int i) const { return view_.corners[i]->key; }
+
+  /// f = s d - r at x, where the edge's corners have sides si, sj.
+  double f_at(const Vec3& x, int si, int sj, SiteCandidate* out = nullptr) const {
+    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, x);
+    if (out) *out = best;
+    const int s = si == sj ? si : cx_.side(x, best.site, best.point, best.sq);
+    return s * std::sqrt(best.sq) - cx_.r;
+  }
+
+  /// The root of f on edge (i, j): Illinois regula falsi from the lower-key corner, a function
+  /// of the edge alone. Kept off the corners by 1e-10 of the edge, so no two points coincide.
+  Item root(int i, int j, std::unordered_map<Key, Item, KeyHash>& cache) const {
+    if (ckey(i) > ckey(j)) std::swap(i, j);
+    Item it;
+    it.key.kind = 1;
+    it.key.k[0] = ckey(i);
+    it.key.k[1] = ckey(j);
+    if (auto c = cache.find(it.key); c != cache.end()) return c->second;
+    const Vec3 p = pos(i), q = pos(j);
+    double t0 = 0.0, t1 = 1.0, f0 = f_[i], f1 = f_[j];
+    const double sign0 = f0 < 0.0 ? 1.0 : -1.0;  // orient so f < 0 at t0
+    f0 *= sign0;
+    f1 *= sign0;
+    int sideflag = 0;
+    double t = 0.5;
+    for (int k = 0; k < 200; ++k) {
+      t = (t0 * f1 - t1 * f0) / (f1 - f0);
+      if (!(t > t0 && t < t1)) t = 0.5 * (t0 + t1);
+      const double ft = sign0 * f_at(p + t * (q - p), s_[i], s_[j]);
+      if (std::abs(ft) <= 1e-3 * cx_.tol || t1 - t0 <= 4e-16) break;
+      if (ft < 0.0) {
+        t0 = t;
+        f0 = ft;
+        if (sideflag == -1) f1 *= 0.5;
+        sideflag = -1;
+      } else {
+        t1 = t;
+        f1 = ft;
+        if (sideflag == 1) f0 *= 0.5;
+        sideflag = 1;
+      }
+    }
+    t = std::clamp(t, 1e-10, 1.0 - 1e-10);
+    it.x = p + t * (q - p);
+    SiteCandidate best;
+    f_at(it.x, s_[i], s_[j], &best);
+    it.site = best.site;
+    cache.emplace(it.key, it);
+    return it;
+  }
+
+  /// A root that is also a crease point (the face's crease point coincides with it).
+  static void mark_crease(Item& root, const Item& face_point) {
+    root.crease = true;
+    root.label[0] = face_point.label[0];
+    root.label[1] = face_point.label[1];
+  }
+
+  /// Distance to the affine carrier of s (its point, line or plane) and its gradient: smooth,
+  /// and the same for every face of a flat facet (whose plane is the real site).
+  double dist(SiteId s, const Vec3& x, Vec3* grad) const {
+    const voronoi::Site& site = cx_.sites.site(s);
+    const Vec3& a = cx_.sites.point(site.v[0]);
+    Vec3 v = x - a;
+    if (site.kind == SiteKind::kEdge) {
+      const Vec3 u = (cx_.sites.point(site.v[1]) - a).normalized();
+      v -= v.dot(u) * u;
+    } else if (site.kind == SiteKind::kFace) {
+      const Vec3 n =
+          (cx_.sites.point(site.v[1]) - a).cross(cx_.sites.point(site.v[2]) - a).normalized();
+      v = v.dot(n) * n;
+    }
+    const double d = v.norm();
+    if (grad) *grad = d > 0.0 ? Vec3(v / d) : Vec3::Zero();
+    return d;
+  }
+
+  /// Newton with backtracking on d_g[k] = R (k < K) over x = o + E u.
+  template <int K>
+  bool newton(const std::array<SiteId, K>& g, const Vec3& o, const Eigen::Matrix<double, 3, K>& E,
+              Eigen::Matrix<double, K, 1>& u) const {
+    using VecK = Eigen::Matrix<double, K, 1>;
+    using MatK = Eigen::Matrix<double, K, K>;
+    auto eval = [&](const VecK& uu, VecK& F, MatK* J) {
+      const Vec3 x = o + E * uu;
+      for (int k = 0; k < K; ++k) {
+        Vec3 gk;
+        F[k] = dist(g[k], x, &gk) - cx_.R;
+        if (J) J->row(k) = gk.transpose() * E;
+      }
+      return F.cwiseAbs().maxCoeff();
+    };
+    VecK F;
+    MatK J;
+    double res = eval(u, F, &J);
+    for (int it = 0; it < 30 && res > 1e-3 * cx_.tol; ++it) {
+      Eigen::FullPivLU<MatK> lu(J);
+      if (!lu.isInvertible()) break;
+      const VecK step = lu.solve(-F);
+      if (!step.allFinite()) break;
+      double lambda = 1.0;
+      bool moved = false;
+      for (int k = 0; k < 10; ++k, lambda *= 0.5) {
+        const VecK un = u + lambda * step;
+        VecK Fn;
+        if (eval(un, Fn, nullptr) < res) {
+          u = un;
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) break;
+      if (u.minCoeff() < -1.0 || u.sum() > 2.0) break;  // far outside the element
+      res = eval(u, F, &J);
+    }
+    return res <= cx_.tol;
+  }
+
+  /// x lies on the offset: its exact distance to the input (through the leaf's sound label
+  /// set) is R.
+  bool on_offset(const Vec3& x) const {
+    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, x);
+    return best.site != voronoi::kNoSite && std::abs(std::sqrt(best.sq) - cx_.R) <= cx_.tol;
+  }
+
+  /// The crease points on the face (corners c) from a point of site a (at xa) to one of site b:
+  /// none when a = b or the pair is incident (a smooth junction), the sheet point of a and b,
+  /// or, when a third site is nearer there, the chains through the site nearest the midpoint
+  /// (depth-limited). False when a crease point could not be solved.
+  bool face_chain(const int (&c)[3], SiteId a, const Vec3& xa, SiteId b, const Vec3& xb, int depth,
+                  std::unordered_map<Key, Item, KeyHash>& cache, std::vector<Item>& out) const {
+    if (!cx_.crease_pair(a, b)) return true;
+    const Vec3 m = 0.5 * (xa + xb);
+    Item fp;
+    if (face_point(c, a, b, m, cache, fp)) {
+      out.push_back(fp);
+      return true;
+    }
+    if (depth == 0) return false;
+    const SiteId mid = cx_.sites.nearest_among(view_.labels, m).site;
+    if (mid == a || mid == b || mid == voronoi::kNoSite) return false;
+    return face_chain(c, a, xa, mid, m, depth - 1, cache, out) &&
+           face_chain(c, mid, m, b, xb, depth - 1, cache, out);
+  }
+
+  /// The point of the face (corners c) on the offset and on the sheet of the roots' labels: a
+  /// function of the face, the pair and the two roots (all shared by the face's two leaves).
+  bool face_point(const int (&c)[3], SiteId a, SiteId b, const Vec3& start,
+                  std::unordered_map<Key, Item, KeyHash>& cache, Item& out) const {
+    int o[3] = {c[0], c[1], c[2]};
+    std::sort(o, o + 3, [&](int a, int b) { return ckey(a) < ckey(b); });
+    const SiteId A = std::min(a, b), B = std::max(a, b);
+    out.key.kind = 2;
+    for (int k = 0; k < 3; ++k) out.key.k[k] = ckey(o[k]);
+    out.key.s[0] = A;
+    out.key.s[1] = B;
+    if (auto it = cache.find(out.key); it != cache.end()) {
+      out = it->second;
+      return out.exact;
+    }
+    const Vec3 origin = pos(o[0]);
+    Eigen::Matrix<double, 3, 2> E;
+    E.col(0) = pos(o[1]) - origin;
+    E.col(1) = pos(o[2]) - origin;
+    Eigen::Vector2d u = (E.transpose() * E).ldlt().solve(E.transpose() * (start - origin));
+    const bool solved = newton<2>({A, B}, origin, E, u);
+    const double slack = 1e-9;
+    out.x = origin + E * u;
+    out.exact = solved && u.minCoeff() >= -slack && u.sum() <= 1.0 + slack && on_offset(out.x);
+    out.crease = true;
+    out.site = A;
+    out.label[0] = A;
+    out.label[1] = B;
+    cache.emplace(out.key, out);
+    return out.exact;
+  }
+
+  /// The centre of a polygon with three or more crease points: the offset's corner
+  /// d_A = d_B = d_C = R when three sites meet there, else the crease points' centroid.
+  Item centre(const std::vector<int>& creases) {
+    Item c;
+    c.key.kind = 3;
+    c.key.k[0] = cell_;
+    Vec3 g = Vec3::Zero();
+    for (int i : creases) g += items_[i].x;
+    g /= static_cast<double>(creases.size());
+    c.x = g;
+    c.exact = false;
+    std::vector<SiteId> ls;
+    for (const Item& it : items_) {
+      for (SiteId s : {it.site, it.label[0], it.label[1]}) {
+        if (s != voronoi::kNoSite && std::find(ls.begin(), ls.end(), s) == ls.end()) {
+          ls.push_back(s);
+        }
+      }
+    }
+    if (ls.size() == 3) {
+      std::sort(ls.begin(), ls.end());
+      const std::array<SiteId, 3> trip{ls[0], ls[1], ls[2]};
+      const Vec3 origin = pos(0);
+      Eigen::Matrix3d E;
+      for (int k = 0; k < 3; ++k) E.col(k) = pos(k + 1) - origin;
+      Eigen::Vector3d u = E.fullPivLu().solve(g - origin);
+      if (newton<3>(trip, origin, E, u) && u.minCoeff() >= -1e-9 && u.sum() <= 1.0 + 1e-9 &&
+          on_offset(origin + E * u)) {
+        c.x = origin + E * u;
+        c.exact = true;
+      }
+    }
+    c.crease = true;
+    if (!c.exact) fallback_ = true;
+    return c;
+  }
+
+  const Context& cx_;
+  voronoi::CellView view_;
+  std::uint32_t cell_;
+  int s_[4];
+  double f_[4];
+  std::vector<Item> items_;
+  bool touching_ = false;
+  bool fallback_ = false;
+};
+
+/// Delaunay flips on nearly flat diamonds: an interior edge (a, b) with far corners c, d is
+/// flipped to (c, d) when the two triangles' opposite angles sum to more than pi (the flip raises
+/// the smallest angle) and the diamond is nearly planar (each far corner within 1/10 of the
+/// edge's length of the other triangle's plane), so true creases (planar pieces at an angle)
+/// are never flipped. Vertices do not move. Marching tetrahedra leaves slivers whose normals
+/// are arbitrary; this gives them back the surface's.
+void flip_slivers(TriMesh& mesh) {
+  mesh.request_edge_status();
+  auto angle = [](const OpenMesh::Vec3d& p, const OpenMesh::Vec3d& q, const OpenMesh::Vec3d& r) {
+    const OpenMesh::Vec3d u = q - p, v = r - p;
+    return std::atan2(OpenMesh::cross(u, v).norm(), OpenMesh::dot(u, v));
+  };
+  auto height = [](const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenMesh::Vec3d& c,
+                   const OpenMesh::Vec3d& x) {
+    const OpenMesh::Vec3d n = OpenMesh::cross(b - a, c - a);
+    const double len = n.norm();
+    return len > 0.0 ? std::abs(OpenMesh::dot(n, x - a)) / len
+                     : std::numeric_limits<double>::infinity();
+  };
+  for (int pass = 0; pass < 8; ++pass) {
+    std::size_t flips = 0;
+    for (auto e : mesh.edges()) {
+      if (mesh.is_boundary(e) || !mesh.is_flip_ok(e)) continue;
+      const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
+      const auto& a = mesh.point(mesh.to_vertex_handle(h0));
+      const auto& b = mesh.point(mesh.to_vertex_handle(h1));
+      const auto& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h0)));
+      const auto& d = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h1)));
+      const double pi = std::acos(-1.0);
+      if (angle(c, a, b) + angle(d, a, b) <= pi + 1e-9) continue;  // already Delaunay
+      const double len = (a - b).norm();
+      if (height(a, b, c, d) > 0.1 * len || height(a, b, d, c) > 0.1 * len) continue;
+      // The new triangles keep the old orientation and are not degenerate.
+      const OpenMesh::Vec3d n_old = OpenMesh::cross(b - a, c - a) + OpenMesh::cross(a - b, d - b);
+      const OpenMesh::Vec3d n1 = OpenMesh::cross(d - c, a - c), n2 = OpenMesh::cross(c - d, b - d);
+      if (OpenMesh::dot(n1, n_old) <= 0.0 || OpenMesh::dot(n2, n_old) <= 0.0) continue;
+      mesh.flip(e);
+      ++flips;
+    }
+    if (flips == 0) break;
+  }
+  mesh.release_edge_status();
+}
+
+/// Decimater module: a half-edge collapse v0 -> v1 is legal only when v0's whole one-ring (and
+/// v1) lies in one plane to `tolerance` and no face around v0 turns over; shorter edges first.
+/// Collapses in a flat region keep every face on its plane and every vertex where it was.
+template <class MeshT>
+class ModCoplanarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+ public:
+  DECIMATING_MODULE(ModCoplanarT, MeshT, Coplanar);
+  explicit ModCoplanarT(MeshT& mesh) : Base(mesh, false) {}
+  void set_tolerance(double t) { tolerance_ = t; }
+
+  float collapse_priority(const CollapseInfo& ci) override {
+    const Mesh& m = Base::mesh();
+    for (auto fh : m.vf_range(ci.v0)) {
+      if (fh == ci.fl || fh == ci.fr) continue;  // these two vanish
+      OpenMesh::Vec3d p[3], q[3];
+      int k = 0;
+      for (auto vh : m.fv_range(fh)) {
+        p[k] = m.point(vh);
+        q[k++] = vh == ci.v0 ? ci.p1 : m.point(vh);
+      }
+      const OpenMesh::Vec3d n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+      const double len = n.norm();
+      if (len == 0.0) return Base::ILLEGAL_COLLAPSE;
+      // The face stays in its plane (p1 lies on it) ...
+      const OpenMesh::Vec3d& other = p[0] == ci.p0 ? p[1] : p[0];
+      if (std::abs(OpenMesh::dot(n, ci.p1 - other)) > tolerance_ * len) {
+        return Base::ILLEGAL_COLLAPSE;
+      }
+      // ... and does not turn over or degenerate.
+      const OpenMesh::Vec3d nq = OpenMesh::cross(q[1] - q[0], q[2] - q[0]);
+      if (OpenMesh::dot(nq, n) <= 1e-3 * nq.norm() * len) return Base::ILLEGAL_COLLAPSE;
+    }
+    return static_cast<float>((ci.p1 - ci.p0).sqrnorm());
+  }
+
+ private:
+  double tolerance_ = 0.0;
+};
+
+/// Merges flat regions into few large triangles: OpenMesh's decimater with half-edge collapses
+/// only (every remaining vertex keeps its exact position), limited by ModCoplanarT to flat
+/// one-rings. Creases and curved parts change nothing.
+void merge_flat_regions(TriMesh& mesh, double L) {
+  if (mesh.n_faces() == 0) return;
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_halfedge_status();
+  mesh.request_face_status();
+  {
+    OpenMesh::Decimater::DecimaterT<TriMesh> dec(mesh);
+    typename ModCoplanarT<TriMesh>::Handle coplanar;
+    dec.add(coplanar);
+    dec.module(coplanar).set_tolerance(1e-12 * L);
+    if (dec.initialize()) dec.decimate();
+  }
+  mesh.garbage_collection();
+  mesh.release_face_status();
+  mesh.release_halfedge_status();
+  mesh.release_edge_status();
+  mesh.release_vertex_status();
+}
+
+}  // namespace
+
+OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OffsetResult result;
+  auto fail = [&](const std::string& message) {
+    result.error.status = Status::kInvalidArgument;
+    result.error.message = message;
+    return std::move(result);
+  };
+  if (!std::isfinite(distance) || distance == 0.0) {
+    return fail("the offset distance must be a finite non-zero number");
+  }
+  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
+    return fail("the tolerance must be a finite number > 0 (relative to L)");
+  }
+  if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
+    return fail("resolution must be >= 1 and max_depth in [0, 60]");
+  }
+  if (scene.triangles.empty()) return fail("the scene has no triangles");
+  const double L = scene.diagonal();
+  const SiteSet sites(scene);
+  voronoi::DefectOptions dopt;
+  const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites, dopt);
+  const bool tube = !defects.scene.closed();
+  if (tube && distance < 0.0) {
+    return fail("an inward offset needs a closed solid; the input has " +
+                std::to_string(defects.scene.boundary_edges) + " boundary and " +
+                std::to_string(defects.scene.non_manifold_edges) + " non-manifold edges");
+  }
+  std::unique_ptr<voronoi::WindingNumber> wn;
+  if (!tube && defects.sign_method == voronoi::SignMethod::kWindingNumber) {
+    wn = std::make_unique<voronoi::WindingNumber>(sites);
+  }
+  const voronoi::PairFilter creases(sites, voronoi::VoronoiFilter::kNonIncident, nullptr,
+                                    options.facet_angle_tolerance);
+  const Context cx(sites, creases, distance, tube, defects.sign_method, wn.get(), L);
+  result.stats.tube = tube;
+
+  // Refinement: only cells the iso-surface |d| = R may cross (d is 1-Lipschitz) and on the
+  // offset's side, until they do not touch the input surface (one side each), then while a
+  // piece is curved beyond the tolerance (an edge or vertex nearest at an edge midpoint) or a
+  // crease point cannot be solved on a face (down to 4 tolerances).
+  const double R = cx.R;
+  const double tol_abs = options.tolerance * L;
+  // Distance to the affine carrier (point or line) of a vertex or edge site.
+  auto carrier_distance = [&](SiteId s, const Vec3& x) {
+    const voronoi::Site& site = sites.site(s);
+    const Vec3& a = sites.point(site.v[0]);
+    if (site.kind == SiteKind::kVertex) return (x - a).norm();
+    const Vec3 u = (sites.point(site.v[1]) - a).normalized();
+    const Vec3 w = x - a;
+    return (w - w.dot(u) * u).norm();
+  };
+  voronoi::TetGridOptions g;
+  Eigen::AlignedBox3d box = scene.bbox();
+  const double pad = 0.05 * L + (distance > 0.0 ? R : 0.0);
+  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
+  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
+  // exactly on a crease (collinear crease points, zero-area triangles).
+  box.min() -=
+      pad * Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624, 1.0 + 0.1 * 0.7320508076);
+  box.max() += Vec3::Constant(pad);
+  g.domain = box;
+  g.base_cubes = options.resolution;
+  g.max_depth = options.max_depth;
+  g.threads = options.threads;
+  auto bounds = [](const voronoi::CellView& v, double& lower, double& upper, double& D) {
+    D = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        D = std::max(D, (v.corners[i]->position - v.corners[j]->position).norm());
+      }
+    }
+    lower = -1.0;
+    upper = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 4; ++i) {
+      const double d = std::sqrt(v.corners[i]->sq_distance);
+      lower = std::max(lower, d - D);
+      upper = std::min(upper, d + D);
+    }
+  };
+  g.refine = [&](const voronoi::CellView& v) {
+    double lower, upper, D;
+    bounds(v, lower, upper, D);
+    if (R < lower || R > upper) return false;
+    if (lower <= 0.0) return true;  // may touch the input surface
+    if (!tube && cx.side(*v.corners[0]) * distance < 0.0) return false;  // the other side
+    // Curvature: on each tet edge, the site nearest its midpoint; when that is an edge or a
+    // vertex (a cylinder or sphere piece), how far its carrier distance departs from linear
+    // there (a plane's is linear). That departure is the chord error of the pieces.
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        const Vec3& p = v.corners[i]->position;
+        const Vec3& q = v.corners[j]->position;
+        const Vec3 m = 0.5 * (p + q);
+        const SiteId s = sites.nearest_among(v.labels, m).site;
+        if (s == voronoi::kNoSite || sites.kind(s) == SiteKind::kFace) continue;
+        const double e =
+            carrier_distance(s, m) - 0.5 * (carrier_distance(s, p) + carrier_distance(s, q));
+        if (std::abs(e) > 0.75 * tol_abs) return true;
+      }
+    }
+    // Creases: refine while a crease point cannot be solved on a face (the crease leaves and
+    // re-enters a face, or more sites meet than the corners show), down to the tolerance.
+    // Not below 4 tolerances: where a tet edge cuts the tip of a convex crease (both its
+    // corners outside, docs/offset.md) finer cells meet the same configuration again.
+    if (D <= 4.0 * tol_abs) return false;
+    std::array<int, 4> sides;
+    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
+    std::unordered_map<Key, Item, KeyHash> cache;
+    Leaf leaf(cx, v, 0, sides);
+    return leaf.build(cache) && leaf.fallback();
+  };
+  const voronoi::TetGrid grid(sites, g);
+  result.stats.seconds_grid = elapsed(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  // Sides of the corners of the leaves the offset may cross.
+  const auto leaves = grid.leaves();
+  std::vector<std::int8_t> side(grid.corners().size(), 0);
+  std::vector<std::uint8_t> wanted(grid.corners().size(), 0);
+  for (std::uint32_t l : leaves) {
+    double lower, upper, D;
+    const voronoi::CellView v = grid.view(l);
+    bounds(v, lower, upper, D);
+    if (R < lower || R > upper) continue;
+    for (std::uint32_t c : v.cell.corner) wanted[c] = 1;
+  }
+  auto work = [&](auto&& fn) {
+    if (options.threads > 0) {
+      tbb::task_arena arena(options.threads);
+      arena.execute(fn);
+    } else {
+      fn();
+    }
+  };
+  work([&] {
+    tbb::parallel_for(std::size_t(0), side.size(), [&](std::size_t c) {
+      if (wanted[c]) side[c] = static_cast<std::int8_t>(cx.side(grid.corners()[c]));
+    });
+  });
+
+  constexpr std::size_t kBlock = 512;
+  const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
+  std::vector<BlockOutput> blocks(nblocks);
+  work([&] {
+    tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
+      BlockOutput& out = blocks[bi];
+      std::unordered_map<Key, Item, KeyHash> cache;
+      std::unordered_map<Key, std::uint32_t, KeyHash> local;
+      std::vector<std::array<int, 3>> tris;
+      const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
+      for (std::size_t li = bi * kBlock; li < end; ++li) {
+        const std::uint32_t l = leaves[li];
+        const voronoi::CellView v = grid.view(l);
+        bool wanted_leaf = true;
+        for (std::uint32_t c : v.cell.corner) wanted_leaf = wanted_leaf && wanted[c];
+        if (!wanted_leaf) continue;
+        std::array<int, 4> sides;
+        for (int k = 0; k < 4; ++k) sides[k] = side[v.cell.corner[k]];
+        Leaf leaf(cx, v, l, sides);
+        if (!leaf.build(cache)) continue;
+        tris.clear();
+        leaf.triangulate(tris);
+        ++out.surface;
+        out.crease += leaf.crease();
+        out.fallback += leaf.fallback();
+        const auto& items = leaf.items();
+        for (const auto& t : tris) {
+          const Key& a = items[t[0]].key;
+          const Key& b = items[t[1]].key;
+          const Key& c = items[t[2]].key;
+          if (a == b || b == c || a == c) continue;
+          std::array<std::uint32_t, 3> T;
+          for (int k = 0; k < 3; ++k) {
+            const Item& it = items[t[k]];
+            auto [pos, inserted] =
+                local.try_emplace(it.key, static_cast<std::uint32_t>(out.points.size()));
+            if (inserted) out.points.push_back(it);
+            T[k] = pos->second;
+          }
+          out.triangles.push_back(T);
+        }
+      }
+    });
+  });
+
+  // Weld blocks in leaf order by global keys.
+  OpenMesh::VPropHandleT<int> exact;
+  TriMesh& mesh = result.mesh;
+  mesh.add_property(exact, "exact");
+  mesh.property(exact).set_persistent(true);
+  std::unordered_map<Key, TriMesh::VertexHandle, KeyHash> global;
+  std::vector<TriMesh::VertexHandle> remap;
+  omerr().disable();  // refused faces are counted, not printed one by one
+  for (const BlockOutput& b : blocks) {
+    remap.resize(b.points.size());
+    for (std::size_t i = 0; i < b.points.size(); ++i) {
+      const Item& p = b.points[i];
+      auto [it, inserted] = global.try_emplace(p.key);
+      if (inserted) {
+        it->second = mesh.add_vertex(TriMesh::Point(p.x.x(), p.x.y(), p.x.z()));
+        mesh.property(exact, it->second) = p.exact ? 1 : 0;
+        result.stats.inexact_vertices += !p.exact;
+      }
+      remap[i] = it->second;
+    }
+    for (const auto& t : b.triangles) {
+      if (!mesh.add_face(remap[t[0]], remap[t[1]], remap[t[2]]).is_valid()) {
+        ++result.stats.rejected;
+      }
+    }
+    result.stats.surface_cells += b.surface;
+    result.stats.crease_cells += b.crease;
+    result.stats.fallback_cells += b.fallback;
+  }
+  omerr().enable();
+  flip_slivers(mesh);
+  if (options.merge_flat) merge_flat_regions(mesh, L);
+  result.stats.cells = grid.cells().size();
+  result.stats.leaves = leaves.size();
+  result.stats.vertices = mesh.n_vertices();
+  result.stats.triangles = mesh.n_faces();
+  result.stats.seconds_extract = elapsed(t1);
+  result.stats.seconds_total = elapsed(t0);
+  return result;
+}
+
+OffsetResult shell(const voronoi::Scene& scene, double thickness, const OffsetOptions& options) {
+  OffsetResult inner;
+  if (!(thickness > 0.0) || !std::isfinite(thickness)) {
+    inner.error.status = Status::kInvalidArgument;
+    inner.error.message = "the shell thickness must be a finite number > 0";
+    return inner;
+  }
+  inner = offset(scene, -thickness, options);
+  if (!inner.error.ok()) return inner;
+  if (inner.stats.tube) {  // offset() refuses this already; kept for clarity
+    inner.error.status = Status::kInvalidArgument;
+    inner.error.message = "a shell needs a closed solid";
+    return inner;
+  }
+  // The part's own surface, then the inner offset reversed (normals into the cavity).
+  OffsetResult r;
+  r.stats = inner.stats;
+  r.stats.rejected = 0;  // counts the part's triangles below; the offset's stay in `inner`
+  OpenMesh::VPropHandleT<int> exact;
+  r.mesh.add_property(exact, "exact");
+  r.mesh.property(exact).set_persistent(true);
+  std::vector<TriMesh::VertexHandle> vh(scene.vertices.size());
+  for (std::size_t i = 0; i < scene.vertices.size(); ++i) {
+    const Vec3& p = scene.vertices[i];
+    vh[i] = r.mesh.add_vertex(TriMesh::Point(p.x(), p.y(), p.z()));
+    r.mesh.property(exact, vh[i]) = 1;
+  }
+  for (const voronoi::Tri& t : scene.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    if (!r.mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) ++r.stats.rejected;
+  }
+  OpenMesh::VPropHandleT<int> inner_exact;
+  inner.mesh.get_property_handle(inner_exact, "exact");
+  std::vector<TriMesh::VertexHandle> ih(inner.mesh.n_vertices());
+  for (auto v : inner.mesh.vertices()) {
+    ih[v.idx()] = r.mesh.add_vertex(inner.mesh.point(v));
+    r.mesh.property(exact, ih[v.idx()]) = inner.mesh.property(inner_exact, v);
+  }
+  for (auto f : inner.mesh.faces()) {
+    std::array<int, 3> v;
+    int k = 0;
+    for (auto fv : inner.mesh.fv_range(f)) v[k++] = fv.idx();
+    if (!r.mesh.add_face(ih[v[0]], ih[v[2]], ih[v[1]]).is_valid()) ++r.stats.rejected;
+  }
+  r.stats.vertices = r.mesh.n_vertices();
+  r.stats.triangles = r.mesh.n_faces();
+  const std::uint64_t part_rejected = r.stats.rejected;
+  r.stats.rejected += inner.stats.rejected;
+  if (part_rejected > 0) {
+    r.error.status = Status::kInvalidArgument;
+    r.error.message = std::to_string(part_rejected) +
+                      " triangles of the part are not 2-manifold: the shell cannot be one mesh";
+  }
+  return r;
+}
+
+}  // namespace medial

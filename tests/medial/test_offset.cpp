@@ -1,0 +1,370 @@
+// Offsets (medial::offset, medial::shell) against independent answers: analytic offsets of a
+// box, a point and a sphere, brute-force signed distances to the input triangles, and the
+// mesh validators of tests/common (closed, manifold, oriented, no self-intersection, volume,
+// normals, creases).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "common/fixtures.h"
+#include "common/mesh_validators.h"
+#include "medial/offset.h"
+#include "voronoi/defects.h"
+#include "voronoi/geometry.h"
+#include "voronoi/nearest.h"
+#include "voronoi/scene.h"
+#include "voronoi/sites.h"
+#include "voronoi/winding_number.h"
+
+namespace {
+
+using Eigen::Vector3d;
+using voronoi::Scene;
+using voronoi::Vec3;
+using vorotet_test::check_dihedral_angles;
+using vorotet_test::check_distance;
+using vorotet_test::check_plane_normals;
+using vorotet_test::check_self_intersections;
+using vorotet_test::check_topology;
+using vorotet_test::check_volume;
+
+/// Signed distance to a scene by brute force: every triangle, and the brute-force winding
+/// number for the side (no part of the engine).
+class BruteSignedDistance {
+ public:
+  BruteSignedDistance(const Scene& scene, bool is_signed)
+      : scene_(scene), sites_(scene), signed_(is_signed) {}
+  double operator()(const Vector3d& p) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& t : scene_.triangles) {
+      best =
+          std::min(best, voronoi::closest_on_triangle(p, scene_.vertices[t[0]],
+                                                      scene_.vertices[t[1]], scene_.vertices[t[2]])
+                             .sq_distance);
+    }
+    const double d = std::sqrt(best);
+    if (!signed_) return d;
+    return voronoi::winding_number_brute_force(sites_, p) >= 0.5 ? -d : d;
+  }
+
+ private:
+  const Scene& scene_;
+  voronoi::SiteSet sites_;
+  bool signed_;
+};
+
+/// Signed distance to the box [lo, hi] (analytic).
+double box_distance(const Vector3d& lo, const Vector3d& hi, const Vector3d& p) {
+  const Vector3d q = (p - 0.5 * (lo + hi)).cwiseAbs() - 0.5 * (hi - lo);
+  const double outside = q.cwiseMax(0.0).norm();
+  const double inside = std::min(q.maxCoeff(), 0.0);
+  return outside + inside;
+}
+
+/// The checks every offset must pass: closed, 2-manifold, consistently oriented, no degenerate
+/// face, no self-intersection, positive volume.
+void expect_valid_solid(const medial::OffsetResult& r, const std::string& what) {
+  ASSERT_TRUE(r.error.ok()) << what << ": " << r.error.describe();
+  EXPECT_EQ(r.stats.rejected, 0u) << what;
+  const auto topo = check_topology(r.mesh);
+  EXPECT_TRUE(topo.valid_closed_manifold()) << what << ": " << topo.summary();
+  const auto si = check_self_intersections(r.mesh);
+  EXPECT_TRUE(si.ok()) << what << ": " << si.intersecting_pairs << " intersecting pairs, "
+                       << si.degenerate_faces << " degenerate";
+  EXPECT_GT(check_volume(r.mesh).volume, 0.0) << what;
+}
+
+TEST(Offset, CubeInwardIsACubeWithExactCreases) {
+  const Vector3d lo(0, 0, 0), hi(1, 1, 1);
+  const Scene cube = vorotet_test::box(lo, hi);
+  const double L = cube.diagonal(), r = -0.2;
+  const medial::OffsetResult res = medial::offset(cube, r);
+  expect_valid_solid(res, "cube inward");
+  EXPECT_FALSE(res.stats.tube);
+  EXPECT_EQ(res.stats.fallback_cells, 0u);
+  const Vector3d ilo(0.2, 0.2, 0.2), ihi(0.8, 0.8, 0.8);
+  auto inner = [&](const Vector3d& p) { return box_distance(ilo, ihi, p); };
+  // Every vertex on the smaller cube, every face in one of its planes.
+  const auto dist = check_distance(res.mesh, inner, 0.0, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, 1e-9);
+  EXPECT_NEAR(check_volume(res.mesh).volume, 0.6 * 0.6 * 0.6, 1e-9);
+  std::vector<vorotet_test::ExpectedPlane> planes;
+  for (int k = 0; k < 3; ++k) {
+    Vector3d n = Vector3d::Zero();
+    n[k] = 1.0;
+    planes.push_back({n, 0.8});
+    planes.push_back({-n, -0.2});
+  }
+  const auto normals = check_plane_normals(res.mesh, planes, 1e-9 * L);
+  EXPECT_EQ(normals.unmatched_faces, 0u);
+  EXPECT_LE(normals.max_angle_deg, 1.0);
+  // The sharp edges are the true edges: both ends on two of the cube's planes, and together
+  // they cover the 12 edges' length.
+  const auto soup = vorotet_test::to_soup(res.mesh);
+  const auto dihedral = check_dihedral_angles(soup, 45.0);
+  double length = 0.0;
+  for (const auto& e : dihedral.sharp) {
+    for (std::uint32_t v : e) {
+      const Vector3d& p = soup.vertices[v];
+      int on = 0;
+      for (int k = 0; k < 3; ++k) {
+        on += std::abs(p[k] - 0.2) <= 1e-9 * L || std::abs(p[k] - 0.8) <= 1e-9 * L;
+      }
+      EXPECT_GE(on, 2) << "sharp-edge vertex off the cube's edges: " << p.transpose();
+    }
+    length += (soup.vertices[e[0]] - soup.vertices[e[1]]).norm();
+  }
+  EXPECT_NEAR(length, 12 * 0.6, 1e-9);
+  EXPECT_EQ(dihedral.concave_sharp_edges, 0u);
+}
+
+TEST(Offset, CubeOutwardIsARoundedBoxWithoutCreases) {
+  const Vector3d lo(0, 0, 0), hi(1, 1, 1);
+  const Scene cube = vorotet_test::box(lo, hi);
+  const double L = cube.diagonal(), r = 0.1;
+  medial::OffsetOptions opt;
+  const medial::OffsetResult res = medial::offset(cube, r, opt);
+  expect_valid_solid(res, "cube outward");
+  auto d = [&](const Vector3d& p) { return box_distance(lo, hi, p); };
+  const auto dist = check_distance(res.mesh, d, r, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, opt.tolerance);
+  // Chords of a convex surface lie inside it.
+  EXPECT_LE(dist.max_sample_signed, 1e-9);
+  // Volume of the rounded box: cube + 6 slabs + 12 quarter cylinders + 8 eighth spheres.
+  const double pi = std::acos(-1.0);
+  const double exact = 1.0 + 6 * r + 3 * pi * r * r + 4.0 / 3.0 * pi * r * r * r;
+  EXPECT_NEAR(check_volume(res.mesh).volume, exact, 0.01 * exact);
+  EXPECT_LT(check_volume(res.mesh).volume, exact);
+  // No crease: the cube's edges (90 degrees) are rounded off. Chords of length h on the
+  // radius-r cylinders and spheres bend by about h / r between neighbours; with the cells the
+  // tolerance asks for (h^2 / 8r = tol L) that is about 2 sqrt(8 tol L / r) ~ 42 degrees here,
+  // more on the slivers marching tetrahedra leaves; a kept edge would be 90.
+  const auto dihedral = check_dihedral_angles(res.mesh, 75.0);
+  EXPECT_EQ(dihedral.sharp_edges, 0u) << "max dihedral " << dihedral.max_angle_deg;
+}
+
+TEST(Offset, PointIsASphere) {
+  // A tiny triangle: its offset at a distance 1e4 times its size is a sphere to 1e-8 L.
+  const Scene tri =
+      vorotet_test::make_scene({Vec3(0, 0, 0), Vec3(1e-5, 0, 0), Vec3(0, 1e-5, 0)}, {{0, 1, 2}});
+  const double r = 0.1;
+  medial::OffsetOptions opt;
+  opt.tolerance = 1e-3 * r / tri.diagonal();  // 1e-3 of the sphere's radius
+  const medial::OffsetResult res = medial::offset(tri, r, opt);
+  ASSERT_TRUE(res.error.ok()) << res.error.describe();
+  EXPECT_TRUE(res.stats.tube);
+  expect_valid_solid(res, "tube of a tiny triangle");
+  const BruteSignedDistance d(tri, false);
+  const auto dist = check_distance(res.mesh, std::cref(d), r, 2 * r);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+}
+
+TEST(Offset, SphereOffsetsToALargerSphere) {
+  const double R0 = 1.0, r = 0.25;
+  const Scene s = vorotet_test::uv_sphere(Vec3::Zero(), R0, 8, 16);
+  const double L = s.diagonal();
+  medial::OffsetOptions opt;
+  const medial::OffsetResult res = medial::offset(s, r, opt);
+  expect_valid_solid(res, "sphere outward");
+  // Against the input triangles (exact) and against the sphere R0 + r (within the input's own
+  // chord error, at most 1 - cos(pi / 8) of R0).
+  const BruteSignedDistance d(s, true);
+  const auto exact = check_distance(res.mesh, std::cref(d), r, L);
+  EXPECT_LE(exact.max_vertex_error, 1e-9);
+  EXPECT_LE(exact.max_sample_error, opt.tolerance);
+  const double chord = R0 * (1.0 - std::cos(std::acos(-1.0) / 8));
+  auto sphere = [&](const Vector3d& p) { return p.norm(); };
+  const auto round = check_distance(res.mesh, sphere, R0 + r, L);
+  EXPECT_LE(round.max_vertex_error, chord / L + 1e-9);
+  EXPECT_LE(round.max_sample_error, chord / L + opt.tolerance);
+}
+
+TEST(Offset, LBracketOutwardHasACreaseAlongTheConcaveEdge) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
+  const Scene& s = rr.scene;
+  const double L = s.diagonal(), r = 0.25;
+  medial::OffsetOptions opt;
+  const medial::OffsetResult res = medial::offset(s, r, opt);
+  expect_valid_solid(res, "l_bracket outward");
+  const BruteSignedDistance d(s, true);
+  const auto dist = check_distance(res.mesh, std::cref(d), r, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, opt.tolerance);
+  // The concave edge x = z = 1 (y in [0, 2]) offsets to the crease x = z = 1 + r: the sharp
+  // edges near that line lie on it and cover it. (Beyond the end caps the crease goes on
+  // between the cap edges' cylinders, off the line.)
+  const auto soup = vorotet_test::to_soup(res.mesh);
+  const auto dihedral = check_dihedral_angles(soup, 45.0);
+  double length = 0.0;
+  for (const auto& e : dihedral.sharp) {
+    const Vector3d& a = soup.vertices[e[0]];
+    const Vector3d& b = soup.vertices[e[1]];
+    const Vector3d m = 0.5 * (a + b);
+    if (std::abs(m[0] - (1 + r)) > 0.05 || std::abs(m[2] - (1 + r)) > 0.05) continue;
+    if (m[1] < 0.0 || m[1] > 2.0) continue;
+    for (const Vector3d* p : {&a, &b}) {
+      if ((*p)[1] < 0.0 || (*p)[1] > 2.0) continue;  // where the crease bends off the line
+      EXPECT_NEAR((*p)[0], 1 + r, 1e-9 * L) << p->transpose();
+      EXPECT_NEAR((*p)[2], 1 + r, 1e-9 * L) << p->transpose();
+    }
+    length += (a - b).norm();
+  }
+  // Near the ends, where the crease meets the caps' edges, a cell can cut it (fallback).
+  EXPECT_GE(length, 1.99);
+  EXPECT_LE(length, 2.0 + 0.05);
+}
+
+TEST(Offset, LBracketInward) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok());
+  const Scene& s = rr.scene;
+  const double L = s.diagonal(), r = -0.2;
+  const medial::OffsetResult res = medial::offset(s, r);
+  expect_valid_solid(res, "l_bracket inward");
+  const BruteSignedDistance d(s, true);
+  const auto dist = check_distance(res.mesh, std::cref(d), r, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, 1e-3) << "at " << dist.worst_sample.transpose();
+}
+
+TEST(Offset, OpenSurfaceGetsATube) {
+  const Scene grid = vorotet_test::open_grid(3, 1.0);
+  const double L = grid.diagonal(), r = 0.1;
+  const medial::OffsetResult res = medial::offset(grid, r);
+  expect_valid_solid(res, "tube around an open grid");
+  EXPECT_TRUE(res.stats.tube);
+  const BruteSignedDistance d(grid, false);
+  const auto dist = check_distance(res.mesh, std::cref(d), r, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, 1e-3);
+  // Inward offsets need an inside.
+  const medial::OffsetResult bad = medial::offset(grid, -r);
+  EXPECT_EQ(bad.error.status, voronoi::Status::kInvalidArgument);
+}
+
+TEST(Offset, InwardOffsetSplitsAndOutwardMerges) {
+  // Two boxes joined by a thin neck: the inward offset at more than the neck's half-width
+  // splits into two components; two separate boxes closer than 2r merge outward.
+  const Scene two = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                           vorotet_test::box(Vec3(1.1, 0, 0), Vec3(2.1, 1, 1))});
+  medial::OffsetOptions opt;
+  opt.tolerance = 2e-3;  // keeps the test fast; the bounds below use it
+  const medial::OffsetResult merged = medial::offset(two, 0.1, opt);
+  expect_valid_solid(merged, "two boxes outward");
+  EXPECT_EQ(check_topology(merged.mesh).components.size(), 1u);
+  const medial::OffsetResult apart = medial::offset(two, -0.1, opt);
+  expect_valid_solid(apart, "two boxes inward");
+  EXPECT_EQ(check_topology(apart.mesh).components.size(), 2u);
+  // Where a tet edge cuts a crease's tip the crease is cut by a chord (counted as fallback):
+  // the volume is exact up to those chords.
+  EXPECT_NEAR(check_volume(apart.mesh).volume, 2 * 0.8 * 0.8 * 0.8, 1e-3);
+  auto boxes = [](const Vector3d& p) {
+    return std::min(box_distance(Vector3d(0, 0, 0), Vector3d(1, 1, 1), p),
+                    box_distance(Vector3d(1.1, 0, 0), Vector3d(2.1, 1, 1), p));
+  };
+  const double L = two.diagonal();
+  for (const auto* res : {&merged, &apart}) {
+    const auto dist = check_distance(res->mesh, boxes, res == &merged ? 0.1 : -0.1, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9);
+    EXPECT_LE(dist.max_sample_error, opt.tolerance) << "at " << dist.worst_sample.transpose();
+  }
+}
+
+TEST(Offset, HollowBoxKeepsItsVoid) {
+  // A box with an inner void (inner surface inward-facing): the outward offset grows the outer
+  // surface and shrinks the void; the void stays a negative-volume component.
+  Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  Scene inner = vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
+  for (auto& t : inner.triangles) std::swap(t[1], t[2]);
+  const Scene hollow = vorotet_test::combine({outer, inner});
+  medial::OffsetOptions opt;
+  opt.tolerance = 4e-3;
+  const medial::OffsetResult res = medial::offset(hollow, 0.2, opt);
+  expect_valid_solid(res, "hollow box outward");
+  const auto vol = check_volume(res.mesh);
+  EXPECT_EQ(vol.negative_components, 1u);
+  EXPECT_EQ(vol.positive_components, 1u);
+}
+
+TEST(Offset, ShellIsPartMinusInwardOffset) {
+  const Scene cube = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const medial::OffsetResult res = medial::shell(cube, 0.1);
+  ASSERT_TRUE(res.error.ok()) << res.error.describe();
+  const auto topo = check_topology(res.mesh);
+  EXPECT_TRUE(topo.valid_closed_manifold()) << topo.summary();
+  EXPECT_EQ(topo.components.size(), 2u);
+  EXPECT_TRUE(check_self_intersections(res.mesh).ok());
+  EXPECT_NEAR(check_volume(res.mesh).volume, 1.0 - 0.8 * 0.8 * 0.8, 1e-9);
+  EXPECT_EQ(medial::shell(cube, -0.1).error.status, voronoi::Status::kInvalidArgument);
+}
+
+TEST(Offset, SameBytesForAnyThreadCount) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok());
+  medial::OffsetOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  one.tolerance = two.tolerance = 4e-3;
+  const auto a = vorotet_test::to_soup(medial::offset(rr.scene, 0.2, one).mesh);
+  const auto b = vorotet_test::to_soup(medial::offset(rr.scene, 0.2, two).mesh);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.faces, b.faces);
+  for (std::size_t i = 0; i < a.vertices.size(); ++i) ASSERT_EQ(a.vertices[i], b.vertices[i]);
+}
+
+/// Offsets of CGAL demo meshes at 1% and 5% of L, outward and inward: valid solids, vertices at
+/// the exact distance (exact nearest query), faces within the tolerance except where a cell
+/// cut a crease (fallback cells; bounded by their size, a few tolerances).
+void check_demo(const std::string& path, double tolerance) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{path});
+  ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
+  const Scene& s = rr.scene;
+  const double L = s.diagonal();
+  const voronoi::SiteSet sites(s);
+  const voronoi::NearestQuery query(sites, voronoi::analyze_defects(s, sites).sign_method);
+  auto d = [&](const Vector3d& p) { return query.nearest(p).signed_distance; };
+  for (double f : {0.01, 0.05, -0.01, -0.05}) {
+    medial::OffsetOptions opt;
+    opt.tolerance = tolerance;
+    const medial::OffsetResult res = medial::offset(s, f * L, opt);
+    const std::string what = path + " at " + std::to_string(f) + " L";
+    expect_valid_solid(res, what);
+    const auto dist = check_distance(res.mesh, d, f * L, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
+    EXPECT_LE(dist.max_sample_error, 4 * tolerance) << what;
+    std::printf(
+        "%s: %zu triangles, %llu fallback cells, max sample error %.3g L (tolerance %.3g)\n",
+        what.c_str(), static_cast<std::size_t>(res.mesh.n_faces()),
+        static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error,
+        tolerance);
+  }
+}
+
+TEST(Offset, DemoMeshStar) {
+  const auto paths = vorotet_test::demo_meshes({"star"});
+  if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
+  check_demo(paths[0], 4e-3);
+}
+
+TEST(OffsetSlow, DemoMeshes) {
+  for (const auto& p : vorotet_test::demo_meshes({"part", "dragknob", "pipe", "fandisk"})) {
+    check_demo(p, 1e-3);
+  }
+}
+
+TEST(Offset, BadArguments) {
+  const Scene cube = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  EXPECT_EQ(medial::offset(cube, 0.0).error.status, voronoi::Status::kInvalidArgument);
+  EXPECT_EQ(medial::offset(cube, std::nan("")).error.status, voronoi::Status::kInvalidArgument);
+  medial::OffsetOptions opt;
+  opt.tolerance = 0.0;
+  EXPECT_EQ(medial::offset(cube, 0.1, opt).error.status, voronoi::Status::kInvalidArgument);
+}
+
+}  // namespace
