@@ -23,6 +23,7 @@
 
 #include "voronoi/defects.h"
 #include "voronoi/polygonize.h"
+#include "voronoi/root_finding.h"
 #include "voronoi/tet_grid.h"
 #include "voronoi/winding_number.h"
 
@@ -270,29 +271,10 @@ class Leaf {
     it.key.k[1] = ckey(j);
     if (auto c = cache.find(it.key); c != cache.end()) return c->second;
     const Vec3 p = pos(i), q = pos(j);
-    double t0 = 0.0, t1 = 1.0, f0 = f_[i], f1 = f_[j];
-    const double sign0 = f0 < 0.0 ? 1.0 : -1.0;  // orient so f < 0 at t0
-    f0 *= sign0;
-    f1 *= sign0;
-    int sideflag = 0;
-    double t = 0.5;
-    for (int k = 0; k < 200; ++k) {
-      t = (t0 * f1 - t1 * f0) / (f1 - f0);
-      if (!(t > t0 && t < t1)) t = 0.5 * (t0 + t1);
-      const double ft = sign0 * f_at(p + t * (q - p), s_[i], s_[j]);
-      if (std::abs(ft) <= 1e-3 * cx_.tol || t1 - t0 <= 4e-16) break;
-      if (ft < 0.0) {
-        t0 = t;
-        f0 = ft;
-        if (sideflag == -1) f1 *= 0.5;
-        sideflag = -1;
-      } else {
-        t1 = t;
-        f1 = ft;
-        if (sideflag == 1) f0 *= 0.5;
-        sideflag = 1;
-      }
-    }
+    const double sign0 = f_[i] < 0.0 ? 1.0 : -1.0;  // orient so f < 0 at t = 0
+    double t =
+        voronoi::illinois([&](double u) { return sign0 * f_at(p + u * (q - p), s_[i], s_[j]); },
+                          sign0 * f_[i], sign0 * f_[j], 1e-3 * cx_.tol);
     t = std::clamp(t, 1e-10, 1.0 - 1e-10);
     it.x = p + t * (q - p);
     SiteCandidate best;

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "voronoi/root_finding.h"
 #include "voronoi/union_find.h"
 #include "voronoi/winding_number.h"
 
@@ -167,27 +168,7 @@ class Solver {
         if (t > 0.0 && t < 1.0 && std::abs(f(t)) <= 1e-3 * tol_) return t;
       }
     }
-    // Illinois regula falsi: bracketing, superlinear.
-    double t0 = 0.0, t1 = 1.0;
-    int side = 0;
-    for (int it = 0; it < 200; ++it) {
-      double t = (t0 * f1 - t1 * f0) / (f1 - f0);
-      if (!(t > t0 && t < t1)) t = 0.5 * (t0 + t1);
-      const double ft = f(t);
-      if (std::abs(ft) <= 1e-3 * tol_ || t1 - t0 <= 4e-16) return t;
-      if (ft < 0.0) {
-        t0 = t;
-        f0 = ft;
-        if (side == -1) f1 *= 0.5;
-        side = -1;
-      } else {
-        t1 = t;
-        f1 = ft;
-        if (side == 1) f0 *= 0.5;
-        side = 1;
-      }
-    }
-    return 0.5 * (t0 + t1);
+    return illinois(f, f0, f1, 1e-3 * tol_);
   }
 
   /// Newton on phi_g0 = phi_gi (i = 1..K) over x = origin + E u, with backtracking on the residual.
