@@ -19,12 +19,17 @@ if(VOROTET_BUILD_BENCH)
                           CGAL::Eigen3_support TBB::tbb CLI11::CLI11)
   endforeach()
 
-  # bench_field compares against OpenVDB (meshToVolume) and Embree 3 (rtcPointQuery); only that
-  # target links them.
-  if(TARGET bench_field)
+  # bench_field compares against OpenVDB (meshToVolume) and Embree 3 (rtcPointQuery), and
+  # bench_offset against OpenVDB (meshToVolume + volumeToMesh); only those targets link them.
+  if(TARGET bench_field OR TARGET bench_offset)
     list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
     find_package(OpenVDB REQUIRED)
+  endif()
+  if(TARGET bench_field)
     find_package(embree 3 REQUIRED)
     target_link_libraries(bench_field PRIVATE OpenVDB::openvdb embree)
+  endif()
+  if(TARGET bench_offset)
+    target_link_libraries(bench_offset PRIVATE OpenVDB::openvdb)
   endif()
 endif()
