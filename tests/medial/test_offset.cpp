@@ -174,7 +174,9 @@ TEST(Offset, SphereOffsetsToALargerSphere) {
   // Against the input triangles (exact) and against the sphere R0 + r (within the input's own
   // chord error, at most 1 - cos(pi / 8) of R0).
   const BruteSignedDistance d(s, true);
-  const auto exact = check_distance(res.mesh, std::cref(d), r, L);
+  vorotet_test::DistanceOptions coarse;
+  coarse.grid = 2;  // corners, edge midpoints and the grid points: the brute force is the cost
+  const auto exact = check_distance(res.mesh, std::cref(d), r, L, coarse);
   EXPECT_LE(exact.max_vertex_error, 1e-9);
   EXPECT_LE(exact.max_sample_error, opt.tolerance);
   const double chord = R0 * (1.0 - std::cos(std::acos(-1.0) / 8));
