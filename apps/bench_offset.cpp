@@ -111,30 +111,11 @@ struct Options {
 // ------------------------------------------------------------------------------------------
 // Inputs and outputs.
 
-bool is_generated(const std::string& name) { return name == "bracket" || name == "flange"; }
-
-/// "bracket" and "flange" are generated (apps/bench_parts.h); anything else is DATA/NAME.off or
-/// a path to a mesh file.
+/// Scenes by name: vorotet_bench::load_named_scene (apps/bench_parts.h).
 bool load_scene(const Options& o, const std::string& name, Scene& scene, std::string& error) {
-  if (name == "bracket") {
-    scene = vorotet_bench::make_bracket();
-    return true;
-  }
-  if (name == "flange") {
-    scene = vorotet_bench::make_flange();
-    return true;
-  }
-  std::string path = name;
-  if (!std::filesystem::exists(path)) path = o.data_dir + "/" + name + ".off";
-  const std::vector<std::string> paths{path};
-  voronoi::ReadResult r = voronoi::read_scene(paths);
-  if (!r.error.ok()) {
-    error = r.error.describe();
-    return false;
-  }
-  scene = std::move(r.scene);
-  return true;
+  return vorotet_bench::load_named_scene(o.data_dir, name, scene, error);
 }
+using vorotet_bench::is_generated;
 
 /// Every method's output as an indexed triangle soup in double precision.
 struct Soup {

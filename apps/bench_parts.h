@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <string>
@@ -294,6 +295,33 @@ inline std::string verify_part(const voronoi::Scene& scene) {
   }
   if (!(volume6 > 0.0)) add("not outward oriented (volume " + std::to_string(volume6 / 6) + ")");
   return bad;
+}
+
+/// True for the names of the parts generated here ("bracket", "flange").
+inline bool is_generated(const std::string& name) { return name == "bracket" || name == "flange"; }
+
+/// The scene of a benchmark mesh name: "bracket" and "flange" are generated; anything else is
+/// DATA_DIR/NAME.off (or a path to a mesh file). False with `error` set when reading fails.
+inline bool load_named_scene(const std::string& data_dir, const std::string& name,
+                             voronoi::Scene& scene, std::string& error) {
+  if (name == "bracket") {
+    scene = make_bracket();
+    return true;
+  }
+  if (name == "flange") {
+    scene = make_flange();
+    return true;
+  }
+  std::string path = name;
+  if (!std::filesystem::exists(path)) path = data_dir + "/" + name + ".off";
+  const std::vector<std::string> paths{path};
+  voronoi::ReadResult r = voronoi::read_scene(paths);
+  if (!r.error.ok()) {
+    error = r.error.describe();
+    return false;
+  }
+  scene = std::move(r.scene);
+  return true;
 }
 
 }  // namespace vorotet_bench
