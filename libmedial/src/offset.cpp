@@ -202,15 +202,32 @@ class Leaf {
       }
     }
     for (int e = 0; e < m; ++e) {
+      const int e1 = (e + 1) % m;
       items_.push_back(roots[e]);
-      items_.insert(items_.end(), between[e].begin(), between[e].end());
+      faces_.push_back(static_cast<std::uint8_t>(0xF & ~(1 << cyc[e][0]) & ~(1 << cyc[e][1])));
+      // The face of roots e and e + 1 is the one opposite the corner neither edge has.
+      int opposite = 0;
+      for (int k = 0; k < 4; ++k) {
+        if (k != cyc[e][0] && k != cyc[e][1] && k != cyc[e1][0] && k != cyc[e1][1]) opposite = k;
+      }
+      for (const Item& fp : between[e]) {
+        items_.push_back(fp);
+        faces_.push_back(static_cast<std::uint8_t>(1 << opposite));
+      }
     }
     return true;
   }
 
   /// Triangles over the polygon's items (indices into items()), oriented like the polygon.
+  /// Around the crease points when that gives no triangle lying in a tet face (which happens
+  /// when a face carries two crease points, a chain A -> M -> B): such a triangle is a fin in
+  /// the face's plane, and the leaf across the face may build another (a fold, or an edge with
+  /// three faces). Otherwise a fan from a point inside the tet: the offset's corner
+  /// d_A = d_B = d_C = |r| when three sites meet, else the offset's point on the distance
+  /// gradient through the polygon's centroid.
   void triangulate(std::vector<std::array<int, 3>>& out) {
     const int n = static_cast<int>(items_.size());
+    const std::size_t first = out.size();
     std::vector<int> creases;
     for (int i = 0; i < n; ++i) {
       if (items_[i].crease) creases.push_back(i);
@@ -227,17 +244,16 @@ class Leaf {
       const int a = creases[0], b = creases[1];
       fan(a, a, b - a);        // a, a+1, ..., b
       fan(b, b, n - (b - a));  // b, b+1, ..., a (wrapping)
-    } else {
-      Item c = centre(creases);
-      if (c.exact) {
-        items_.push_back(c);
-        for (int i = 0; i < n; ++i) out.push_back({n, i, (i + 1) % n});
-      } else {
-        // No exact corner: fan from the first crease point, so every vertex stays exact (the
-        // corner is cut by the fan; counted as a fallback cell).
-        fan(creases[0], creases[0], n - 1);
-      }
     }
+    bool flat = creases.size() >= 3;
+    for (std::size_t t = first; t < out.size() && !flat; ++t) {
+      flat = (faces_[out[t][0]] & faces_[out[t][1]] & faces_[out[t][2]]) != 0;
+    }
+    if (!flat) return;
+    out.resize(first);
+    items_.push_back(centre(creases));
+    faces_.push_back(0);
+    for (int i = 0; i < n; ++i) out.push_back({n, i, (i + 1) % n});
   }
 
   const std::vector<Item>& items() const { return items_; }
@@ -410,17 +426,27 @@ class Leaf {
     return out.exact;
   }
 
-  /// The centre of a polygon with three or more crease points: the offset's corner
-  /// d_A = d_B = d_C = R when three sites meet there, else the crease points' centroid.
+  /// A point of the offset inside the tet for a fan over the whole polygon: the offset's corner
+  /// d_A = d_B = d_C = R when the polygon shows exactly three sites, else the root of f on the
+  /// distance gradient's line through the polygon's centroid (within the tet), else the
+  /// centroid itself (inexact, counted).
   Item centre(const std::vector<int>& creases) {
     Item c;
     c.key.kind = 3;
     c.key.k[0] = cell_;
+    c.crease = !creases.empty();
     Vec3 g = Vec3::Zero();
-    for (int i : creases) g += items_[i].x;
-    g /= static_cast<double>(creases.size());
+    for (const Item& it : items_) g += it.x;
+    g /= static_cast<double>(items_.size());
     c.x = g;
     c.exact = false;
+    const Vec3 origin = pos(0);
+    Eigen::Matrix3d E;
+    for (int k = 0; k < 3; ++k) E.col(k) = pos(k + 1) - origin;
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(E);
+    auto inside = [&](const Eigen::Vector3d& u) {
+      return u.minCoeff() >= -1e-9 && u.sum() <= 1.0 + 1e-9;
+    };
     std::vector<SiteId> ls;
     for (const Item& it : items_) {
       for (SiteId s : {it.site, it.label[0], it.label[1]}) {
@@ -432,18 +458,61 @@ class Leaf {
     if (ls.size() == 3) {
       std::sort(ls.begin(), ls.end());
       const std::array<SiteId, 3> trip{ls[0], ls[1], ls[2]};
-      const Vec3 origin = pos(0);
-      Eigen::Matrix3d E;
-      for (int k = 0; k < 3; ++k) E.col(k) = pos(k + 1) - origin;
-      Eigen::Vector3d u = E.fullPivLu().solve(g - origin);
-      if (newton<3>(trip, origin, E, u) && u.minCoeff() >= -1e-9 && u.sum() <= 1.0 + 1e-9 &&
-          on_offset(origin + E * u)) {
+      Eigen::Vector3d u = lu.solve(g - origin);
+      if (newton<3>(trip, origin, E, u) && inside(u) && on_offset(origin + E * u)) {
         c.x = origin + E * u;
         c.exact = true;
+        return c;
       }
     }
-    c.crease = true;
-    if (!c.exact) fallback_ = true;
+    // The root of f on a segment a -> b whose ends have opposite signs.
+    const int si = s_[0], sj = touching_ ? -s_[0] : s_[0];
+    auto solve = [&](const Vec3& a, double fa, const Vec3& b, double fb, Vec3& x) {
+      if ((fa < 0.0) == (fb < 0.0)) return false;
+      const double sign0 = fa < 0.0 ? 1.0 : -1.0;
+      double t =
+          voronoi::illinois([&](double v) { return sign0 * f_at(a + v * (b - a), si, sj); },
+                            sign0 * fa, sign0 * fb, 1e-3 * cx_.tol);
+      t = std::clamp(t, 1e-6, 1.0 - 1e-6);
+      x = a + t * (b - a);
+      return std::abs(f_at(x, si, sj)) <= cx_.tol;
+    };
+    const double fg = f_at(g, si, sj);
+    // The line g + t w, w the distance gradient at g, clipped to the tet.
+    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, g);
+    if (best.site != voronoi::kNoSite && best.sq > 0.0) {
+      const Vec3 w = (g - best.point).normalized();
+      const Eigen::Vector3d u0 = lu.solve(g - origin), du = lu.solve(w);
+      double lo = -std::numeric_limits<double>::infinity();
+      double hi = std::numeric_limits<double>::infinity();
+      auto clip = [&](double a, double b) {  // a + t b >= 0
+        if (b > 0.0) lo = std::max(lo, -a / b);
+        if (b < 0.0) hi = std::min(hi, -a / b);
+      };
+      for (int k = 0; k < 3; ++k) clip(u0[k], du[k]);
+      clip(1.0 - u0.sum(), -du.sum());
+      if (lo < hi && std::isfinite(lo) && std::isfinite(hi)) {
+        // From g towards the end where f has the other sign.
+        const Vec3 a = g + lo * w, b = g + hi * w;
+        const double fb = f_at(b, si, sj);
+        if (solve(g, fg, b, fb, c.x) || solve(g, fg, a, f_at(a, si, sj), c.x)) {
+          c.exact = true;
+          return c;
+        }
+      }
+    }
+    // Else towards the nearest corner on the other side (f is continuous: a root exists).
+    int k_best = -1;
+    for (int k = 0; k < 4; ++k) {
+      if ((f_[k] < 0.0) == (fg < 0.0)) continue;
+      if (k_best < 0 || (pos(k) - g).squaredNorm() < (pos(k_best) - g).squaredNorm()) k_best = k;
+    }
+    if (k_best >= 0 && solve(g, fg, pos(k_best), f_[k_best], c.x)) {
+      c.exact = true;
+      return c;
+    }
+    c.x = g;
+    fallback_ = true;
     return c;
   }
 
@@ -453,6 +522,7 @@ class Leaf {
   int s_[4];
   double f_[4];
   std::vector<Item> items_;
+  std::vector<std::uint8_t> faces_;  ///< per item, the tet faces (bit: opposite corner) it is on
   bool touching_ = false;
   bool fallback_ = false;
 };
