@@ -41,27 +41,40 @@ using voronoi::Vec3;
 
 namespace {
 
-/// Global key of an output point: a tet edge (two corner keys), a tet face with a site pair
-/// (three corner keys, two sites), or a leaf (its cell index).
+/// A vertex of a (sub)tetrahedron: a grid corner, id (key, key), or the split point of the grid
+/// edge (a, b), id (a, b) with a < b (docs/offset.md: double crossings). Never equal.
+struct Vert {
+  Vec3 x = Vec3::Zero();
+  std::uint64_t id[2] = {0, 0};
+  double f = 0.0;  ///< s d - r
+  int side = 1;    ///< -1 inside the solid
+  SiteId site = voronoi::kNoSite;
+};
+bool vert_less(const Vert& a, const Vert& b) {
+  return std::tie(a.id[0], a.id[1]) < std::tie(b.id[0], b.id[1]);
+}
+
+/// Global key of an output point: a tet edge (two vertex ids), a tet face with a site pair
+/// (three vertex ids, two sites), a leaf's sub-tet (cell index, sub-tet path), or a grid edge's
+/// split point (kind 4, its two corner keys).
 struct Key {
-  std::uint64_t k[3] = {0, 0, 0};
+  std::uint64_t k[6] = {0, 0, 0, 0, 0, 0};
   std::uint32_t s[2] = {0, 0};
   std::uint8_t kind = 0;
   bool operator==(const Key& o) const {
-    return kind == o.kind && k[0] == o.k[0] && k[1] == o.k[1] && k[2] == o.k[2] && s[0] == o.s[0] &&
-           s[1] == o.s[1];
+    return kind == o.kind && std::equal(k, k + 6, o.k) && s[0] == o.s[0] && s[1] == o.s[1];
   }
 };
 bool key_less(const Key& a, const Key& b) {
-  return std::tie(a.kind, a.k[0], a.k[1], a.k[2], a.s[0], a.s[1]) <
-         std::tie(b.kind, b.k[0], b.k[1], b.k[2], b.s[0], b.s[1]);
+  return std::tie(a.kind, a.k[0], a.k[1], a.k[2], a.k[3], a.k[4], a.k[5], a.s[0], a.s[1]) <
+         std::tie(b.kind, b.k[0], b.k[1], b.k[2], b.k[3], b.k[4], b.k[5], b.s[0], b.s[1]);
 }
 struct KeyHash {
   std::size_t operator()(const Key& x) const {
     std::uint64_t h = 0x9E3779B97F4A7C15ull * (x.kind + 1);
-    for (std::uint64_t v : {x.k[0], x.k[1], x.k[2], std::uint64_t(x.s[0]) << 32 | x.s[1]}) {
-      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-    }
+    auto mix = [&](std::uint64_t v) { h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2); };
+    for (std::uint64_t v : x.k) mix(v);
+    mix(std::uint64_t(x.s[0]) << 32 | x.s[1]);
     return static_cast<std::size_t>(h);
   }
 };
@@ -125,16 +138,17 @@ class Context {
   }
 };
 
-/// The offset polygon of one leaf and its triangulation.
+/// The offset polygon of one tetrahedron (a leaf, or a piece of a leaf split at double
+/// crossings) and its triangulation.
 class Leaf {
  public:
-  /// `side`: the corners' sides (-1 inside the solid).
-  Leaf(const Context& cx, const voronoi::CellView& view, std::uint32_t cell,
-       const std::array<int, 4>& side)
-      : cx_(cx), view_(view), cell_(cell) {
+  /// `v`: the tet's vertices; `cell`, `sub`: the leaf and the piece (for the centre's key).
+  Leaf(const Context& cx, const voronoi::CellView& view, const std::array<Vert, 4>& v,
+       std::uint64_t cell, std::uint64_t sub)
+      : cx_(cx), view_(view), v_(v), cell_(cell), sub_(sub) {
     for (int i = 0; i < 4; ++i) {
-      s_[i] = side[i];
-      f_[i] = s_[i] * std::sqrt(view.corners[i]->sq_distance) - cx.r;
+      s_[i] = v[i].side;
+      f_[i] = v[i].f;
     }
   }
 
@@ -219,41 +233,142 @@ class Leaf {
   }
 
   /// Triangles over the polygon's items (indices into items()), oriented like the polygon.
-  /// Around the crease points when that gives no triangle lying in a tet face (which happens
-  /// when a face carries two crease points, a chain A -> M -> B): such a triangle is a fin in
-  /// the face's plane, and the leaf across the face may build another (a fold, or an edge with
-  /// three faces). Otherwise a fan from a point inside the tet: the offset's corner
+  /// Candidates, in order: around the crease points (a fan from the one, or the crease segment
+  /// splitting the polygon), a fan from a point inside the tet (the offset's corner
   /// d_A = d_B = d_C = |r| when three sites meet, else the offset's point on the distance
-  /// gradient through the polygon's centroid.
+  /// gradient through the centroid; first when the polygon has 3+ crease points), fans from each
+  /// polygon point. The first without faults is taken, else the one with fewest: a triangle in a
+  /// tet face (a fin in the face's plane, which the leaf across the face may build too: a fold
+  /// or an edge with three faces; it happens when a face carries a crease chain A -> M -> B),
+  /// then, in crease or fallback cells, a triangle whose normal is more than 90 degrees from the
+  /// exact offset normal at its centroid (a fold), then an inexact centre.
   void triangulate(std::vector<std::array<int, 3>>& out) {
     const int n = static_cast<int>(items_.size());
-    const std::size_t first = out.size();
     std::vector<int> creases;
     for (int i = 0; i < n; ++i) {
       if (items_[i].crease) creases.push_back(i);
     }
+    const bool check_normals = !creases.empty() || fallback_ || touching_;
+    Item c;
+    bool have_centre = false;
+    auto point = [&](int i) -> const Vec3& { return i < n ? items_[i].x : c.x; };
+    auto faults = [&](const std::vector<std::array<int, 3>>& tris) {
+      long flat = 0, folds = 0;
+      for (const auto& t : tris) {
+        if (t[0] < n && t[1] < n && t[2] < n && (faces_[t[0]] & faces_[t[1]] & faces_[t[2]]) != 0) {
+          ++flat;
+        }
+        if (!check_normals) continue;
+        const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
+        const Vec3 m = (p + q + r) / 3.0;
+        const SiteCandidate near = cx_.sites.nearest_among(view_.labels, m);
+        const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq) : s_[0];
+        if ((q - p).cross(r - p).dot(side * (m - near.point)) <= 0.0) ++folds;
+      }
+      return flat * 1000000 + folds * 2;
+    };
+    std::vector<std::array<int, 3>> best, cand;
+    long best_faults = std::numeric_limits<long>::max();
+    bool best_centre = false;
     auto fan = [&](int apex, int from, int count) {  // apex, items from+1 .. from+count
       for (int k = 0; k + 1 < count; ++k) {
-        out.push_back({apex, (from + 1 + k) % n, (from + 2 + k) % n});
+        cand.push_back({apex, (from + 1 + k) % n, (from + 2 + k) % n});
       }
     };
-    if (creases.size() <= 1) {
+    // Scores the candidate; true when it is taken (no faults).
+    auto offer = [&](bool centre_fan) {
+      long f = faults(cand);
+      if (centre_fan && !c.exact) f += 1;
+      if (f < best_faults) {
+        best_faults = f;
+        best.swap(cand);
+        best_centre = centre_fan;
+      }
+      cand.clear();
+      return best_faults == 0;
+    };
+    auto centre_fan = [&]() {
+      if (!have_centre) {
+        c = centre(creases);
+        have_centre = true;
+      }
+      for (int i = 0; i < n; ++i) cand.push_back({n, i, (i + 1) % n});
+      return offer(true);
+    };
+    bool done = false;
+    if (creases.size() >= 3 && chord_split(creases, cand)) done = offer(false);
+    if (!done && creases.size() <= 1) {
       const int apex = creases.empty() ? 0 : creases[0];
       fan(apex, apex, n - 1);
-    } else if (creases.size() == 2) {
+      done = offer(false);
+    } else if (!done && creases.size() == 2) {
       const int a = creases[0], b = creases[1];
       fan(a, a, b - a);        // a, a+1, ..., b
       fan(b, b, n - (b - a));  // b, b+1, ..., a (wrapping)
+      done = offer(false);
     }
-    bool flat = creases.size() >= 3;
-    for (std::size_t t = first; t < out.size() && !flat; ++t) {
-      flat = (faces_[out[t][0]] & faces_[out[t][1]] & faces_[out[t][2]]) != 0;
+    if (!done) done = centre_fan();
+    for (int apex = 0; apex < n && !done && n > 3; ++apex) {
+      fan(apex, apex, n - 1);
+      done = offer(false);
     }
-    if (!flat) return;
-    out.resize(first);
-    items_.push_back(centre(creases));
-    faces_.push_back(0);
-    for (int i = 0; i < n; ++i) out.push_back({n, i, (i + 1) % n});
+    if (best_centre) {
+      items_.push_back(c);
+      faces_.push_back(0);
+      if (!c.exact) fallback_ = true;
+    }
+    if (best_faults > 0) fallback_ = true;
+    out.insert(out.end(), best.begin(), best.end());
+  }
+
+  /// When the crease points come in pairs of the same two sites (parallel creases through the
+  /// tet, as on a faceted cylinder) whose chords do not cross: the polygon split along every
+  /// chord, each piece fanned from a chord end. False otherwise.
+  bool chord_split(const std::vector<int>& creases, std::vector<std::array<int, 3>>& out) const {
+    const int n = static_cast<int>(items_.size());
+    std::vector<std::array<int, 2>> chords;
+    std::vector<char> used(creases.size(), 0);
+    for (std::size_t a = 0; a < creases.size(); ++a) {
+      if (used[a]) continue;
+      const Item& p = items_[creases[a]];
+      int match = -1, count = 0;
+      for (std::size_t b = a + 1; b < creases.size(); ++b) {
+        const Item& q = items_[creases[b]];
+        if (std::minmax(p.label[0], p.label[1]) == std::minmax(q.label[0], q.label[1])) {
+          match = static_cast<int>(b);
+          ++count;
+        }
+      }
+      if (count != 1) return false;
+      used[a] = used[match] = 1;
+      chords.push_back({creases[a], creases[match]});  // creases are in polygon order
+    }
+    for (const auto& c : chords) {
+      if (c[1] - c[0] == 1 || c[1] - c[0] == n - 1) return false;  // a polygon edge
+      for (const auto& d : chords) {
+        if (c[0] < d[0] && d[0] < c[1] && c[1] < d[1]) return false;  // crossing chords
+      }
+    }
+    // Pieces: split recursively along the chords inside each piece.
+    std::vector<std::vector<int>> pieces{std::vector<int>(n)};
+    for (int i = 0; i < n; ++i) pieces[0][i] = i;
+    for (const auto& c : chords) {
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        std::vector<int>& P = pieces[k];
+        const auto i = std::find(P.begin(), P.end(), c[0]);
+        const auto j = std::find(P.begin(), P.end(), c[1]);
+        if (i == P.end() || j == P.end()) continue;
+        std::vector<int> first(i, j + 1), second(j, P.end());
+        second.insert(second.end(), P.begin(), i + 1);
+        P = std::move(first);
+        pieces.push_back(std::move(second));
+        break;
+      }
+    }
+    for (const auto& P : pieces) {
+      for (std::size_t k = 1; k + 1 < P.size(); ++k) out.push_back({P[0], P[k], P[k + 1]});
+    }
+    return true;
   }
 
   const std::vector<Item>& items() const { return items_; }
@@ -266,8 +381,7 @@ class Leaf {
   bool fallback() const { return fallback_ || touching_; }
 
  private:
-  const Vec3& pos(int i) const { return view_.corners[i]->position; }
-  CornerKey ckey(int i) const { return view_.corners[i]->key; }
+  const Vec3& pos(int i) const { return v_[i].x; }
 
   /// f = s d - r at x, where the edge's corners have sides si, sj.
   double f_at(const Vec3& x, int si, int sj, SiteCandidate* out = nullptr) const {
@@ -280,11 +394,13 @@ class Leaf {
   /// The root of f on edge (i, j): Illinois regula falsi from the lower-key corner, a function
   /// of the edge alone. Kept off the corners by 1e-10 of the edge, so no two points coincide.
   Item root(int i, int j, std::unordered_map<Key, Item, KeyHash>& cache) const {
-    if (ckey(i) > ckey(j)) std::swap(i, j);
+    if (vert_less(v_[j], v_[i])) std::swap(i, j);
     Item it;
     it.key.kind = 1;
-    it.key.k[0] = ckey(i);
-    it.key.k[1] = ckey(j);
+    it.key.k[0] = v_[i].id[0];
+    it.key.k[1] = v_[i].id[1];
+    it.key.k[2] = v_[j].id[0];
+    it.key.k[3] = v_[j].id[1];
     if (auto c = cache.find(it.key); c != cache.end()) return c->second;
     const Vec3 p = pos(i), q = pos(j);
     const double sign0 = f_[i] < 0.0 ? 1.0 : -1.0;  // orient so f < 0 at t = 0
@@ -399,10 +515,13 @@ class Leaf {
   bool face_point(const int (&c)[3], SiteId a, SiteId b, const Vec3& start,
                   std::unordered_map<Key, Item, KeyHash>& cache, Item& out) const {
     int o[3] = {c[0], c[1], c[2]};
-    std::sort(o, o + 3, [&](int a, int b) { return ckey(a) < ckey(b); });
+    std::sort(o, o + 3, [&](int a, int b) { return vert_less(v_[a], v_[b]); });
     const SiteId A = std::min(a, b), B = std::max(a, b);
     out.key.kind = 2;
-    for (int k = 0; k < 3; ++k) out.key.k[k] = ckey(o[k]);
+    for (int k = 0; k < 3; ++k) {
+      out.key.k[2 * k] = v_[o[k]].id[0];
+      out.key.k[2 * k + 1] = v_[o[k]].id[1];
+    }
     out.key.s[0] = A;
     out.key.s[1] = B;
     if (auto it = cache.find(out.key); it != cache.end()) {
@@ -434,6 +553,7 @@ class Leaf {
     Item c;
     c.key.kind = 3;
     c.key.k[0] = cell_;
+    c.key.k[1] = sub_;
     c.crease = !creases.empty();
     Vec3 g = Vec3::Zero();
     for (const Item& it : items_) g += it.x;
@@ -470,14 +590,17 @@ class Leaf {
     auto solve = [&](const Vec3& a, double fa, const Vec3& b, double fb, Vec3& x) {
       if ((fa < 0.0) == (fb < 0.0)) return false;
       const double sign0 = fa < 0.0 ? 1.0 : -1.0;
-      double t =
+      const double t =
           voronoi::illinois([&](double v) { return sign0 * f_at(a + v * (b - a), si, sj); },
                             sign0 * fa, sign0 * fb, 1e-3 * cx_.tol);
-      t = std::clamp(t, 1e-6, 1.0 - 1e-6);
       x = a + t * (b - a);
       return std::abs(f_at(x, si, sj)) <= cx_.tol;
     };
     const double fg = f_at(g, si, sj);
+    if (std::abs(fg) <= cx_.tol) {
+      c.exact = true;
+      return c;
+    }
     // The line g + t w, w the distance gradient at g, clipped to the tet.
     const SiteCandidate best = cx_.sites.nearest_among(view_.labels, g);
     if (best.site != voronoi::kNoSite && best.sq > 0.0) {
@@ -511,14 +634,14 @@ class Leaf {
       c.exact = true;
       return c;
     }
-    c.x = g;
-    fallback_ = true;
+    c.x = g;  // inexact
     return c;
   }
 
   const Context& cx_;
   voronoi::CellView view_;
-  std::uint32_t cell_;
+  std::array<Vert, 4> v_;
+  std::uint64_t cell_, sub_;
   int s_[4];
   double f_[4];
   std::vector<Item> items_;
@@ -526,6 +649,120 @@ class Leaf {
   bool touching_ = false;
   bool fallback_ = false;
 };
+
+/// The caches of a block of leaves: points by key, and grid edges' split points.
+struct Caches {
+  std::unordered_map<Key, Item, KeyHash> items;
+  std::unordered_map<Key, std::pair<bool, Vert>, KeyHash> splits;
+};
+
+/// The offset pieces of one leaf: the points and triangles of all its pieces' polygons.
+struct LeafMesh {
+  std::vector<Item> items;
+  std::vector<std::array<int, 3>> tris;
+  bool crossed = false, crease = false, fallback = false;
+};
+
+/// Whether the grid edge (a, b) crosses the offset twice: its corners' f have one sign, their
+/// nearest sites A, B are a crease pair, and at the edge's point on the sheet of A and B (equal
+/// closure distances: the maximum of min(d_A, d_B) along the edge) f has the other sign. That
+/// point is then `p`, a function of the edge alone, so every leaf around the edge splits it
+/// alike. This is the tip of a crease wedge poking through the edge (docs/offset.md).
+bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert b, Caches& caches,
+                 Vert& p) {
+  if (vert_less(b, a)) std::swap(a, b);
+  Key key;
+  key.kind = 4;
+  key.k[0] = a.id[0];
+  key.k[1] = b.id[0];
+  if (auto it = caches.splits.find(key); it != caches.splits.end()) {
+    p = it->second.second;
+    return it->second.first;
+  }
+  auto gap = [&](double t) {
+    const Vec3 x = a.x + t * (b.x - a.x);
+    return std::sqrt(cx.sites.squared_distance(a.site, x)) -
+           std::sqrt(cx.sites.squared_distance(b.site, x));
+  };
+  bool split = false;
+  const double g0 = gap(0.0), g1 = gap(1.0);
+  if (g0 < 0.0 && g1 > 0.0) {
+    const double t = voronoi::illinois(gap, g0, g1, 1e-3 * cx.tol);
+    if (t > 1e-9 && t < 1.0 - 1e-9) {
+      p.x = a.x + t * (b.x - a.x);
+      const SiteCandidate best = cx.sites.nearest_among(view.labels, p.x);
+      p.id[0] = a.id[0];
+      p.id[1] = b.id[0];
+      p.site = best.site;
+      p.side = cx.side(p.x, best.site, best.point, best.sq);
+      p.f = p.side * std::sqrt(best.sq) - cx.r;
+      split = (p.f < 0.0) != (a.f < 0.0);
+    }
+  }
+  caches.splits.emplace(key, std::make_pair(split, p));
+  return split;
+}
+
+/// Polygonizes the piece `v` of a leaf: split at the first of `splits` (from k on) that is one
+/// of its edges (the two halves get paths 2 sub, 2 sub + 1), else as one tet.
+void polygonize_piece(const Context& cx, const voronoi::CellView& view, std::uint32_t cell,
+                      const std::array<Vert, 4>& v, const std::vector<Vert>& splits, std::size_t k,
+                      std::uint64_t sub, Caches& caches, LeafMesh& out) {
+  for (; k < splits.size(); ++k) {
+    int ia = -1, ib = -1;
+    for (int m = 0; m < 4; ++m) {
+      if (v[m].id[0] != v[m].id[1]) continue;  // a split point
+      if (v[m].id[0] == splits[k].id[0]) ia = m;
+      if (v[m].id[0] == splits[k].id[1]) ib = m;
+    }
+    if (ia < 0 || ib < 0) continue;
+    std::array<Vert, 4> half = v;
+    half[ia] = splits[k];
+    polygonize_piece(cx, view, cell, half, splits, k + 1, 2 * sub, caches, out);
+    half = v;
+    half[ib] = splits[k];
+    polygonize_piece(cx, view, cell, half, splits, k + 1, 2 * sub + 1, caches, out);
+    return;
+  }
+  Leaf leaf(cx, view, v, cell, sub);
+  if (!leaf.build(caches.items)) return;
+  std::vector<std::array<int, 3>> tris;
+  leaf.triangulate(tris);
+  const int base = static_cast<int>(out.items.size());
+  out.items.insert(out.items.end(), leaf.items().begin(), leaf.items().end());
+  for (const auto& t : tris) out.tris.push_back({t[0] + base, t[1] + base, t[2] + base});
+  out.crossed = true;
+  out.crease = out.crease || leaf.crease();
+  out.fallback = out.fallback || leaf.fallback();
+}
+
+/// The offset in one leaf (corner sides `sides`): its edges that cross the offset twice are
+/// split at their crease tips (in key order, the same in every leaf around an edge), and each
+/// piece is polygonized.
+void polygonize_leaf(const Context& cx, const voronoi::CellView& view, std::uint32_t cell,
+                     const std::array<int, 4>& sides, Caches& caches, LeafMesh& out) {
+  std::array<Vert, 4> v;
+  for (int i = 0; i < 4; ++i) {
+    const Corner& c = *view.corners[i];
+    v[i].x = c.position;
+    v[i].id[0] = v[i].id[1] = c.key;
+    v[i].side = sides[i];
+    v[i].f = sides[i] * std::sqrt(c.sq_distance) - cx.r;
+    v[i].site = c.site;
+  }
+  std::vector<Vert> splits;
+  for (int i = 0; i < 4; ++i) {
+    for (int j = i + 1; j < 4; ++j) {
+      Vert p;
+      if ((v[i].f < 0.0) == (v[j].f < 0.0) && cx.crease_pair(v[i].site, v[j].site) &&
+          split_point(cx, view, v[i], v[j], caches, p)) {
+        splits.push_back(p);
+      }
+    }
+  }
+  std::sort(splits.begin(), splits.end(), vert_less);
+  polygonize_piece(cx, view, cell, v, splits, 0, 1, caches, out);
+}
 
 /// Delaunay flips on nearly flat diamonds: an interior edge (a, b) with far corners c, d is
 /// flipped to (c, d) when the two triangles' opposite angles sum to more than pi (the flip raises
@@ -599,9 +836,13 @@ class ModCoplanarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       if (std::abs(OpenMesh::dot(n, ci.p1 - other)) > tolerance_ * len) {
         return Base::ILLEGAL_COLLAPSE;
       }
-      // ... and does not turn over or degenerate.
+      // ... and does not turn over or degenerate (a sliver's normal is arbitrary and exact
+      // predicates see it cross its neighbours: seen on CGAL's star inward).
       const OpenMesh::Vec3d nq = OpenMesh::cross(q[1] - q[0], q[2] - q[0]);
       if (OpenMesh::dot(nq, n) <= 1e-3 * nq.norm() * len) return Base::ILLEGAL_COLLAPSE;
+      const double longest =
+          std::max({(q[1] - q[0]).sqrnorm(), (q[2] - q[1]).sqrnorm(), (q[0] - q[2]).sqrnorm()});
+      if (nq.norm() <= 1e-4 * longest) return Base::ILLEGAL_COLLAPSE;
     }
     return static_cast<float>((ci.p1 - ci.p0).sqrnorm());
   }
@@ -743,9 +984,10 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     if (D <= 4.0 * tol_abs) return false;
     std::array<int, 4> sides;
     for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
-    std::unordered_map<Key, Item, KeyHash> cache;
-    Leaf leaf(cx, v, 0, sides);
-    return leaf.build(cache) && leaf.fallback();
+    Caches caches;
+    LeafMesh lm;
+    polygonize_leaf(cx, v, 0, sides, caches, lm);
+    return lm.crossed && lm.fallback;
   };
   const voronoi::TetGrid grid(sites, g);
   result.stats.seconds_grid = elapsed(t0);
@@ -782,9 +1024,9 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   work([&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
       BlockOutput& out = blocks[bi];
-      std::unordered_map<Key, Item, KeyHash> cache;
+      Caches caches;
       std::unordered_map<Key, std::uint32_t, KeyHash> local;
-      std::vector<std::array<int, 3>> tris;
+      LeafMesh lm;
       const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
       for (std::size_t li = bi * kBlock; li < end; ++li) {
         const std::uint32_t l = leaves[li];
@@ -794,15 +1036,16 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
         if (!wanted_leaf) continue;
         std::array<int, 4> sides;
         for (int k = 0; k < 4; ++k) sides[k] = side[v.cell.corner[k]];
-        Leaf leaf(cx, v, l, sides);
-        if (!leaf.build(cache)) continue;
-        tris.clear();
-        leaf.triangulate(tris);
+        lm.items.clear();
+        lm.tris.clear();
+        lm.crossed = lm.crease = lm.fallback = false;
+        polygonize_leaf(cx, v, l, sides, caches, lm);
+        if (!lm.crossed) continue;
         ++out.surface;
-        out.crease += leaf.crease();
-        out.fallback += leaf.fallback();
-        const auto& items = leaf.items();
-        for (const auto& t : tris) {
+        out.crease += lm.crease;
+        out.fallback += lm.fallback;
+        const auto& items = lm.items;
+        for (const auto& t : lm.tris) {
           const Key& a = items[t[0]].key;
           const Key& b = items[t[1]].key;
           const Key& c = items[t[2]].key;

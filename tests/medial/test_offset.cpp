@@ -73,7 +73,8 @@ void expect_valid_solid(const medial::OffsetResult& r, const std::string& what) 
   EXPECT_TRUE(topo.valid_closed_manifold()) << what << ": " << topo.summary();
   const auto si = check_self_intersections(r.mesh);
   EXPECT_TRUE(si.ok()) << what << ": " << si.intersecting_pairs << " intersecting pairs, "
-                       << si.degenerate_faces << " degenerate";
+                       << si.degenerate_faces << " degenerate; "
+                       << (si.examples.empty() ? std::string() : si.examples.front());
   EXPECT_GT(check_volume(r.mesh).volume, 0.0) << what;
 }
 
