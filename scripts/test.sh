@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # README command 2: set up a fresh Debian 12 machine, build in Release and run every test that
-# CI runs: the unit and regression suites, the exported-package check, and the same suites
-# under ASan+UBSan. `slow` tests are run by hand: ctest --test-dir build -L slow.
+# CI runs: the unit, regression and release (heavier real-mesh) suites, the exported-package
+# check, and the unit and regression suites under ASan+UBSan. `slow` tests are run by hand:
+# ctest --test-dir build -L slow.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -10,7 +11,7 @@ start=$(date +%s)
 
 echo "== Release build and tests"
 bash scripts/build.sh build -DVOROTET_BUILD_TESTS=ON -DVOROTET_BUILD_BENCH=ON
-ctest --test-dir build -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 900
+ctest --test-dir build -L 'unit|regression|release' --output-on-failure -j"$(nproc)" --timeout 900
 
 echo "== Exported package: install, then find_package(vorotet) from a consumer project"
 prefix="$(mktemp -d)"

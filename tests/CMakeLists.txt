@@ -12,14 +12,18 @@ target_compile_definitions(vorotet_test_common PUBLIC
   VOROTET_DATA="${PROJECT_SOURCE_DIR}/data"
   VOROTET_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-# vorotet_test(NAME LABEL unit|regression|slow SOURCES ... [LIBS ...])
+# vorotet_test(NAME LABEL unit|regression SOURCES ... [LIBS ...])
 function(vorotet_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   vorotet_target_defaults(${name})
   target_link_libraries(${name} PRIVATE vorotet_test_common GTest::gtest_main ${T_LIBS})
-  # Test suites named *Slow are labelled `slow` (run by hand before closing an issue).
-  gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${T_LABEL}
+  # Test suites named *Slow are labelled `slow` (run by hand before closing an issue); suites
+  # named *Release are labelled `release`: heavier real-mesh checks, run by CI in the Release
+  # build only (too slow under the sanitizers).
+  gtest_discover_tests(${name} TEST_FILTER "*-*Slow.*:*Release.*" PROPERTIES LABELS ${T_LABEL}
+                       DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "*Release.*" PROPERTIES LABELS release
                        DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(${name} TEST_FILTER "*Slow.*" PROPERTIES LABELS slow
                        DISCOVERY_TIMEOUT 60)

@@ -355,10 +355,16 @@ TEST(Offset, DemoMeshStar) {
   check_demo(paths[0], 4e-3);
 }
 
+// CAD meshes with creases meeting at many angles (part, dragknob): every offset valid, vertices
+// exact, samples within 4 tolerances. CI runs this in Release only (label `release`).
+TEST(OffsetRelease, PartAndDragknob) {
+  const auto paths = vorotet_test::demo_meshes({"part", "dragknob"});
+  if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
+  for (const auto& p : paths) check_demo(p, 1e-3);
+}
+
 TEST(OffsetSlow, DemoMeshes) {
-  for (const auto& p : vorotet_test::demo_meshes({"part", "dragknob", "pipe", "fandisk"})) {
-    check_demo(p, 1e-3);
-  }
+  for (const auto& p : vorotet_test::demo_meshes({"pipe", "fandisk"})) check_demo(p, 1e-3);
 }
 
 TEST(Offset, BadArguments) {
