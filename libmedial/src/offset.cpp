@@ -982,6 +982,18 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     // Not below 4 tolerances: where a tet edge cuts the tip of a convex crease (both its
     // corners outside, docs/offset.md) finer cells meet the same configuration again.
     if (D <= 4.0 * tol_abs) return false;
+    // Nor where the crease is too flat to matter: a chord across a crease whose sides' normals
+    // make an angle theta, in a cell of diameter D, is within D sin(theta / 2) of it. The
+    // normals are the corners' distance gradients (the sites' normals on each side).
+    double cos_min = 1.0;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3 ui = (v.corners[i]->position - v.corners[i]->closest).normalized();
+      for (int j = i + 1; j < 4; ++j) {
+        const Vec3 uj = (v.corners[j]->position - v.corners[j]->closest).normalized();
+        cos_min = std::min(cos_min, ui.dot(uj));
+      }
+    }
+    if (D * std::sqrt(std::max(0.0, 0.5 * (1.0 - cos_min))) <= 0.5 * tol_abs) return false;
     std::array<int, 4> sides;
     for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
     Caches caches;
