@@ -123,7 +123,7 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   if (r.stats.rejected > 0) {
     std::fprintf(stderr,
                  "vorotet %s: warning: %llu triangles were not 2-manifold and were left out: the "
-                 "mesh has small holes there (a known bug, docs/offset.md)\n",
+                 "mesh has small holes there (a bug: please report the input)\n",
                  name, static_cast<unsigned long long>(r.stats.rejected));
   }
   const auto t_write = Clock::now();

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <set>
 
+#include "../../apps/bench_parts.h"
 #include "common/fixtures.h"
 #include "common/mesh_validators.h"
 #include "medial/offset.h"
@@ -324,10 +325,7 @@ TEST(Offset, SameBytesForAnyThreadCount) {
 /// Offsets of CGAL demo meshes at 1% and 5% of L, outward and inward: valid solids, vertices at
 /// the exact distance (exact nearest query), faces within the tolerance except where a cell
 /// cut a crease (fallback cells; bounded by their size, a few tolerances).
-void check_demo(const std::string& path, double tolerance) {
-  const auto rr = voronoi::read_scene(std::vector<std::string>{path});
-  ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
-  const Scene& s = rr.scene;
+void check_scene(const Scene& s, const std::string& path, double tolerance) {
   const double L = s.diagonal();
   const voronoi::SiteSet sites(s);
   const voronoi::NearestQuery query(sites, voronoi::analyze_defects(s, sites).sign_method);
@@ -337,6 +335,23 @@ void check_demo(const std::string& path, double tolerance) {
     opt.tolerance = tolerance;
     const medial::OffsetResult res = medial::offset(s, f * L, opt);
     const std::string what = path + " at " + std::to_string(f) + " L";
+    if (res.error.ok() && res.mesh.n_faces() == 0 && f < 0.0) {
+      // An empty inward offset: the part is thinner than 2|r| everywhere. No point of a 40^3
+      // lattice over the bbox may be deeper than |r|.
+      const Eigen::AlignedBox3d box = s.bbox();
+      double deepest = 0.0;
+      for (int i = 0; i <= 40; ++i) {
+        for (int j = 0; j <= 40; ++j) {
+          for (int k = 0; k <= 40; ++k) {
+            const Vector3d t = Vector3d(i, j, k) / 40.0;
+            deepest = std::min(deepest, d(box.min() + t.cwiseProduct(box.sizes())));
+          }
+        }
+      }
+      EXPECT_GT(deepest, f * L) << what << ": empty, but a point is deeper than |r|";
+      std::printf("%s: empty (deepest lattice point %.3g L)\n", what.c_str(), deepest / L);
+      continue;
+    }
     expect_valid_solid(res, what);
     const auto dist = check_distance(res.mesh, d, f * L, L);
     EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
@@ -347,6 +362,12 @@ void check_demo(const std::string& path, double tolerance) {
         static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error,
         tolerance);
   }
+}
+
+void check_demo(const std::string& path, double tolerance) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{path});
+  ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
+  check_scene(rr.scene, path, tolerance);
 }
 
 TEST(Offset, DemoMeshStar) {
@@ -364,7 +385,15 @@ TEST(OffsetRelease, PartAndDragknob) {
 }
 
 TEST(OffsetSlow, DemoMeshes) {
-  for (const auto& p : vorotet_test::demo_meshes({"pipe", "fandisk"})) check_demo(p, 1e-3);
+  for (const auto& p : vorotet_test::demo_meshes({"pipe", "fandisk", "armadillo"})) {
+    check_demo(p, 1e-3);
+  }
+}
+
+// The benchmark's generated CAD-like parts (apps/bench_parts.h): many holes and fillets.
+TEST(OffsetSlow, BenchmarkParts) {
+  check_scene(vorotet_bench::make_bracket(), "bracket", 1e-3);
+  check_scene(vorotet_bench::make_flange(), "flange", 1e-3);
 }
 
 TEST(Offset, BadArguments) {

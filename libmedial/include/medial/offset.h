@@ -40,8 +40,8 @@ struct OffsetStats {
                                        ///< crease (face or cell solve failed, or the depth limit)
   std::uint64_t inexact_vertices = 0;  ///< vertices not solved exactly (cell centroids)
   /// Triangles OpenMesh refused (an edge would get a third face): the mesh has holes there.
-  /// 0 on every test shape; a few dozen in 10^5 on CGAL's `part` and `dragknob` (a known bug,
-  /// docs/offset.md). Callers should check it.
+  /// 0 on every test shape, CGAL demo mesh and benchmark part measured (docs/offset.md); a
+  /// non-zero count is a bug. Callers should check it.
   std::uint64_t rejected = 0;
   std::uint64_t vertices = 0;
   std::uint64_t triangles = 0;
