@@ -490,6 +490,22 @@ class Leaf {
     return best.site != voronoi::kNoSite && std::abs(std::sqrt(best.sq) - cx_.R) <= cx_.tol;
   }
 
+  /// Site s itself (not only its carrier plane or line) is at distance R from x: the closure
+  /// distance of s, or for a face in a flat facet of any face of that facet. A function of
+  /// s and x alone (no label set), so both leaves of a face agree.
+  bool attains(SiteId s, const Vec3& x) const {
+    const voronoi::Carriers& carriers = cx_.creases.carriers();
+    auto at_r = [&](SiteId t) {
+      return std::abs(std::sqrt(cx_.sites.squared_distance(t, x)) - cx_.R) <= cx_.tol;
+    };
+    if (cx_.sites.kind(s) != SiteKind::kFace || !carriers.in_facet(s)) return at_r(s);
+    const std::uint32_t facet = carriers.carrier(s) & ~voronoi::Carriers::kFacetBit;
+    for (SiteId t : carriers.facet_faces(facet)) {
+      if (at_r(t)) return true;
+    }
+    return false;
+  }
+
   /// The crease points on the face (corners c) from a point of site a (at xa) to one of site b:
   /// none when a = b or the pair is incident (a smooth junction), the sheet point of a and b,
   /// or, when a third site is nearer there, the chains through the site nearest the midpoint
@@ -506,8 +522,17 @@ class Leaf {
     if (depth == 0) return false;
     const SiteId mid = cx_.sites.nearest_among(view_.labels, m).site;
     if (mid == a || mid == b || mid == voronoi::kNoSite) return false;
-    return face_chain(c, a, xa, mid, m, depth - 1, cache, out) &&
-           face_chain(c, mid, m, b, xb, depth - 1, cache, out);
+    const std::size_t first = out.size();
+    if (!face_chain(c, a, xa, mid, m, depth - 1, cache, out)) return false;
+    const std::size_t second = out.size();
+    if (!face_chain(c, mid, m, b, xb, depth - 1, cache, out)) return false;
+    // The two halves must meet in mid's region: where the sheets of (a, mid) and (mid, b) cross
+    // before the face, mid has no region there and the points come in the wrong order (a fold).
+    if (second > first && out.size() > second) {
+      const Vec3 junction = 0.5 * (out[second - 1].x + out[second].x);
+      if (cx_.sites.nearest_among(view_.labels, junction).site != mid) return false;
+    }
+    return true;
   }
 
   /// The point of the face (corners c) on the offset and on the sheet of the roots' labels: a
@@ -536,7 +561,11 @@ class Leaf {
     const bool solved = newton<2>({A, B}, origin, E, u);
     const double slack = 1e-9;
     out.x = origin + E * u;
-    out.exact = solved && u.minCoeff() >= -slack && u.sum() <= 1.0 + slack && on_offset(out.x);
+    // On the offset, and both sites (not just their carriers) at distance R: a crease point of
+    // two facets' planes where a third facet lies between them (faceted curved surfaces) is
+    // on the offset through that third facet alone, and not a crease of A and B.
+    out.exact = solved && u.minCoeff() >= -slack && u.sum() <= 1.0 + slack && on_offset(out.x) &&
+                attains(A, out.x) && attains(B, out.x);
     out.crease = true;
     out.site = A;
     out.label[0] = A;

@@ -50,6 +50,11 @@ class Carriers {
   std::uint32_t carrier(SiteId id) const { return carrier_[id]; }
   /// Carriers equal, or one carrier's closure holds the other.
   bool incident(SiteId a, SiteId b) const;
+  /// The face sites of a facet (its index, without kFacetBit).
+  std::span<const SiteId> facet_faces(std::uint32_t facet) const {
+    return {facet_faces_.data() + facet_first_[facet],
+            facet_faces_.data() + facet_first_[facet + 1]};
+  }
 
   static constexpr std::uint32_t kFacetBit = 0x80000000u;
 
@@ -119,7 +124,7 @@ struct VoronoiSurface {
     Vec3 position;
     double distance = 0.0;  ///< distance to the generators (of the lowest-id generator)
     PointOrigin origin = PointOrigin::kEdge;
-    bool exact = true;      ///< false for a fall-back estimate (not on the bisectors)
+    bool exact = true;  ///< false for a fall-back estimate (not on the bisectors)
   };
   struct Triangle {
     std::array<std::uint32_t, 3> v{};  ///< oriented so the normal points from site a to site b
@@ -172,9 +177,9 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
 /// The whole job: grid refined by voronoi_refinement(filter), then polygonize.
 struct VoronoiOptions {
   VoronoiFilter filter = VoronoiFilter::kAll;
-  int resolution = 16;  ///< base cubes along the longest domain axis
-  int max_depth = 12;   ///< bisections below a base cube's Kuhn tetrahedra (3 per halving)
-  double margin = 0.05; ///< domain = bbox grown by margin * L (ignored when `domain` is set)
+  int resolution = 16;         ///< base cubes along the longest domain axis
+  int max_depth = 12;          ///< bisections below a base cube's Kuhn tetrahedra (3 per halving)
+  double margin = 0.05;        ///< domain = bbox grown by margin * L (ignored when `domain` is set)
   Eigen::AlignedBox3d domain;  ///< empty: from margin
   /// Refine to max_depth everywhere (a uniform grid, the paper's non-adaptive setting).
   bool uniform = false;
