@@ -233,9 +233,10 @@ class Leaf {
   }
 
   /// Triangles over the polygon's items (indices into items()), oriented like the polygon.
-  /// Candidates, in order: around the crease points (a fan from the one, or the crease segment
-  /// splitting the polygon), a fan from a point inside the tet (the offset's corner
-  /// d_A = d_B = d_C = |r| when three sites meet, else the offset's point on the distance
+  /// Candidates, in order: for 3+ crease points that pair up by site pair, the polygon split
+  /// along the pairs' chords (chord_split); around the crease points (a fan from the one, or
+  /// the crease segment splitting the polygon); a fan from a point inside the tet (the offset's
+  /// corner d_A = d_B = d_C = |r| when three sites meet, else the offset's point on the distance
   /// gradient through the centroid; first when the polygon has 3+ crease points), fans from each
   /// polygon point. The first without faults is taken, else the one with fewest: a triangle in a
   /// tet face (a fin in the face's plane, which the leaf across the face may build too: a fold
