@@ -109,7 +109,6 @@ double cpu_seconds() {
 bool load_scene(const Options& o, const std::string& name, Scene& scene, std::string& error) {
   return vorotet_bench::load_named_scene(o.data_dir, name, scene, error);
 }
-using vorotet_bench::is_generated;
 
 std::size_t index_of(const voronoi::GridSpec& g, int i, int j, int k) {
   return (std::size_t(k) * g.dims[1] + j) * g.dims[0] + i;
@@ -991,15 +990,10 @@ int run_parent(const Options& o, const std::string& command) {
       return 2;
     }
     const SiteSet sites(scene);
-    std::string source =
-        is_generated(m) ? "generated (apps/bench_parts.h)" : "CGAL demo (data/cgal/" + m + ".off)";
-    if (is_generated(m)) {
-      const std::string bad = vorotet_bench::verify_part(scene);
-      if (!bad.empty()) {
-        std::cerr << "bench_field: generated part " << m << " is invalid: " << bad << "\n";
-        return 1;
-      }
-      source += "; closed, manifold, oriented, no self-intersections";
+    std::string source, bad;
+    if (!vorotet_bench::describe_source(m, scene, source, bad)) {
+      std::cerr << "bench_field: generated part " << m << " is invalid: " << bad << "\n";
+      return 1;
     }
     mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
                         std::to_string(sites.size()) + " | " + source + " |");

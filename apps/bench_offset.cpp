@@ -115,7 +115,6 @@ struct Options {
 bool load_scene(const Options& o, const std::string& name, Scene& scene, std::string& error) {
   return vorotet_bench::load_named_scene(o.data_dir, name, scene, error);
 }
-using vorotet_bench::is_generated;
 
 /// Every method's output as an indexed triangle soup in double precision.
 struct Soup {
@@ -683,15 +682,10 @@ int run_parent(const Options& o, const std::string& command) {
       std::cerr << "bench_offset: " << error << "\n";
       return 2;
     }
-    std::string source =
-        is_generated(m) ? "generated (apps/bench_parts.h)" : "CGAL demo (data/cgal/" + m + ".off)";
-    if (is_generated(m)) {
-      const std::string bad = vorotet_bench::verify_part(scene);
-      if (!bad.empty()) {
-        std::cerr << "bench_offset: generated part " << m << " is invalid: " << bad << "\n";
-        return 1;
-      }
-      source += "; closed, manifold, oriented, no self-intersections";
+    std::string source, bad;
+    if (!vorotet_bench::describe_source(m, scene, source, bad)) {
+      std::cerr << "bench_offset: generated part " << m << " is invalid: " << bad << "\n";
+      return 1;
     }
     mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
                         num(scene.diagonal(), 4) + " | " + source + " |");

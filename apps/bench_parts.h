@@ -324,4 +324,18 @@ inline bool load_named_scene(const std::string& data_dir, const std::string& nam
   return true;
 }
 
+/// Where a benchmark mesh comes from, for the reports' mesh tables; a generated part is
+/// verified first (false with `error` set when it is not a valid solid).
+inline bool describe_source(const std::string& name, const voronoi::Scene& scene,
+                            std::string& source, std::string& error) {
+  if (!is_generated(name)) {
+    source = "CGAL demo (data/cgal/" + name + ".off)";
+    return true;
+  }
+  error = verify_part(scene);
+  if (!error.empty()) return false;
+  source = "generated (apps/bench_parts.h); closed, manifold, oriented, no self-intersections";
+  return true;
+}
+
 }  // namespace vorotet_bench
