@@ -424,6 +424,8 @@ int run_child(const Options& o) {
     rec["fallback_cells"] = std::to_string(stats.fallback_cells);
     rec["inexact_vertices"] = std::to_string(stats.inexact_vertices);
     rec["rejected"] = std::to_string(stats.rejected);
+    rec["triangles_before_simplify"] = std::to_string(stats.triangles_before_simplify);
+    rec["seconds_simplify"] = num(stats.seconds_simplify);
   }
   if (!error.empty()) {
     std::cerr << "bench_offset: " << o.mesh << " r=" << o.distance << " L: " << error << "\n";
@@ -525,7 +527,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
      << T << "t s\" is the same configuration on " << T
      << " threads (not evaluated again). Peak MiB = ru_maxrss of the 1-thread child after its "
         "runs (input and libraries included, evaluation excluded).\n";
-  md << "- Ours: `medial::offset` with default `OffsetOptions` (tolerance 1e-3 L, merge_flat); "
+  md << "- Ours: `medial::offset` with default `OffsetOptions` (tolerance 1e-3 L, simplification "
+        "with half the tolerance, sharp creases kept); "
         "the time includes building its sites. OpenVDB: `meshToVolume<FloatGrid>` (signed level "
         "set, voxel size h = L/N, band |r|/h + 2 voxels on the offset's side and 3 on the "
         "other, double index-space vertices) + `volumeToMesh(grid, ..., isovalue r, adaptivity "
@@ -579,7 +582,9 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
     } else if (c.ours.state.empty()) {
       note = "fallback " + cell(c.ours, "fallback_cells", 9) + ", inexact " +
              cell(c.ours, "inexact_vertices", 9) + "; vertex err of the exact ones " +
-             cell(c.ours, "exact_vertex_err", 2);
+             cell(c.ours, "exact_vertex_err", 2) + "; simplified from " +
+             cell(c.ours, "triangles_before_simplify", 9) + " triangles in " +
+             cell(c.ours, "seconds_simplify", 3) + " s";
       if (get_number(c.ours.rec, "rejected", 0) > 0) {
         note += ", **rejected " + cell(c.ours, "rejected", 9) + "**";
       }

@@ -25,7 +25,8 @@ struct OffsetArgs {
   int resolution = 8;
   int max_depth = 36;
   int threads = 0;
-  bool no_merge = false;
+  bool no_simplify = false;
+  double simplify_share = medial::OffsetOptions{}.simplify_share;
   std::string output;
 };
 
@@ -111,7 +112,8 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   opt.resolution = a.resolution;
   opt.max_depth = a.max_depth;
   opt.threads = a.threads;
-  opt.merge_flat = !a.no_merge;
+  opt.simplify = !a.no_simplify;
+  opt.simplify_share = a.simplify_share;
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
   if (!r.error.ok()) {
@@ -165,10 +167,12 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
       .value("inexact_vertices", s.inexact_vertices)
       .value("rejected_triangles", s.rejected)
       .value("vertices", s.vertices)
+      .value("triangles_before_simplify", s.triangles_before_simplify)
       .value("triangles", s.triangles);
   j.begin_object("seconds")
       .value("grid", s.seconds_grid)
       .value("extract", s.seconds_extract)
+      .value("simplify", s.seconds_simplify)
       .value("offset", s.seconds_total)
       .value("write", seconds_write)
       .value("total", since(t_start))
@@ -186,8 +190,12 @@ void add_common(CLI::App* sub, OffsetArgs& a) {
   sub->add_option("--max-depth", a.max_depth,
                   "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 36)");
   sub->add_option("--threads", a.threads, "Worker threads (0: all cores); same output");
-  sub->add_flag("--no-merge", a.no_merge,
-                "Keep the grid's triangles in flat regions (no exact-vertex decimation)");
+  sub->add_flag("--no-simplify", a.no_simplify,
+                "Keep the grid's triangles (no exact-vertex simplification)");
+  sub->add_option("--simplify-share", a.simplify_share,
+                  "Share of the tolerance the simplification may use (0: merge flat regions "
+                  "only; default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("-o,--output", a.output,
                   "Output mesh: .ply (binary, per-vertex 'exact'), .off, .obj or .stl")
       ->required();

@@ -838,63 +838,198 @@ void flip_slivers(TriMesh& mesh) {
   mesh.release_edge_status();
 }
 
-/// Decimater module: a half-edge collapse v0 -> v1 is legal only when v0's whole one-ring (and
-/// v1) lies in one plane to `tolerance` and no face around v0 turns over; shorter edges first.
-/// Collapses in a flat region keep every face on its plane and every vertex where it was.
+/// What the simplification may not blur: 0 for a smooth vertex, else the crease pair (A, B) a
+/// sharp crease point lies on (A < B, packed), or kLocked (a crease junction or a crease point
+/// whose pair is unknown).
+constexpr std::uint64_t kLocked = ~std::uint64_t(0);
+
+/// Decimater module for the offset's simplification. Every vertex lies exactly on the offset
+/// and knows the offset's exact normals there (two at a crease point, one per side; zero where
+/// unknown: a crease junction). A
+/// half-edge collapse v0 -> v1 is legal when, after it:
+/// (1) v0 and every vertex removed before from the faces around v0 (kept per face with its
+///     normals, as OpenMesh's ModHausdorffT keeps points) lie within `deviation` of a new face
+///     that is within acos(`min_cos`) of an exact normal there;
+/// (2) every new face is within that angle of an exact normal at its corners: the offset is
+///     then a graph over the face of bounded slope
+///     through points within `deviation` of it, so the face stays close to the offset between
+///     the points too (without it, (1) alone let faces bridge curved parts: measured on fandisk
+///     +1% at 0.5 tolerance, face samples 7.8 tolerances off), and no face turns over or becomes
+///     a sliver (exact predicates see a sliver cross its neighbours);
+/// (3) v0 is not a sharp crease point, unless it is a plain point of one (two neighbours on
+///     the same crease), v1 is its neighbour on it, and v0 is within `deviation` of the new
+///     crease edge: creases lose vertices only along themselves.
+/// Shorter edges first. Every kept vertex keeps its exact position (half-edge collapses only).
+/// With `min_cos` <= 0 and a round-off `deviation` only flat regions merge.
 template <class MeshT>
-class ModCoplanarT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+class ModOffsetT : public OpenMesh::Decimater::ModBaseT<MeshT> {
  public:
-  DECIMATING_MODULE(ModCoplanarT, MeshT, Coplanar);
-  explicit ModCoplanarT(MeshT& mesh) : Base(mesh, false) {}
-  void set_tolerance(double t) { tolerance_ = t; }
+  using Point = OpenMesh::Vec3d;
+  using Normals = std::array<Point, 2>;
+  DECIMATING_MODULE(ModOffsetT, MeshT, Offset);
+  explicit ModOffsetT(MeshT& mesh) : Base(mesh, false) { mesh.add_property(points_); }
+  ~ModOffsetT() override { Base::mesh().remove_property(points_); }
+  void set(double deviation, double min_cos, OpenMesh::VPropHandleT<std::uint64_t> feature,
+           OpenMesh::VPropHandleT<Normals> normal) {
+    deviation_ = deviation;
+    min_cos_ = min_cos;
+    feature_ = feature;
+    normal_ = normal;
+  }
+
+  void initialize() override {
+    for (auto fh : Base::mesh().faces()) Base::mesh().property(points_, fh).clear();
+  }
 
   float collapse_priority(const CollapseInfo& ci) override {
     const Mesh& m = Base::mesh();
+    const std::uint64_t f0 = m.property(feature_, ci.v0);
+    if (f0 != 0) {
+      if (f0 == kLocked || m.property(feature_, ci.v1) != f0) return Base::ILLEGAL_COLLAPSE;
+      int on_crease = 0;
+      typename Mesh::VertexHandle other;
+      for (auto vh : m.vv_range(ci.v0)) {
+        if (m.property(feature_, vh) != f0) continue;
+        ++on_crease;
+        if (vh != ci.v1) other = vh;
+      }
+      if (on_crease != 2 || !other.is_valid()) return Base::ILLEGAL_COLLAPSE;
+      if (voronoi::squared_distance_segment(vec(ci.p0), vec(ci.p1), vec(m.point(other))) >
+          deviation_ * deviation_) {
+        return Base::ILLEGAL_COLLAPSE;
+      }
+    }
+    faces_.clear();
+    tmp_.clear();
     for (auto fh : m.vf_range(ci.v0)) {
+      const auto& pts = m.property(points_, fh);
+      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
       if (fh == ci.fl || fh == ci.fr) continue;  // these two vanish
-      OpenMesh::Vec3d p[3], q[3];
+      NewFace t;
+      Point p[3];
       int k = 0;
       for (auto vh : m.fv_range(fh)) {
         p[k] = m.point(vh);
-        q[k++] = vh == ci.v0 ? ci.p1 : m.point(vh);
+        t.q[k] = vh == ci.v0 ? ci.p1 : m.point(vh);
+        t.n[k++] = m.property(normal_, vh == ci.v0 ? ci.v1 : vh);
       }
-      const OpenMesh::Vec3d n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
-      const double len = n.norm();
-      if (len == 0.0) return Base::ILLEGAL_COLLAPSE;
-      // The face stays in its plane (p1 lies on it) ...
-      const OpenMesh::Vec3d& other = p[0] == ci.p0 ? p[1] : p[0];
-      if (std::abs(OpenMesh::dot(n, ci.p1 - other)) > tolerance_ * len) {
+      const Point n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+      t.normal = OpenMesh::cross(t.q[1] - t.q[0], t.q[2] - t.q[0]);
+      const double len = n.norm(), lenq = t.normal.norm();
+      if (len == 0.0 || OpenMesh::dot(t.normal, n) <= 1e-3 * lenq * len) {
         return Base::ILLEGAL_COLLAPSE;
       }
-      // ... and does not turn over or degenerate (a sliver's normal is arbitrary and exact
-      // predicates see it cross its neighbours: seen on CGAL's star inward).
-      const OpenMesh::Vec3d nq = OpenMesh::cross(q[1] - q[0], q[2] - q[0]);
-      if (OpenMesh::dot(nq, n) <= 1e-3 * nq.norm() * len) return Base::ILLEGAL_COLLAPSE;
-      const double longest =
-          std::max({(q[1] - q[0]).sqrnorm(), (q[2] - q[1]).sqrnorm(), (q[0] - q[2]).sqrnorm()});
-      if (nq.norm() <= 1e-4 * longest) return Base::ILLEGAL_COLLAPSE;
+      const double longest = std::max(
+          {(t.q[1] - t.q[0]).sqrnorm(), (t.q[2] - t.q[1]).sqrnorm(), (t.q[0] - t.q[2]).sqrnorm()});
+      if (lenq <= 1e-4 * longest) return Base::ILLEGAL_COLLAPSE;
+      t.normal /= lenq;
+      for (const Normals& nv : t.n) {
+        if (!follows(t.normal, nv)) return Base::ILLEGAL_COLLAPSE;
+      }
+      faces_.push_back(t);
+    }
+    tmp_.push_back({ci.p0, m.property(normal_, ci.v0)});
+    const double limit = deviation_ * deviation_;
+    for (const Sample& x : tmp_) {
+      bool near = false;
+      for (const auto& t : faces_) {
+        // The plane's distance first (cheap); the face's only when it may pass.
+        if (std::abs(OpenMesh::dot(t.normal, x.p - t.q[0])) > deviation_) continue;
+        if (follows(t.normal, x.n) && sq_distance(x.p, t.q) <= limit) {
+          near = true;
+          break;
+        }
+      }
+      if (!near) return Base::ILLEGAL_COLLAPSE;
     }
     return static_cast<float>((ci.p1 - ci.p0).sqrnorm());
   }
 
+  /// The removed points of the collapse's faces go to their nearest face around v1.
+  void postprocess_collapse(const CollapseInfo& ci) override {
+    Mesh& m = Base::mesh();
+    tmp_.clear();
+    around_.clear();
+    for (auto fh : m.vf_range(ci.v1)) {
+      auto& pts = m.property(points_, fh);
+      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
+      pts.clear();
+      around_.push_back(fh);
+    }
+    for (auto fh : {ci.fl, ci.fr}) {
+      if (!fh.is_valid()) continue;
+      auto& pts = m.property(points_, fh);
+      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
+      pts.clear();
+    }
+    tmp_.push_back({ci.p0, m.property(normal_, ci.v0)});
+    if (around_.empty()) return;
+    for (const Sample& x : tmp_) {
+      double best = std::numeric_limits<double>::infinity();
+      typename Mesh::FaceHandle at = around_.front();
+      for (auto fh : around_) {
+        std::array<Point, 3> t;
+        int k = 0;
+        for (auto vh : m.fv_range(fh)) t[k++] = m.point(vh);
+        const double e = sq_distance(x.p, t);
+        if (e < best) {
+          best = e;
+          at = fh;
+        }
+      }
+      m.property(points_, at).push_back(x);
+    }
+  }
+
  private:
-  double tolerance_ = 0.0;
+  struct Sample {
+    Point p;    ///< a removed vertex
+    Normals n;  ///< the offset's exact normals there
+  };
+  struct NewFace {
+    std::array<Point, 3> q;
+    std::array<Normals, 3> n;
+    Point normal;
+  };
+  static Vec3 vec(const Point& p) { return Vec3(p[0], p[1], p[2]); }
+  static double sq_distance(const Point& x, const std::array<Point, 3>& t) {
+    return voronoi::closest_on_triangle(vec(x), vec(t[0]), vec(t[1]), vec(t[2])).sq_distance;
+  }
+  /// The face's unit normal is within the allowed angle of an exact normal (or they are unknown).
+  bool follows(const Point& face_normal, const Normals& n) const {
+    return n[0].sqrnorm() == 0.0 || OpenMesh::dot(face_normal, n[0]) >= min_cos_ ||
+           OpenMesh::dot(face_normal, n[1]) >= min_cos_;
+  }
+
+  double deviation_ = 0.0;
+  double min_cos_ = -1.0;
+  OpenMesh::VPropHandleT<std::uint64_t> feature_;
+  OpenMesh::VPropHandleT<Normals> normal_;
+  OpenMesh::FPropHandleT<std::vector<Sample>> points_;
+  std::vector<NewFace> faces_;
+  std::vector<Sample> tmp_;
+  std::vector<typename Mesh::FaceHandle> around_;
 };
 
-/// Merges flat regions into few large triangles: OpenMesh's decimater with half-edge collapses
-/// only (every remaining vertex keeps its exact position), limited by ModCoplanarT to flat
-/// one-rings. Creases and curved parts change nothing.
-void merge_flat_regions(TriMesh& mesh, double L) {
+/// Simplifies the offset mesh with OpenMesh's decimater, half-edge collapses only (every
+/// remaining vertex keeps its exact position), limited by ModOffsetT: removed vertices within
+/// `deviation` of the result, sharp creases kept.
+void simplify(TriMesh& mesh, double deviation, double min_cos,
+              OpenMesh::VPropHandleT<std::uint64_t> feature,
+              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal) {
   if (mesh.n_faces() == 0) return;
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_halfedge_status();
   mesh.request_face_status();
+  for (auto vh : mesh.vertices()) {  // the decimater skips these before any other test
+    if (mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
+  }
   {
     OpenMesh::Decimater::DecimaterT<TriMesh> dec(mesh);
-    typename ModCoplanarT<TriMesh>::Handle coplanar;
-    dec.add(coplanar);
-    dec.module(coplanar).set_tolerance(1e-12 * L);
+    typename ModOffsetT<TriMesh>::Handle module;
+    dec.add(module);
+    dec.module(module).set(deviation, min_cos, feature, normal);
     if (dec.initialize()) dec.decimate();
   }
   mesh.garbage_collection();
@@ -971,7 +1106,11 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   g.base_cubes = options.resolution;
   g.max_depth = options.max_depth;
   g.threads = options.threads;
-  auto bounds = [](const voronoi::CellView& v, double& lower, double& upper, double& D) {
+  // Bounds on d over a cell (diameter D). Lower: d is 1-Lipschitz. Upper: also, and for any
+  // site s, d <= d_s and d_s (distance to a convex set) is convex, so its maximum over the tet
+  // is at a corner: d <= max_i d_s(x_i), taken for the corners' nearest sites. Near the input
+  // this is what lets a cell larger than R that straddles one face go unrefined.
+  auto bounds = [&sites](const voronoi::CellView& v, double& lower, double& upper, double& D) {
     D = 0.0;
     for (int i = 0; i < 4; ++i) {
       for (int j = i + 1; j < 4; ++j) {
@@ -984,6 +1123,15 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       const double d = std::sqrt(v.corners[i]->sq_distance);
       lower = std::max(lower, d - D);
       upper = std::min(upper, d + D);
+    }
+    for (int i = 0; i < 4; ++i) {
+      const SiteId s = v.corners[i]->site;
+      if (s == voronoi::kNoSite) continue;
+      double sq = v.corners[i]->sq_distance;
+      for (int j = 0; j < 4 && sq < upper * upper; ++j) {
+        if (j != i) sq = std::max(sq, sites.squared_distance(s, v.corners[j]->position));
+      }
+      upper = std::min(upper, std::sqrt(sq));
     }
   };
   g.refine = [&](const voronoi::CellView& v) {
@@ -1004,7 +1152,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
         if (s == voronoi::kNoSite || sites.kind(s) == SiteKind::kFace) continue;
         const double e =
             carrier_distance(s, m) - 0.5 * (carrier_distance(s, p) + carrier_distance(s, q));
-        if (std::abs(e) > 0.75 * tol_abs) return true;
+        if (std::abs(e) > 0.5 * tol_abs) return true;
       }
     }
     // Creases: refine while a crease point cannot be solved on a face (the crease leaves and
@@ -1108,9 +1256,43 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
 
   // Weld blocks in leaf order by global keys.
   OpenMesh::VPropHandleT<int> exact;
+  OpenMesh::VPropHandleT<std::uint64_t> feature;
   TriMesh& mesh = result.mesh;
   mesh.add_property(exact, "exact");
   mesh.property(exact).set_persistent(true);
+  mesh.add_property(feature);
+  OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal;
+  mesh.add_property(normal);
+  // The offset solid's outward normals at a vertex (the gradients of the distance to its site,
+  // or to each site of its crease pair): away from the input, except for an inward offset.
+  const double outward = (distance < 0.0 && !tube) ? -1.0 : 1.0;
+  auto normals_of = [&](const Item& p) {
+    auto n = [&](SiteId s) {
+      const Vec3 u = outward * (p.x - sites.closest_point(s, p.x)).normalized();
+      return OpenMesh::Vec3d(u.x(), u.y(), u.z());
+    };
+    const OpenMesh::Vec3d zero(0.0, 0.0, 0.0);
+    if (p.crease) {
+      if (p.label[0] == voronoi::kNoSite || p.label[1] == voronoi::kNoSite) {
+        return std::array<OpenMesh::Vec3d, 2>{zero, zero};
+      }
+      return std::array<OpenMesh::Vec3d, 2>{n(p.label[0]), n(p.label[1])};
+    }
+    if (p.site == voronoi::kNoSite) return std::array<OpenMesh::Vec3d, 2>{zero, zero};
+    return std::array<OpenMesh::Vec3d, 2>{n(p.site), n(p.site)};
+  };
+  const double feature_cos = std::cos(options.feature_angle * std::acos(-1.0) / 180.0);
+  // A crease point is sharp when the normals of its two sides (the gradients of d_A and d_B)
+  // differ by more than the feature angle.
+  auto feature_of = [&](const Item& p) -> std::uint64_t {
+    if (!p.crease) return 0;
+    const SiteId A = std::min(p.label[0], p.label[1]), B = std::max(p.label[0], p.label[1]);
+    if (B == voronoi::kNoSite) return kLocked;
+    const Vec3 nA = (p.x - sites.closest_point(A, p.x)).normalized();
+    const Vec3 nB = (p.x - sites.closest_point(B, p.x)).normalized();
+    if (nA.dot(nB) >= feature_cos) return 0;
+    return std::uint64_t(A) << 32 | B;
+  };
   std::unordered_map<Key, TriMesh::VertexHandle, KeyHash> global;
   std::vector<TriMesh::VertexHandle> remap;
   omerr().disable();  // refused faces are counted, not printed one by one
@@ -1122,6 +1304,8 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       if (inserted) {
         it->second = mesh.add_vertex(TriMesh::Point(p.x.x(), p.x.y(), p.x.z()));
         mesh.property(exact, it->second) = p.exact ? 1 : 0;
+        mesh.property(feature, it->second) = feature_of(p);
+        mesh.property(normal, it->second) = normals_of(p);
         result.stats.inexact_vertices += !p.exact;
       }
       remap[i] = it->second;
@@ -1137,12 +1321,23 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   }
   omerr().enable();
   flip_slivers(mesh);
-  if (options.merge_flat) merge_flat_regions(mesh, L);
+  result.stats.seconds_extract = elapsed(t1);
+  result.stats.triangles_before_simplify = mesh.n_faces();
+  const auto t2 = std::chrono::steady_clock::now();
+  if (options.simplify) {
+    // Flat regions only: removed vertices within 1e-12 L (round-off) of the result.
+    const double share = std::max(0.0, options.simplify_share);
+    simplify(mesh, std::max(share * tol_abs, 1e-12 * L),
+             share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0,
+             feature, normal);
+  }
+  mesh.remove_property(feature);
+  mesh.remove_property(normal);
   result.stats.cells = grid.cells().size();
   result.stats.leaves = leaves.size();
   result.stats.vertices = mesh.n_vertices();
   result.stats.triangles = mesh.n_faces();
-  result.stats.seconds_extract = elapsed(t1);
+  result.stats.seconds_simplify = elapsed(t2);
   result.stats.seconds_total = elapsed(t0);
   return result;
 }

@@ -186,6 +186,15 @@ TEST(Offset, SphereOffsetsToALargerSphere) {
   const auto round = check_distance(res.mesh, sphere, R0 + r, L);
   EXPECT_LE(round.max_vertex_error, chord / L + 1e-9);
   EXPECT_LE(round.max_sample_error, chord / L + opt.tolerance);
+  // The simplification (on by default) spends half the tolerance on curved parts too: the
+  // grid's own triangles are many more, and both are within the tolerance.
+  medial::OffsetOptions raw = opt;
+  raw.simplify = false;
+  const medial::OffsetResult grid = medial::offset(s, r, raw);
+  expect_valid_solid(grid, "sphere outward, not simplified");
+  EXPECT_GE(grid.mesh.n_faces(), 3 * res.mesh.n_faces());
+  EXPECT_EQ(grid.stats.triangles_before_simplify, res.stats.triangles_before_simplify);
+  EXPECT_LE(check_distance(grid.mesh, std::cref(d), r, L, coarse).max_sample_error, opt.tolerance);
 }
 
 TEST(Offset, LBracketOutwardHasACreaseAlongTheConcaveEdge) {

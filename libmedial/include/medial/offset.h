@@ -25,9 +25,17 @@ struct OffsetOptions {
   int max_depth = 36;  ///< bisections below a base cube's tetrahedra (3 per halving), <= 60
   int threads = 0;     ///< 0: TBB's default; the output never depends on it
   double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
-  /// Merge flat regions into few large triangles (half-edge collapses that keep every vertex
-  /// exact and move no face off its plane by more than ~3e-7 L).
-  bool merge_flat = true;
+  /// Simplify the mesh with half-edge collapses that keep every remaining vertex exact: each
+  /// removed vertex stays within `simplify_share` * tolerance * L of the result (the rest of the
+  /// tolerance is the grid's), sharp creases (see `feature_angle`) lose vertices only along
+  /// themselves. With `simplify_share` 0 only flat regions are merged.
+  bool simplify = true;
+  double simplify_share = 0.5;
+  /// Degrees: a crease point whose two sides' normals differ by more is a feature the
+  /// simplification keeps on the crease.
+  double feature_angle = 10.0;
+  /// Degrees: simplified faces stay this close to the offset's exact normals around them.
+  double simplify_angle = 15.0;
 };
 
 struct OffsetStats {
@@ -46,7 +54,9 @@ struct OffsetStats {
   std::uint64_t vertices = 0;
   std::uint64_t triangles = 0;
   double seconds_grid = 0.0;
-  double seconds_extract = 0.0;
+  double seconds_extract = 0.0;   ///< polygonizing the leaves and building the mesh
+  double seconds_simplify = 0.0;  ///< the simplification (part of neither of the above)
+  std::uint64_t triangles_before_simplify = 0;
   double seconds_total = 0.0;
 };
 
