@@ -9,7 +9,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <OpenMesh/Core/System/omstream.hh>
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/CollapseInfoT.hh>
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -843,67 +843,137 @@ void flip_slivers(TriMesh& mesh) {
 /// whose pair is unknown).
 constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 
-/// Decimater module for the offset's simplification. Every vertex lies exactly on the offset
-/// and knows the offset's exact normals there (two at a crease point, one per side; zero where
-/// unknown: a crease junction). A
-/// half-edge collapse v0 -> v1 is legal when, after it:
+/// The offset's simplification: greedy half-edge collapses, shortest first; every kept vertex
+/// keeps its exact position. Every vertex lies exactly on the offset and knows the offset's
+/// exact normals there (two at a crease point, one per side; zero where unknown: a junction).
+/// A collapse v0 -> v1 is legal when, after it:
 /// (1) v0 and every vertex removed before from the faces around v0 (kept per face with its
 ///     normals, as OpenMesh's ModHausdorffT keeps points) lie within `deviation` of a new face
 ///     that is within acos(`min_cos`) of an exact normal there;
-/// (2) every new face is within that angle of an exact normal at its corners: the offset is
-///     then a graph over the face of bounded slope
-///     through points within `deviation` of it, so the face stays close to the offset between
-///     the points too (without it, (1) alone let faces bridge curved parts: measured on fandisk
-///     +1% at 0.5 tolerance, face samples 7.8 tolerances off), and no face turns over or becomes
-///     a sliver (exact predicates see a sliver cross its neighbours);
+/// (2) every new face is within that angle of an exact normal at its corners, does not turn
+///     over and is not a sliver (exact predicates see a sliver cross its neighbours). With (1)
+///     the offset is then a graph of bounded slope over the face through points within
+///     `deviation` of it, so the face stays close to it between the points too; (1) alone let
+///     faces bridge curved parts (fandisk +1% at 0.5 tolerance: face samples 7.8 tolerances
+///     off);
 /// (3) v0 is not a sharp crease point, unless it is a plain point of one (two neighbours on
 ///     the same crease), v1 is its neighbour on it, and v0 is within `deviation` of the new
 ///     crease edge: creases lose vertices only along themselves.
-/// Shorter edges first. Every kept vertex keeps its exact position (half-edge collapses only).
-/// With `min_cos` <= 0 and a round-off `deviation` only flat regions merge.
-template <class MeshT>
-class ModOffsetT : public OpenMesh::Decimater::ModBaseT<MeshT> {
+/// With `min_cos` = -1 and a round-off `deviation` only flat regions merge.
+class Simplifier {
  public:
+  using Mesh = TriMesh;
   using Point = OpenMesh::Vec3d;
   using Normals = std::array<Point, 2>;
-  DECIMATING_MODULE(ModOffsetT, MeshT, Offset);
-  explicit ModOffsetT(MeshT& mesh) : Base(mesh, false) { mesh.add_property(points_); }
-  ~ModOffsetT() override { Base::mesh().remove_property(points_); }
-  void set(double deviation, double min_cos, OpenMesh::VPropHandleT<std::uint64_t> feature,
-           OpenMesh::VPropHandleT<Normals> normal) {
-    deviation_ = deviation;
-    min_cos_ = min_cos;
-    feature_ = feature;
-    normal_ = normal;
+  using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<TriMesh>;
+  Simplifier(TriMesh& mesh, double deviation, double min_cos,
+             OpenMesh::VPropHandleT<std::uint64_t> feature, OpenMesh::VPropHandleT<Normals> normal)
+      : mesh_(mesh), deviation_(deviation), min_cos_(min_cos), feature_(feature), normal_(normal) {
+    mesh_.add_property(points_);
+  }
+  ~Simplifier() { mesh_.remove_property(points_); }
+  Simplifier(const Simplifier&) = delete;
+  Simplifier& operator=(const Simplifier&) = delete;
+
+  /// Collapses until no legal collapse is left. Each vertex's best collapse is kept in a heap
+  /// ordered by (length, vertex); after a collapse the one-ring of the removed vertex (every
+  /// vertex whose faces or points it changed) is looked at again. The geometric tests come
+  /// first and OpenMesh's topological test only for the best candidate that passes them
+  /// (OpenMesh's decimater runs it on every candidate: half its time, measured).
+  void run() {
+    Mesh& m = mesh_;
+    std::vector<std::uint32_t> stamp(m.n_vertices(), 0);
+    struct Entry {
+      float priority;
+      int vertex;
+      std::uint32_t stamp;
+      Mesh::HalfedgeHandle h;
+      bool operator<(const Entry& o) const {  // std heap: the top is the largest
+        return priority != o.priority ? priority > o.priority : vertex > o.vertex;
+      }
+    };
+    std::vector<Entry> heap;
+    std::vector<std::pair<float, Mesh::HalfedgeHandle>> candidates;
+    auto update = [&](Mesh::VertexHandle v) {
+      const std::uint32_t st = ++stamp[v.idx()];
+      if (m.status(v).deleted() || m.status(v).locked()) return;
+      candidates.clear();
+      for (auto h : m.voh_range(v)) {
+        const CollapseInfo ci(m, h);
+        const float p = priority(ci);
+        if (p >= 0.0f) candidates.push_back({p, h});
+      }
+      std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first < b.first : a.second.idx() < b.second.idx();
+      });
+      for (const auto& [p, h] : candidates) {
+        if (!topology_ok(CollapseInfo(m, h))) continue;
+        heap.push_back({p, v.idx(), st, h});
+        std::push_heap(heap.begin(), heap.end());
+        return;
+      }
+    };
+    for (auto v : m.vertices()) update(v);
+    std::vector<Mesh::VertexHandle> support;
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end());
+      const Entry e = heap.back();
+      heap.pop_back();
+      if (e.stamp != stamp[e.vertex]) continue;  // superseded
+      const CollapseInfo ci(m, e.h);
+      // The geometry around v0 is as evaluated (any change re-stamps v0), but the link
+      // condition also depends on v1's one-ring, which collapses away from v0 change.
+      if (!topology_ok(ci)) {
+        update(ci.v0);
+        continue;
+      }
+      support.clear();
+      for (auto w : m.vv_range(ci.v0)) support.push_back(w);
+      preprocess(ci);
+      m.collapse(e.h);
+      postprocess();
+      ++stamp[ci.v0.idx()];
+      for (auto w : support) update(w);
+    }
   }
 
-  void initialize() override {
-    for (auto fh : Base::mesh().faces()) Base::mesh().property(points_, fh).clear();
+ private:
+  /// OpenMesh's decimater's topological test (BaseDecimaterT::is_collapse_legal).
+  bool topology_ok(const CollapseInfo& ci) {
+    Mesh& m = mesh_;  // is_collapse_ok tags vertices
+    if (m.status(ci.v0).locked() || !m.is_collapse_ok(ci.v0v1)) return false;
+    if (ci.vl.is_valid() && ci.vr.is_valid() && m.find_halfedge(ci.vl, ci.vr).is_valid() &&
+        m.valence(ci.vl) == 3 && m.valence(ci.vr) == 3) {
+      return false;
+    }
+    if (m.is_boundary(ci.v0) && (!m.is_boundary(ci.v1) || (ci.vl.is_valid() && ci.vr.is_valid()))) {
+      return false;
+    }
+    return m.cw_rotated_halfedge_handle(m.cw_rotated_halfedge_handle(ci.v0v1)) != ci.v0v1;
   }
 
-  float collapse_priority(const CollapseInfo& ci) override {
-    const Mesh& m = Base::mesh();
+  /// The collapse's squared length when it is legal geometrically, else -1.
+  float priority(const CollapseInfo& ci) {
+    constexpr float kIllegal = -1.0f;
+    const Mesh& m = mesh_;
     const std::uint64_t f0 = m.property(feature_, ci.v0);
     if (f0 != 0) {
-      if (f0 == kLocked || m.property(feature_, ci.v1) != f0) return Base::ILLEGAL_COLLAPSE;
+      if (f0 == kLocked || m.property(feature_, ci.v1) != f0) return kIllegal;
       int on_crease = 0;
-      typename Mesh::VertexHandle other;
+      Mesh::VertexHandle other;
       for (auto vh : m.vv_range(ci.v0)) {
         if (m.property(feature_, vh) != f0) continue;
         ++on_crease;
         if (vh != ci.v1) other = vh;
       }
-      if (on_crease != 2 || !other.is_valid()) return Base::ILLEGAL_COLLAPSE;
+      if (on_crease != 2 || !other.is_valid()) return kIllegal;
       if (voronoi::squared_distance_segment(vec(ci.p0), vec(ci.p1), vec(m.point(other))) >
           deviation_ * deviation_) {
-        return Base::ILLEGAL_COLLAPSE;
+        return kIllegal;
       }
     }
     faces_.clear();
-    tmp_.clear();
     for (auto fh : m.vf_range(ci.v0)) {
-      const auto& pts = m.property(points_, fh);
-      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
       if (fh == ci.fl || fh == ci.fr) continue;  // these two vanish
       NewFace t;
       Point p[3];
@@ -911,73 +981,86 @@ class ModOffsetT : public OpenMesh::Decimater::ModBaseT<MeshT> {
       for (auto vh : m.fv_range(fh)) {
         p[k] = m.point(vh);
         t.q[k] = vh == ci.v0 ? ci.p1 : m.point(vh);
+        t.v[k] = vh == ci.v0 ? ci.v1.idx() : vh.idx();
         t.n[k++] = m.property(normal_, vh == ci.v0 ? ci.v1 : vh);
       }
       const Point n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
       t.normal = OpenMesh::cross(t.q[1] - t.q[0], t.q[2] - t.q[0]);
       const double len = n.norm(), lenq = t.normal.norm();
       if (len == 0.0 || OpenMesh::dot(t.normal, n) <= 1e-3 * lenq * len) {
-        return Base::ILLEGAL_COLLAPSE;
+        return kIllegal;
       }
       const double longest = std::max(
           {(t.q[1] - t.q[0]).sqrnorm(), (t.q[2] - t.q[1]).sqrnorm(), (t.q[0] - t.q[2]).sqrnorm()});
-      if (lenq <= 1e-4 * longest) return Base::ILLEGAL_COLLAPSE;
+      if (lenq <= 1e-4 * longest) return kIllegal;
       t.normal /= lenq;
       for (const Normals& nv : t.n) {
-        if (!follows(t.normal, nv)) return Base::ILLEGAL_COLLAPSE;
+        if (!follows(t.normal, nv)) return kIllegal;
       }
+      t.fh = fh;
       faces_.push_back(t);
     }
-    tmp_.push_back({ci.p0, m.property(normal_, ci.v0)});
-    const double limit = deviation_ * deviation_;
-    for (const Sample& x : tmp_) {
-      bool near = false;
-      for (const auto& t : faces_) {
-        // The plane's distance first (cheap); the face's only when it may pass.
-        if (std::abs(OpenMesh::dot(t.normal, x.p - t.q[0])) > deviation_) continue;
-        if (follows(t.normal, x.n) && sq_distance(x.p, t.q) <= limit) {
-          near = true;
-          break;
-        }
+    if (folds(ci)) return kIllegal;
+    // The points: each is tried on its own face first (where it mostly stays).
+    int home = 0;
+    for (auto fh : m.vf_range(ci.v0)) {
+      const bool vanishes = fh == ci.fl || fh == ci.fr;
+      for (const Sample& x : m.property(points_, fh)) {
+        if (place(x, vanishes ? -1 : home) < 0) return kIllegal;
       }
-      if (!near) return Base::ILLEGAL_COLLAPSE;
+      home += !vanishes;
     }
+    if (place({ci.p0, m.property(normal_, ci.v0)}, -1) < 0) return kIllegal;
     return static_cast<float>((ci.p1 - ci.p0).sqrnorm());
   }
 
-  /// The removed points of the collapse's faces go to their nearest face around v1.
-  void postprocess_collapse(const CollapseInfo& ci) override {
-    Mesh& m = Base::mesh();
-    tmp_.clear();
-    around_.clear();
-    for (auto fh : m.vf_range(ci.v1)) {
+  /// The points of v0's faces (and v0) are re-placed on the faces that change (v0's, but the
+  /// two that vanish): only the faces of vertices looked at again after it.
+  void preprocess(const CollapseInfo& ci) {
+    Mesh& m = mesh_;
+    moving_.clear();
+    changed_.clear();
+    int home = 0;
+    for (auto fh : m.vf_range(ci.v0)) {
+      const bool vanishes = fh == ci.fl || fh == ci.fr;
       auto& pts = m.property(points_, fh);
-      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
+      for (const Sample& x : pts) moving_.push_back({x, vanishes ? -1 : home});
       pts.clear();
-      around_.push_back(fh);
+      if (!vanishes) {
+        changed_.push_back(fh);
+        ++home;
+      }
     }
-    for (auto fh : {ci.fl, ci.fr}) {
-      if (!fh.is_valid()) continue;
-      auto& pts = m.property(points_, fh);
-      tmp_.insert(tmp_.end(), pts.begin(), pts.end());
-      pts.clear();
+    moving_.push_back({{ci.p0, m.property(normal_, ci.v0)}, -1});
+  }
+
+  void postprocess() {
+    Mesh& m = mesh_;
+    if (changed_.empty()) return;
+    faces_.clear();
+    for (auto fh : changed_) {
+      NewFace t;
+      int k = 0;
+      for (auto vh : m.fv_range(fh)) t.q[k++] = m.point(vh);
+      t.normal = OpenMesh::cross(t.q[1] - t.q[0], t.q[2] - t.q[0]);
+      const double len = t.normal.norm();
+      if (len > 0.0) t.normal /= len;
+      t.fh = fh;
+      faces_.push_back(t);
     }
-    tmp_.push_back({ci.p0, m.property(normal_, ci.v0)});
-    if (around_.empty()) return;
-    for (const Sample& x : tmp_) {
-      double best = std::numeric_limits<double>::infinity();
-      typename Mesh::FaceHandle at = around_.front();
-      for (auto fh : around_) {
-        std::array<Point, 3> t;
-        int k = 0;
-        for (auto vh : m.fv_range(fh)) t[k++] = m.point(vh);
-        const double e = sq_distance(x.p, t);
-        if (e < best) {
-          best = e;
-          at = fh;
+    for (const auto& [x, home] : moving_) {
+      int at = place(x, home);
+      if (at < 0) {  // not expected (collapse_priority placed it); keep it on the nearest
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < faces_.size(); ++i) {
+          const double e = sq_distance(x.p, faces_[i].q);
+          if (e < best) {
+            best = e;
+            at = static_cast<int>(i);
+          }
         }
       }
-      m.property(points_, at).push_back(x);
+      m.property(points_, faces_[at].fh).push_back(x);
     }
   }
 
@@ -986,11 +1069,93 @@ class ModOffsetT : public OpenMesh::Decimater::ModBaseT<MeshT> {
     Point p;    ///< a removed vertex
     Normals n;  ///< the offset's exact normals there
   };
+  /// True when a new face and a face it shares an edge with after the collapse lie back to
+  /// back (unit normals within 5 deg of opposite): on a knife-edge crease (an inward offset
+  /// where the part is about 2|r| thick) the two sheets meet at almost 180 deg, both normals
+  /// are exact at the crease points, and a face of one sheet stretched over a sliver of the
+  /// other made them overlap (fandisk -5%: 33 self-intersecting pairs).
+  bool folds(const CollapseInfo& ci) {
+    const Mesh& m = mesh_;
+    constexpr double kBackToBack = -0.9961946980917455;  // -cos(5 deg)
+    around_.clear();
+    auto add = [&](Mesh::FaceHandle fh) {
+      if (!fh.is_valid() || fh == ci.fl || fh == ci.fr) return;
+      Nearby f;
+      Point q[3];
+      int k = 0;
+      for (auto vh : m.fv_range(fh)) {
+        q[k] = m.point(vh);
+        f.v[k++] = vh.idx();
+      }
+      f.normal = OpenMesh::cross(q[1] - q[0], q[2] - q[0]);
+      const double len = f.normal.norm();
+      if (len == 0.0) return;
+      f.normal /= len;
+      around_.push_back(f);
+    };
+    for (auto fh : m.vf_range(ci.v1)) add(fh);
+    for (auto fh : m.vf_range(ci.v0)) {
+      if (fh == ci.fl || fh == ci.fr) continue;
+      for (auto h : m.fh_range(fh)) {
+        if (m.from_vertex_handle(h) != ci.v0 && m.to_vertex_handle(h) != ci.v0) {
+          add(m.opposite_face_handle(h));
+        }
+      }
+    }
+    auto shares_edge = [](const std::array<int, 3>& a, const std::array<int, 3>& b) {
+      int n = 0;
+      for (int x : a) n += (x == b[0]) + (x == b[1]) + (x == b[2]);
+      return n == 2;
+    };
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      for (std::size_t j = i + 1; j < faces_.size(); ++j) {
+        if (shares_edge(faces_[i].v, faces_[j].v) &&
+            OpenMesh::dot(faces_[i].normal, faces_[j].normal) < kBackToBack) {
+          return true;
+        }
+      }
+      for (const Nearby& f : around_) {
+        if (shares_edge(faces_[i].v, f.v) &&
+            OpenMesh::dot(faces_[i].normal, f.normal) < kBackToBack) {
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  struct Nearby {
+    std::array<int, 3> v;
+    Point normal;  ///< unit
+  };
   struct NewFace {
+    std::array<int, 3> v;  ///< vertex indices after the collapse
     std::array<Point, 3> q;
     std::array<Normals, 3> n;
-    Point normal;
+    Point normal;  ///< unit
+    Mesh::FaceHandle fh;
   };
+  /// The first face of faces_ (`home` first) within the deviation of x whose normal follows
+  /// x's; -1 when none.
+  int place(const Sample& x, int home) const {
+    const double limit = deviation_ * deviation_;
+    auto fits = [&](const NewFace& t) {
+      // The plane's distance first; when x projects into the face that is its distance.
+      const double h = OpenMesh::dot(t.normal, x.p - t.q[0]);
+      if (std::abs(h) > deviation_ || !follows(t.normal, x.n)) return false;
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k) {
+        const Point e = t.q[(k + 1) % 3] - t.q[k];
+        inside = OpenMesh::dot(OpenMesh::cross(e, x.p - t.q[k]), t.normal) >= 0.0;
+      }
+      return inside || sq_distance(x.p, t.q) <= limit;
+    };
+    if (home >= 0 && fits(faces_[home])) return home;
+    for (std::size_t i = 0; i < faces_.size(); ++i) {
+      if (static_cast<int>(i) != home && fits(faces_[i])) return static_cast<int>(i);
+    }
+    return -1;
+  }
   static Vec3 vec(const Point& p) { return Vec3(p[0], p[1], p[2]); }
   static double sq_distance(const Point& x, const std::array<Point, 3>& t) {
     return voronoi::closest_on_triangle(vec(x), vec(t[0]), vec(t[1]), vec(t[2])).sq_distance;
@@ -1001,19 +1166,20 @@ class ModOffsetT : public OpenMesh::Decimater::ModBaseT<MeshT> {
            OpenMesh::dot(face_normal, n[1]) >= min_cos_;
   }
 
-  double deviation_ = 0.0;
-  double min_cos_ = -1.0;
+  Mesh& mesh_;
+  const double deviation_;
+  const double min_cos_;
   OpenMesh::VPropHandleT<std::uint64_t> feature_;
   OpenMesh::VPropHandleT<Normals> normal_;
   OpenMesh::FPropHandleT<std::vector<Sample>> points_;
   std::vector<NewFace> faces_;
-  std::vector<Sample> tmp_;
-  std::vector<typename Mesh::FaceHandle> around_;
+  std::vector<Nearby> around_;
+  std::vector<std::pair<Sample, int>> moving_;  ///< points of a collapse and their home face
+  std::vector<Mesh::FaceHandle> changed_;
 };
 
-/// Simplifies the offset mesh with OpenMesh's decimater, half-edge collapses only (every
-/// remaining vertex keeps its exact position), limited by ModOffsetT: removed vertices within
-/// `deviation` of the result, sharp creases kept.
+/// Simplifies the offset mesh (every remaining vertex keeps its exact position): removed
+/// vertices within `deviation` of the result, sharp creases kept (Simplifier).
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
               OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal) {
@@ -1022,16 +1188,10 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
   mesh.request_edge_status();
   mesh.request_halfedge_status();
   mesh.request_face_status();
-  for (auto vh : mesh.vertices()) {  // the decimater skips these before any other test
+  for (auto vh : mesh.vertices()) {
     if (mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
-  {
-    OpenMesh::Decimater::DecimaterT<TriMesh> dec(mesh);
-    typename ModOffsetT<TriMesh>::Handle module;
-    dec.add(module);
-    dec.module(module).set(deviation, min_cos, feature, normal);
-    if (dec.initialize()) dec.decimate();
-  }
+  Simplifier(mesh, deviation, min_cos, feature, normal).run();
   mesh.garbage_collection();
   mesh.release_face_status();
   mesh.release_halfedge_status();
@@ -1138,7 +1298,20 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     double lower, upper, D;
     bounds(v, lower, upper, D);
     if (R < lower || R > upper) return false;
-    if (lower <= 0.0) return true;  // may touch the input surface
+    if (lower <= 0.0) {  // may touch the input surface
+      if (tube) return true;
+      // The signed distance sd is 1-Lipschitz too, and the offset is sd = r: a cell that
+      // straddles the input with its corners inside deep enough (outward) or outside far
+      // enough (inward) holds none of it.
+      double s_lower = -std::numeric_limits<double>::infinity();
+      double s_upper = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 4; ++i) {
+        const double sd = cx.side(*v.corners[i]) * std::sqrt(v.corners[i]->sq_distance);
+        s_lower = std::max(s_lower, sd - D);
+        s_upper = std::min(s_upper, sd + D);
+      }
+      return distance >= s_lower && distance <= s_upper;
+    }
     if (!tube && cx.side(*v.corners[0]) * distance < 0.0) return false;  // the other side
     // Curvature: on each tet edge, the site nearest its midpoint; when that is an edge or a
     // vertex (a cylinder or sphere piece), how far its carrier distance departs from linear
