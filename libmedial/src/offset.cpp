@@ -955,6 +955,11 @@ class Simplifier {
   /// The collapse's squared length when it is legal geometrically, else -1.
   float priority(const CollapseInfo& ci) {
     constexpr float kIllegal = -1.0f;
+    // No new face thinner than 3% of its longest edge (twice its area over that edge
+    // squared). A sliver's normal is arbitrary, and exact predicates see it cross its
+    // neighbours (CGAL star inward); at 1e-4 collapses along creases left needles beside
+    // them (bracket -1%: 318 faces > 90 deg from the exact normal, 7 in the grid's mesh).
+    constexpr double kSliver = 3e-2;
     const Mesh& m = mesh_;
     const std::uint64_t f0 = m.property(feature_, ci.v0);
     if (f0 != 0) {
@@ -992,7 +997,7 @@ class Simplifier {
       }
       const double longest = std::max(
           {(t.q[1] - t.q[0]).sqrnorm(), (t.q[2] - t.q[1]).sqrnorm(), (t.q[0] - t.q[2]).sqrnorm()});
-      if (lenq <= 1e-4 * longest) return kIllegal;
+      if (lenq <= kSliver * longest) return kIllegal;
       t.normal /= lenq;
       for (const Normals& nv : t.n) {
         if (!follows(t.normal, nv)) return kIllegal;
