@@ -8,7 +8,10 @@
 //            512, band |r|/h + 2 voxels on the offset's side, OpenVDB's default 3 on the other),
 //            then volumeToMesh at isovalue r, adaptivity 0, quads split into two triangles.
 //            1 thread. L/512 is skipped when the L/256 run, scaled by 8 (the band's voxel count
-//            grows ~8x per halving of h), predicts more than 120 s or 2 GiB.
+//            grows ~8x per halving of h), predicts more than 120 s or 2 GiB. Then once more at
+//            the voxel size of ours' max face error (the issue's "at equal max face-sample
+//            error"): L/N' with N' = N err_N / err_ours rounded to a multiple of 8, N the finest
+//            run (OpenVDB's error is about proportional to h), within the same limits.
 //   cgal     CGAL::alpha_wrap_3 with alpha = r/5 and offset = r, outward only (an approximate
 //            offset: its vertices lie near distance r but it is not built to be one). Its runs
 //            are cut after --cgal-cap seconds (150) and reported as a timeout.
@@ -492,6 +495,7 @@ struct Case {
   double distance = 0.0;  // relative to L
   Result ours, ours_mt, cgal;
   std::map<int, Result> vdb, vdb_mt;  // by N
+  int matched = 0;  // the N run to match ours' max face error (0: none)
 };
 
 std::string cell(const Result& r, const std::string& key, int digits = 3) {
@@ -532,7 +536,9 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "the time includes building its sites. OpenVDB: `meshToVolume<FloatGrid>` (signed level "
         "set, voxel size h = L/N, band |r|/h + 2 voxels on the offset's side and 3 on the "
         "other, double index-space vertices) + `volumeToMesh(grid, ..., isovalue r, adaptivity "
-        "0)`, quads split into 2 triangles. CGAL: `alpha_wrap_3(points, faces, alpha = r/5, "
+        "0)`, quads split into 2 triangles; N = 128, 256, 512 and the N' that matches ours' max "
+        "face error (N' = N err_N / err_ours for the finest N run, a multiple of 8: OpenVDB's "
+        "error is about proportional to h; marked \"ours' face err\"). CGAL: `alpha_wrap_3(points, faces, alpha = r/5, "
         "offset = r)` on the input triangles, outward only (an approximation of the offset, the "
         "peer the issue names), cut after "
      << o.cgal_cap << " s (\"timeout\").\n";
@@ -597,6 +603,7 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
       } else if (r.state.empty()) {
         vnote = cell(r, "active_voxels", 9) + " active voxels";
       }
+      if (n == c.matched) vnote += "; voxel size matched to ours' face error";
       row("OpenVDB L/" + std::to_string(n), r, c.vdb_mt.count(n) ? c.vdb_mt.at(n) : Result{},
           vnote);
     }
@@ -644,7 +651,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
       } else if (!std::isnan(ve) && va == 0) {
         vertex_ratio = "∞ (ours 0)";
       }
-      md << "| " << c.mesh << " | " << percent(c.distance) << " | L/" << n << " | "
+      md << "| " << c.mesh << " | " << percent(c.distance) << " | L/" << n
+         << (n == c.matched ? " (ours' face err)" : "") << " | "
          << ratio(get_number(r.rec, "seconds"), get_number(a, "seconds")) << " | "
          << ratio(get_number(vmt, "seconds"), get_number(amt, "seconds")) << " | "
          << ratio(get_number(a, "triangles"), get_number(r.rec, "triangles")) << " | "
@@ -720,6 +728,31 @@ int run_parent(const Options& o, const std::string& command) {
         c.vdb[n] = run_config(o, "openvdb", m, d, n, 1, true);
         c.vdb_mt[n] =
             all_threads(c.vdb[n], [&] { return run_config(o, "openvdb", m, d, n, T, false); });
+      }
+      // At equal max face error (the issue's terms): OpenVDB's error is about proportional to
+      // its voxel size, so L/N' with N' = N err_N / err_ours (N its finest run) matches ours.
+      const double ours_err = get_number(c.ours.rec, "face_err");
+      int fine = 0;
+      for (const auto& [n, r] : c.vdb) {
+        if (r.state.empty() && !std::isnan(get_number(r.rec, "face_err"))) fine = n;
+      }
+      if (!o.quick && c.ours.state.empty() && ours_err > 0 && fine > 0) {
+        const Result& f = c.vdb.at(fine);
+        const int n = 8 * static_cast<int>(std::lround(fine * get_number(f.rec, "face_err") /
+                                                       ours_err / 8.0));
+        const double scale = std::pow(double(n) / fine, 3);
+        const double s = scale * get_number(f.rec, "seconds");
+        const double b = scale * (get_number(f.rec, "peak_rss") - get_number(f.rec, "rss_before"));
+        if (n > fine && s <= kVdbMaxSeconds && b <= kVdbMaxBytes) {
+          c.matched = n;
+          c.vdb[n] = run_config(o, "openvdb", m, d, n, 1, true);
+          c.vdb_mt[n] =
+              all_threads(c.vdb[n], [&] { return run_config(o, "openvdb", m, d, n, T, false); });
+        } else if (n > fine) {
+          notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
+                          m + " at r = " + percent(d) + ": L/" + std::to_string(fine) +
+                          " predicts " + num(s, 3) + " s, " + num(b / (1024 * kMiB), 3) + " GiB");
+        }
       }
       if (d > 0) c.cgal = run_config(o, "cgal", m, d, 0, 1, true);
       cases.push_back(std::move(c));

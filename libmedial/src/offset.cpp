@@ -605,14 +605,23 @@ class Leaf {
         }
       }
     }
-    if (ls.size() == 3) {
-      std::sort(ls.begin(), ls.end());
-      const std::array<SiteId, 3> trip{ls[0], ls[1], ls[2]};
-      Eigen::Vector3d u = lu.solve(g - origin);
-      if (newton<3>(trip, origin, E, u) && inside(u) && on_offset(origin + E * u)) {
-        c.x = origin + E * u;
-        c.exact = true;
-        return c;
+    // Three pairwise crease sites (a flat facet of several triangles shows several sites,
+    // whose carriers coincide: Newton fails on such triples), in site order.
+    std::sort(ls.begin(), ls.end());
+    const std::size_t nl = std::min<std::size_t>(ls.size(), 6);
+    for (std::size_t i = 0; i < nl; ++i) {
+      for (std::size_t j = i + 1; j < nl; ++j) {
+        if (!cx_.crease_pair(ls[i], ls[j])) continue;
+        for (std::size_t k = j + 1; k < nl; ++k) {
+          if (!cx_.crease_pair(ls[i], ls[k]) || !cx_.crease_pair(ls[j], ls[k])) continue;
+          const std::array<SiteId, 3> trip{ls[i], ls[j], ls[k]};
+          Eigen::Vector3d u = lu.solve(g - origin);
+          if (newton<3>(trip, origin, E, u) && inside(u) && on_offset(origin + E * u)) {
+            c.x = origin + E * u;
+            c.exact = true;
+            return c;
+          }
+        }
       }
     }
     // The root of f on a segment a -> b whose ends have opposite signs.
@@ -1249,15 +1258,6 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   // crease point cannot be solved on a face (down to 4 tolerances).
   const double R = cx.R;
   const double tol_abs = options.tolerance * L;
-  // Distance to the affine carrier (point or line) of a vertex or edge site.
-  auto carrier_distance = [&](SiteId s, const Vec3& x) {
-    const voronoi::Site& site = sites.site(s);
-    const Vec3& a = sites.point(site.v[0]);
-    if (site.kind == SiteKind::kVertex) return (x - a).norm();
-    const Vec3 u = (sites.point(site.v[1]) - a).normalized();
-    const Vec3 w = x - a;
-    return (w - w.dot(u) * u).norm();
-  };
   voronoi::TetGridOptions g;
   Eigen::AlignedBox3d box = scene.bbox();
   const double pad = 0.05 * L + (distance > 0.0 ? R : 0.0);
@@ -1299,11 +1299,15 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       upper = std::min(upper, std::sqrt(sq));
     }
   };
+  const double grid_share = 0.4;  // of the tolerance, for the grid's triangles
   g.refine = [&](const voronoi::CellView& v) {
     double lower, upper, D;
     bounds(v, lower, upper, D);
     if (R < lower || R > upper) return false;
-    if (lower <= 0.0) {  // may touch the input surface
+    const bool touching = lower <= 0.0;  // may touch the input surface
+    std::array<int, 4> sides;
+    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
+    if (touching) {
       if (tube) return true;
       // The signed distance sd is 1-Lipschitz too, and the offset is sd = r: a cell that
       // straddles the input with its corners inside deep enough (outward) or outside far
@@ -1311,51 +1315,49 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       double s_lower = -std::numeric_limits<double>::infinity();
       double s_upper = std::numeric_limits<double>::infinity();
       for (int i = 0; i < 4; ++i) {
-        const double sd = cx.side(*v.corners[i]) * std::sqrt(v.corners[i]->sq_distance);
+        const double sd = sides[i] * std::sqrt(v.corners[i]->sq_distance);
         s_lower = std::max(s_lower, sd - D);
         s_upper = std::min(s_upper, sd + D);
       }
-      return distance >= s_lower && distance <= s_upper;
+      if (distance < s_lower || distance > s_upper) return false;
+    } else if (!tube && sides[0] * distance < 0.0) {
+      return false;  // the other side (a leaf that misses the input has one side)
     }
-    if (!tube && cx.side(*v.corners[0]) * distance < 0.0) return false;  // the other side
-    // Curvature: on each tet edge, the site nearest its midpoint; when that is an edge or a
-    // vertex (a cylinder or sphere piece), how far its carrier distance departs from linear
-    // there (a plane's is linear). That departure is the chord error of the pieces.
-    for (int i = 0; i < 4; ++i) {
-      for (int j = i + 1; j < 4; ++j) {
-        const Vec3& p = v.corners[i]->position;
-        const Vec3& q = v.corners[j]->position;
-        const Vec3 m = 0.5 * (p + q);
-        const SiteId s = sites.nearest_among(v.labels, m).site;
-        if (s == voronoi::kNoSite || sites.kind(s) == SiteKind::kFace) continue;
-        const double e =
-            carrier_distance(s, m) - 0.5 * (carrier_distance(s, p) + carrier_distance(s, q));
-        if (std::abs(e) > 0.5 * tol_abs) return true;
-      }
-    }
-    // Creases: refine while a crease point cannot be solved on a face (the crease leaves and
-    // re-enters a face, or more sites meet than the corners show), down to the tolerance.
-    // Not below 4 tolerances: where a tet edge cuts the tip of a convex crease (both its
-    // corners outside, docs/offset.md) finer cells meet the same configuration again.
-    if (D <= 4.0 * tol_abs) return false;
-    // Nor where the crease is too flat to matter: a chord across a crease whose sides' normals
-    // make an angle theta, in a cell of diameter D, is within D sin(theta / 2) of it. The
-    // normals are the corners' distance gradients (the sites' normals on each side).
-    double cos_min = 1.0;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3 ui = (v.corners[i]->position - v.corners[i]->closest).normalized();
-      for (int j = i + 1; j < 4; ++j) {
-        const Vec3 uj = (v.corners[j]->position - v.corners[j]->closest).normalized();
-        cos_min = std::min(cos_min, ui.dot(uj));
-      }
-    }
-    if (D * std::sqrt(std::max(0.0, 0.5 * (1.0 - cos_min))) <= 0.5 * tol_abs) return false;
-    std::array<int, 4> sides;
-    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
+    // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
+    auto f_at = [&](const Vec3& x) {
+      const SiteCandidate b = sites.nearest_among(v.labels, x);
+      const int s = touching ? cx.side(x, b.site, b.point, b.sq) : sides[0];
+      return s * std::sqrt(b.sq) - cx.r;
+    };
     Caches caches;
     LeafMesh lm;
     polygonize_leaf(cx, v, 0, sides, caches, lm);
-    return lm.crossed && lm.fallback;
+    if (!lm.crossed) {
+      // The offset may still enter the leaf between its corners: refine when f changes sign
+      // at an edge midpoint or the centroid.
+      const bool neg = sides[0] * std::sqrt(v.corners[0]->sq_distance) - cx.r < 0.0;
+      Vec3 c = Vec3::Zero();
+      for (int i = 0; i < 4; ++i) {
+        c += 0.25 * v.corners[i]->position;
+        for (int j = i + 1; j < 4; ++j) {
+          const Vec3 m = 0.5 * (v.corners[i]->position + v.corners[j]->position);
+          if ((f_at(m) < 0.0) != neg) return true;
+        }
+      }
+      return (f_at(c) < 0.0) != neg;
+    }
+    // The pieces' error: f at each triangle's centroid and edge midpoints, within half the
+    // tolerance (the simplification may use the other half).
+    for (const auto& t : lm.tris) {
+      const Vec3& a = lm.items[t[0]].x;
+      const Vec3& b = lm.items[t[1]].x;
+      const Vec3& c = lm.items[t[2]].x;
+      for (const Vec3& x : {Vec3((a + b + c) / 3.0), Vec3(0.5 * (a + b)), Vec3(0.5 * (b + c)),
+                            Vec3(0.5 * (c + a))}) {
+        if (std::abs(f_at(x)) > grid_share * tol_abs) return true;
+      }
+    }
+    return false;
   };
   const voronoi::TetGrid grid(sites, g);
   result.stats.seconds_grid = elapsed(t0);

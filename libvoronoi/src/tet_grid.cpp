@@ -76,14 +76,27 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       }
     }
   }
-  // Root labels and root corners from all sites.
+  // Root labels: each base cube's set from all sites (the labeler takes a box's 8 corners), its
+  // 6 tetrahedra's from the cube's (sound: the cube holds them). Root corners from all sites.
   corner_source_.assign(corners_.size(), Cell::kNone);
   {
     std::vector<std::vector<SiteId>> lists(cells_.size());
-    tbb::parallel_for(std::size_t(0), cells_.size(), [&](std::size_t c) {
-      Vec3 pos[4];
-      for (int i = 0; i < 4; ++i) pos[i] = corners_[cells_[c].corner[i]].position;
-      labeler_.filter(pos, all, lists[c]);
+    tbb::parallel_for(std::size_t(0), cells_.size() / 6, [&](std::size_t cube) {
+      // The 8 corners of the cube: x0 of its first tet plus every sum of the three steps.
+      const Cell& first = cells_[6 * cube];
+      const Vec3 lo = corners_[first.corner[0]].position;
+      const Vec3 hi = corners_[first.corner[3]].position;
+      Vec3 box[8];
+      for (int b = 0; b < 8; ++b) {
+        box[b] = Vec3(b & 1 ? hi[0] : lo[0], b & 2 ? hi[1] : lo[1], b & 4 ? hi[2] : lo[2]);
+      }
+      std::vector<SiteId> cube_list;
+      labeler_.filter(box, all, cube_list);
+      for (std::size_t c = 6 * cube; c < 6 * cube + 6; ++c) {
+        Vec3 pos[4];
+        for (int i = 0; i < 4; ++i) pos[i] = corners_[cells_[c].corner[i]].position;
+        labeler_.filter(pos, cube_list, lists[c]);
+      }
     });
     for (std::size_t c = 0; c < cells_.size(); ++c) {
       cells_[c].label_offset = static_cast<std::uint32_t>(labels_.size());
