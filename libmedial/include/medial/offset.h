@@ -27,8 +27,8 @@ struct OffsetOptions {
   double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
   /// Simplify the mesh with half-edge collapses that keep every remaining vertex exact: each
   /// removed vertex stays within `simplify_share` * tolerance * L of the result (the grid keeps its
-  /// own triangles within 0.4 tolerances), sharp creases (see `feature_angle`) lose vertices only along
-  /// themselves. With `simplify_share` 0 only flat regions are merged.
+  /// own triangles within 0.4 tolerances), sharp creases (see `feature_angle`) lose vertices only
+  /// along themselves. With `simplify_share` 0 only flat regions are merged.
   bool simplify = true;
   double simplify_share = 0.5;
   /// Degrees: a crease point whose two sides' normals differ by more is a feature the
