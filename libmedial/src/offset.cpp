@@ -931,8 +931,9 @@ class Simplifier {
       if (e.stamp != stamp[e.vertex]) continue;  // superseded
       const CollapseInfo ci(m, e.h);
       // The geometry around v0 is as evaluated (any change re-stamps v0), but the link
-      // condition also depends on v1's one-ring, which collapses away from v0 change.
-      if (!topology_ok(ci)) {
+      // condition and the back-to-back test also read v1's one-ring, which collapses away from
+      // v0 change: both are tested again (priority() is a pure function of the mesh).
+      if (!topology_ok(ci) || priority(ci) < 0.0f) {
         update(ci.v0);
         continue;
       }
@@ -1324,8 +1325,8 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       return false;  // the other side (a leaf that misses the input has one side)
     }
     // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
-    auto f_at = [&](const Vec3& x) {
-      const SiteCandidate b = sites.nearest_among(v.labels, x);
+    auto f_at = [&](const Vec3& x, SiteId hint = voronoi::kNoSite) {
+      const SiteCandidate b = sites.nearest_among(v.labels, x, hint);
       const int s = touching ? cx.side(x, b.site, b.point, b.sq) : sides[0];
       return s * std::sqrt(b.sq) - cx.r;
     };
@@ -1354,7 +1355,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       const Vec3& c = lm.items[t[2]].x;
       for (const Vec3& x : {Vec3((a + b + c) / 3.0), Vec3(0.5 * (a + b)), Vec3(0.5 * (b + c)),
                             Vec3(0.5 * (c + a))}) {
-        if (std::abs(f_at(x)) > grid_share * tol_abs) return true;
+        if (std::abs(f_at(x, lm.items[t[0]].site)) > grid_share * tol_abs) return true;
       }
     }
     return false;

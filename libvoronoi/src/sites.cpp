@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "detail/exact.h"
 
@@ -40,9 +41,8 @@ SiteSet::SiteSet(const Scene& scene) : vertices_(&scene.vertices) {
     Site& s = sites_[v];
     s.kind = SiteKind::kVertex;
     s.v = {v, v, v};
-    s.triangle = vertex_triangle[v] == std::numeric_limits<std::uint32_t>::max()
-                     ? 0
-                     : vertex_triangle[v];
+    s.triangle =
+        vertex_triangle[v] == std::numeric_limits<std::uint32_t>::max() ? 0 : vertex_triangle[v];
     s.object = scene.triangle_object.empty() ? 0 : scene.triangle_object[s.triangle];
   }
 
@@ -107,11 +107,16 @@ SiteSet::SiteSet(const Scene& scene) : vertices_(&scene.vertices) {
   for (std::uint32_t t = 0; t < nt; ++t) {
     const Tri& tri = scene.triangles[t];
     auto& ts = tri_sites_[t];
-    ts = {tri[0], tri[1], tri[2], edge_id(tri[0], tri[1]), edge_id(tri[1], tri[2]),
-          edge_id(tri[2], tri[0]), kNoSite};
-    const bool degenerate = tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
-                            detail::collinear(scene.vertices[tri[0]], scene.vertices[tri[1]],
-                                              scene.vertices[tri[2]]);
+    ts = {tri[0],
+          tri[1],
+          tri[2],
+          edge_id(tri[0], tri[1]),
+          edge_id(tri[1], tri[2]),
+          edge_id(tri[2], tri[0]),
+          kNoSite};
+    const bool degenerate =
+        tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
+        detail::collinear(scene.vertices[tri[0]], scene.vertices[tri[1]], scene.vertices[tri[2]]);
     if (degenerate) continue;
     const std::uint32_t r = representative[t];
     if (face_of_representative[r] == kNoSite) {
@@ -165,6 +170,18 @@ SiteSet::SiteSet(const Scene& scene) : vertices_(&scene.vertices) {
     const double len = pseudonormals_[s].norm();
     pseudonormals_[s] = len > 0.0 ? Vec3(pseudonormals_[s] / len) : Vec3::Zero();
   }
+  // Bounding spheres: the centroid of the site's corners and the farthest corner from it.
+  spheres_.resize(sites_.size());
+  for (SiteId id = 0; id < sites_.size(); ++id) {
+    const Site& st = sites_[id];
+    const int n = st.kind == SiteKind::kVertex ? 1 : st.kind == SiteKind::kEdge ? 2 : 3;
+    Vec3 c = Vec3::Zero();
+    for (int i = 0; i < n; ++i) c += X[st.v[i]];
+    c /= n;
+    double r = 0.0;
+    for (int i = 0; i < n; ++i) r = std::max(r, (X[st.v[i]] - c).norm());
+    spheres_[id] = {c, r};
+  }
 }
 
 std::span<const SiteId> SiteSet::vertex_edges(SiteId v) const {
@@ -182,9 +199,12 @@ double SiteSet::squared_distance(SiteId id, const Vec3& p) const {
   const Site& s = sites_[id];
   const auto& X = *vertices_;
   switch (s.kind) {
-    case SiteKind::kVertex: return (p - X[s.v[0]]).squaredNorm();
-    case SiteKind::kEdge: return squared_distance_segment(p, X[s.v[0]], X[s.v[1]]);
-    case SiteKind::kFace: return closest_on_triangle(p, X[s.v[0]], X[s.v[1]], X[s.v[2]]).sq_distance;
+    case SiteKind::kVertex:
+      return (p - X[s.v[0]]).squaredNorm();
+    case SiteKind::kEdge:
+      return squared_distance_segment(p, X[s.v[0]], X[s.v[1]]);
+    case SiteKind::kFace:
+      return closest_on_triangle(p, X[s.v[0]], X[s.v[1]], X[s.v[2]]).sq_distance;
   }
   return 0.0;
 }
@@ -193,13 +213,15 @@ Vec3 SiteSet::closest_point(SiteId id, const Vec3& p) const {
   const Site& s = sites_[id];
   const auto& X = *vertices_;
   switch (s.kind) {
-    case SiteKind::kVertex: return X[s.v[0]];
+    case SiteKind::kVertex:
+      return X[s.v[0]];
     case SiteKind::kEdge: {
       double t = 0.0;
       squared_distance_segment(p, X[s.v[0]], X[s.v[1]], &t);
       return X[s.v[0]] + t * (X[s.v[1]] - X[s.v[0]]);
     }
-    case SiteKind::kFace: return closest_on_triangle(p, X[s.v[0]], X[s.v[1]], X[s.v[2]]).point;
+    case SiteKind::kFace:
+      return closest_on_triangle(p, X[s.v[0]], X[s.v[1]], X[s.v[2]]).point;
   }
   return p;
 }
@@ -212,7 +234,8 @@ bool SiteSet::candidate(SiteId id, const Vec3& p, double& sq, Vec3& point) const
       point = X[s.v[0]];
       sq = (p - point).squaredNorm();
       return true;
-    case SiteKind::kEdge: return open_segment_candidate(p, X[s.v[0]], X[s.v[1]], sq, point);
+    case SiteKind::kEdge:
+      return open_segment_candidate(p, X[s.v[0]], X[s.v[1]], sq, point);
     case SiteKind::kFace:
       return open_triangle_candidate(p, X[s.v[0]], X[s.v[1]], X[s.v[2]], sq, point);
   }
@@ -229,9 +252,25 @@ void SiteSet::offer(SiteCandidate& best, SiteId id, const Vec3& p) const {
   }
 }
 
-SiteCandidate SiteSet::nearest_among(std::span<const SiteId> ids, const Vec3& p) const {
+SiteCandidate SiteSet::nearest_among(std::span<const SiteId> ids, const Vec3& p,
+                                     SiteId hint) const {
   SiteCandidate best;
-  for (SiteId id : ids) offer(best, id, p);
+  // A site whose bounding sphere is farther than the best so far cannot come first: skipped
+  // (by a relative margin far above rounding, so the result is the same bit for bit). The hint,
+  // offered first, only makes that bound tight sooner: any site's candidate is a true distance,
+  // so it cannot displace the label when `ids` holds it.
+  double reach = std::numeric_limits<double>::infinity();  // sqrt(best.sq), with the margin
+  if (hint != kNoSite) {
+    offer(best, hint, p);
+    if (best.site != kNoSite) reach = std::sqrt(best.sq) * (1.0 + 1e-9) + 1e-300;
+  }
+  for (SiteId id : ids) {
+    const Sphere& b = spheres_[id];
+    const double far = reach + b.radius;
+    if ((p - b.center).squaredNorm() > far * far) continue;
+    offer(best, id, p);
+    if (best.site != kNoSite) reach = std::sqrt(best.sq) * (1.0 + 1e-9) + 1e-300;
+  }
   return best;
 }
 

@@ -13,8 +13,9 @@ namespace {
 constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
 constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
 
-Corner nearest_corner(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p) {
-  const SiteCandidate b = sites.nearest_among(list, p);
+Corner nearest_corner(const SiteSet& sites, std::span<const SiteId> list, const Vec3& p,
+                      SiteId hint = kNoSite) {
+  const SiteCandidate b = sites.nearest_among(list, p, hint);
   Corner c;
   c.position = p;
   c.site = b.site;
@@ -268,10 +269,17 @@ void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
     }
     begin = end;
   }
+  // Corners made before this round are labeled (and not written below).
+  const std::uint32_t first_new =
+      new_corners.empty() ? 0 : *std::min_element(new_corners.begin(), new_corners.end());
   tbb::parallel_for(std::size_t(0), new_corners.size(), [&](std::size_t i) {
     Corner& corner = corners_[new_corners[i]];
     const CornerKey key = corner.key;
-    corner = nearest_corner(*sites_, labels(cells_[corner_source_[new_corners[i]]]), corner.position);
+    const Cell& source = cells_[corner_source_[new_corners[i]]];
+    // The corner is the midpoint of the source's refinement edge: its first end's label is near.
+    const std::uint32_t end = source.corner[0];
+    corner = nearest_corner(*sites_, labels(source), corner.position,
+                            end < first_new ? corners_[end].site : kNoSite);
     corner.key = key;
   });
 }

@@ -45,7 +45,9 @@ class SiteSet {
   std::size_t size() const { return sites_.size(); }
   std::uint32_t num_vertices() const { return first_edge_; }
   std::uint32_t num_edges() const { return first_face_ - first_edge_; }
-  std::uint32_t num_faces() const { return static_cast<std::uint32_t>(sites_.size()) - first_face_; }
+  std::uint32_t num_faces() const {
+    return static_cast<std::uint32_t>(sites_.size()) - first_face_;
+  }
   SiteId first_edge() const { return first_edge_; }
   SiteId first_face() const { return first_face_; }
 
@@ -81,8 +83,11 @@ class SiteSet {
   /// comes first in label_less order. The one place every label search decides.
   void offer(SiteCandidate& best, SiteId id, const Vec3& p) const;
   /// The label of p among `ids` (kNoSite when none has an interior candidate). Equals the
-  /// brute-force label bit for bit whenever `ids` holds it.
-  SiteCandidate nearest_among(std::span<const SiteId> ids, const Vec3& p) const;
+  /// brute-force label bit for bit whenever `ids` holds it. `hint`: a site likely to be near p
+  /// (a neighbour's label), tried first so that the others are pruned sooner; the result is the
+  /// same with or without it whenever `ids` holds the label.
+  SiteCandidate nearest_among(std::span<const SiteId> ids, const Vec3& p,
+                              SiteId hint = kNoSite) const;
 
   /// Unit angle-weighted pseudonormal (Baerentzen & Aanaes) of a site: a face's normal, an edge's
   /// mean of its faces' normals, a vertex's angle-weighted mean. Zero where undefined (an edge
@@ -99,6 +104,11 @@ class SiteSet {
   std::vector<std::uint32_t> ef_offset_, ef_;  // edge (local index) -> faces
   std::vector<std::array<SiteId, 7>> tri_sites_;
   std::vector<Vec3> pseudonormals_;
+  struct Sphere {
+    Vec3 center;
+    double radius;
+  };
+  std::vector<Sphere> spheres_;  // per site: a ball holding its closure (nearest_among's pruning)
 };
 
 /// Deterministic total order of labels: smaller squared distance, then vertex before edge
