@@ -1,7 +1,11 @@
 // Site ids, kinds, owners, incidence, degenerate and duplicated faces.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
+
 #include "common/fixtures.h"
+#include "voronoi/nearest.h"
 #include "voronoi/sites.h"
 
 using namespace voronoi;
@@ -17,7 +21,8 @@ TEST(Sites, BoxCountsAndIncidence) {
   EXPECT_EQ(sites.size(), 38u);
   // Ids: vertices, then edges, then faces.
   for (SiteId id = 0; id < sites.size(); ++id) {
-    const SiteKind expect = id < 8 ? SiteKind::kVertex : (id < 26 ? SiteKind::kEdge : SiteKind::kFace);
+    const SiteKind expect =
+        id < 8 ? SiteKind::kVertex : (id < 26 ? SiteKind::kEdge : SiteKind::kFace);
     EXPECT_EQ(sites.kind(id), expect);
   }
   // Every edge bounds two faces on a closed mesh; every face lists it back.
@@ -47,8 +52,8 @@ TEST(Sites, BoxCountsAndIncidence) {
 
 TEST(Sites, DegenerateFaceContributesNoFaceSite) {
   // Triangle 1 is collinear (zero area), triangle 2 has a repeated corner.
-  Scene s = make_scene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}},
-                       {{0, 1, 2}, {0, 1, 3}, {2, 2, 0}});
+  Scene s =
+      make_scene({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}}, {{0, 1, 2}, {0, 1, 3}, {2, 2, 0}});
   const SiteSet sites(s);
   EXPECT_EQ(sites.num_faces(), 1u);
   EXPECT_TRUE(sites.triangle_degenerate(1));
@@ -69,8 +74,8 @@ TEST(Sites, DuplicatedFaceContributesOneSite) {
 }
 
 TEST(Sites, OwnersFollowObjects) {
-  const Scene s = vorotet_test::combine({vorotet_test::tetrahedron(),
-                                         vorotet_test::box(Vec3(3, 0, 0), Vec3(4, 1, 1))});
+  const Scene s = vorotet_test::combine(
+      {vorotet_test::tetrahedron(), vorotet_test::box(Vec3(3, 0, 0), Vec3(4, 1, 1))});
   const SiteSet sites(s);
   EXPECT_EQ(sites.num_vertices(), 12u);
   for (SiteId id = 0; id < sites.size(); ++id) {
@@ -93,5 +98,29 @@ TEST(Sites, PseudonormalsOfBoxPointOutward) {
     const auto& v = sites.site(f).v;
     const Vec3 centroid = (sites.point(v[0]) + sites.point(v[1]) + sites.point(v[2])) / 3;
     EXPECT_GT(sites.pseudonormal(f).dot(centroid), 0.0);
+  }
+}
+
+TEST(Sites, NearestAmongPrunedAndHintedIsTheBruteForceLabel) {
+  // nearest_among skips sites whose bounding sphere is farther than the best so far and offers a
+  // hint first: neither may change the answer, bit for bit, in any id order, near or far from
+  // the surface (ties: points on the sphere's axis are equidistant to a fan of faces).
+  const Scene s = vorotet_test::uv_sphere(Vec3(0.1, -0.2, 0.3), 1.0, 7, 11);
+  const SiteSet sites(s);
+  std::vector<SiteId> ids(sites.size());
+  for (SiteId i = 0; i < sites.size(); ++i) ids[i] = i;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::uniform_int_distribution<SiteId> any(0, static_cast<SiteId>(sites.size() - 1));
+  std::vector<Vec3> points = {Vec3(0.1, -0.2, 0.3), Vec3(0.1, -0.2, 2.0), Vec3(0.1, -0.2, -1.5)};
+  for (int i = 0; i < 400; ++i) points.push_back(Vec3(u(rng), u(rng), u(rng)));
+  for (const Vec3& p : points) {
+    const Nearest brute = nearest_brute_force(sites, p);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    for (SiteId hint : {kNoSite, any(rng), brute.site}) {
+      const SiteCandidate got = sites.nearest_among(ids, p, hint);
+      ASSERT_EQ(got.site, brute.site) << "hint " << hint;
+      ASSERT_EQ(std::sqrt(got.sq), brute.distance);
+    }
   }
 }
