@@ -495,7 +495,7 @@ struct Case {
   double distance = 0.0;  // relative to L
   Result ours, ours_mt, cgal;
   std::map<int, Result> vdb, vdb_mt;  // by N
-  int matched = 0;  // the N run to match ours' max face error (0: none)
+  int matched = 0;                    // the N run to match ours' max face error (0: none)
 };
 
 std::string cell(const Result& r, const std::string& key, int digits = 3) {
@@ -538,7 +538,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "other, double index-space vertices) + `volumeToMesh(grid, ..., isovalue r, adaptivity "
         "0)`, quads split into 2 triangles; N = 128, 256, 512 and the N' that matches ours' max "
         "face error (N' = N err_N / err_ours for the finest N run, a multiple of 8: OpenVDB's "
-        "error is about proportional to h; marked \"ours' face err\"). CGAL: `alpha_wrap_3(points, faces, alpha = r/5, "
+        "error is about proportional to h; marked \"ours' face err\"). CGAL: `alpha_wrap_3(points, "
+        "faces, alpha = r/5, "
         "offset = r)` on the input triangles, outward only (an approximation of the offset, the "
         "peer the issue names), cut after "
      << o.cgal_cap << " s (\"timeout\").\n";
@@ -709,17 +710,23 @@ int run_parent(const Options& o, const std::string& command) {
       c.distance = d;
       c.ours = run_config(o, "ours", m, d, 0, 1, true);
       c.ours_mt = all_threads(c.ours, [&] { return run_config(o, "ours", m, d, 0, T, false); });
+      // OpenVDB at L/n predicted from its run at L/from, scaled by (n/from)^3 (the band's voxel
+      // count); "" when within the limits, else why it is skipped.
+      auto too_costly = [&](int from, int n) -> std::string {
+        const Result& r = c.vdb.at(from);
+        const double f = std::pow(double(n) / from, 3);
+        const double s = f * get_number(r.rec, "seconds");
+        const double b = f * (get_number(r.rec, "peak_rss") - get_number(r.rec, "rss_before"));
+        if (s <= kVdbMaxSeconds && b <= kVdbMaxBytes) return "";
+        return "L/" + std::to_string(from) + " predicts " + num(s, 3) + " s, " +
+               num(b / (1024 * kMiB), 3) + " GiB";
+      };
       for (int n : o.voxels) {
-        // L/n with n > 256 only when the L/256 run, scaled by (n/256)^3, stays within the limits.
+        // L/n with n > 256 only when the L/256 run predicts it within the limits.
         const auto coarse = c.vdb.find(256);
         if (n > 256 && coarse != c.vdb.end() && coarse->second.state.empty()) {
-          const double f = std::pow(double(n) / 256.0, 3);
-          const double s = f * get_number(coarse->second.rec, "seconds");
-          const double b = f * (get_number(coarse->second.rec, "peak_rss") -
-                                get_number(coarse->second.rec, "rss_before"));
-          if (s > kVdbMaxSeconds || b > kVdbMaxBytes) {
-            c.vdb[n].state = "skipped: L/256 predicts " + num(s, 3) + " s, " +
-                             num(b / (1024 * kMiB), 3) + " GiB";
+          if (const std::string why = too_costly(256, n); !why.empty()) {
+            c.vdb[n].state = "skipped: " + why;
             notes.push_back("OpenVDB L/" + std::to_string(n) + " skipped for " + m +
                             " at r = " + percent(d) + ": " + c.vdb[n].state.substr(9));
             continue;
@@ -737,21 +744,17 @@ int run_parent(const Options& o, const std::string& command) {
         if (r.state.empty() && !std::isnan(get_number(r.rec, "face_err"))) fine = n;
       }
       if (!o.quick && c.ours.state.empty() && ours_err > 0 && fine > 0) {
-        const Result& f = c.vdb.at(fine);
-        const int n = 8 * static_cast<int>(std::lround(fine * get_number(f.rec, "face_err") /
-                                                       ours_err / 8.0));
-        const double scale = std::pow(double(n) / fine, 3);
-        const double s = scale * get_number(f.rec, "seconds");
-        const double b = scale * (get_number(f.rec, "peak_rss") - get_number(f.rec, "rss_before"));
-        if (n > fine && s <= kVdbMaxSeconds && b <= kVdbMaxBytes) {
+        const double fine_err = get_number(c.vdb.at(fine).rec, "face_err");
+        const int n = 8 * static_cast<int>(std::lround(fine * fine_err / ours_err / 8.0));
+        const std::string why = n > fine ? too_costly(fine, n) : "";
+        if (n > fine && why.empty()) {
           c.matched = n;
           c.vdb[n] = run_config(o, "openvdb", m, d, n, 1, true);
           c.vdb_mt[n] =
               all_threads(c.vdb[n], [&] { return run_config(o, "openvdb", m, d, n, T, false); });
         } else if (n > fine) {
           notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
-                          m + " at r = " + percent(d) + ": L/" + std::to_string(fine) +
-                          " predicts " + num(s, 3) + " s, " + num(b / (1024 * kMiB), 3) + " GiB");
+                          m + " at r = " + percent(d) + ": " + why);
         }
       }
       if (d > 0) c.cgal = run_config(o, "cgal", m, d, 0, 1, true);

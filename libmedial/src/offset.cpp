@@ -1253,10 +1253,9 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   const Context cx(sites, creases, distance, tube, defects.sign_method, wn.get(), L);
   result.stats.tube = tube;
 
-  // Refinement: only cells the iso-surface |d| = R may cross (d is 1-Lipschitz) and on the
-  // offset's side, until they do not touch the input surface (one side each), then while a
-  // piece is curved beyond the tolerance (an edge or vertex nearest at an edge midpoint) or a
-  // crease point cannot be solved on a face (down to 4 tolerances).
+  // Refinement: only cells the iso-surface |d| = R may cross (the bounds below) and on the
+  // offset's side, while their triangles are farther than `grid_share` tolerances from the
+  // offset or the offset enters them between their corners (docs/offset.md, Refinement).
   const double R = cx.R;
   const double tol_abs = options.tolerance * L;
   voronoi::TetGridOptions g;
@@ -1347,8 +1346,8 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       }
       return (f_at(c) < 0.0) != neg;
     }
-    // The pieces' error: f at each triangle's centroid and edge midpoints, within half the
-    // tolerance (the simplification may use the other half).
+    // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
+    // of the tolerance (the simplification may use `simplify_share` more).
     for (const auto& t : lm.tris) {
       const Vec3& a = lm.items[t[0]].x;
       const Vec3& b = lm.items[t[1]].x;

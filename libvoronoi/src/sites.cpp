@@ -260,16 +260,15 @@ SiteCandidate SiteSet::nearest_among(std::span<const SiteId> ids, const Vec3& p,
   // offered first, only makes that bound tight sooner: any site's candidate is a true distance,
   // so it cannot displace the label when `ids` holds it.
   double reach = std::numeric_limits<double>::infinity();  // sqrt(best.sq), with the margin
-  if (hint != kNoSite) {
-    offer(best, hint, p);
+  auto take = [&](SiteId id) {
+    offer(best, id, p);
     if (best.site != kNoSite) reach = std::sqrt(best.sq) * (1.0 + 1e-9) + 1e-300;
-  }
+  };
+  if (hint != kNoSite) take(hint);
   for (SiteId id : ids) {
     const Sphere& b = spheres_[id];
     const double far = reach + b.radius;
-    if ((p - b.center).squaredNorm() > far * far) continue;
-    offer(best, id, p);
-    if (best.site != kNoSite) reach = std::sqrt(best.sq) * (1.0 + 1e-9) + 1e-300;
+    if ((p - b.center).squaredNorm() <= far * far) take(id);
   }
   return best;
 }
