@@ -17,6 +17,8 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <mutex>
+#include <shared_mutex>
 #include <tuple>
 #include <unordered_map>
 #include <vector>
@@ -88,6 +90,37 @@ struct Item {
   bool crease = false;                                     ///< on two non-incident sites' sheet
   bool exact = true;
 };
+/// A map from keys to values each a function of its key alone, shared by threads: lookups and
+/// inserts under one of 64 locks (by hash); a value computed twice by racing threads is the
+/// same, the first stays.
+template <class V>
+class SharedMap {
+ public:
+  bool find(const Key& k, V& out) const {
+    const std::size_t h = KeyHash{}(k);
+    const Shard& s = shards_[h % kShards];
+    std::shared_lock lock(s.mutex);
+    auto it = s.map.find(k);
+    if (it == s.map.end()) return false;
+    out = it->second;
+    return true;
+  }
+  void put(const Key& k, const V& v) {
+    const std::size_t h = KeyHash{}(k);
+    Shard& s = shards_[h % kShards];
+    std::unique_lock lock(s.mutex);
+    s.map.emplace(k, v);
+  }
+
+ private:
+  static constexpr std::size_t kShards = 64;
+  struct Shard {
+    mutable std::shared_mutex mutex;
+    std::unordered_map<Key, V, KeyHash> map;
+  };
+  std::array<Shard, kShards> shards_;
+};
+using ItemMap = SharedMap<Item>;
 
 struct BlockOutput {
   std::vector<Item> points;
@@ -153,7 +186,7 @@ class Leaf {
   }
 
   /// Builds the polygon; false when the offset does not cross the leaf.
-  bool build(std::unordered_map<Key, Item, KeyHash>& cache) {
+  bool build(ItemMap& cache) {
     int neg = 0;
     for (int i = 0; i < 4; ++i) neg += f_[i] < 0.0;
     if (neg == 0 || neg == 4) return false;
@@ -394,7 +427,7 @@ class Leaf {
 
   /// The root of f on edge (i, j): Illinois regula falsi from the lower-key corner, a function
   /// of the edge alone. Kept off the corners by 1e-10 of the edge, so no two points coincide.
-  Item root(int i, int j, std::unordered_map<Key, Item, KeyHash>& cache) const {
+  Item root(int i, int j, ItemMap& cache) const {
     if (vert_less(v_[j], v_[i])) std::swap(i, j);
     Item it;
     it.key.kind = 1;
@@ -402,7 +435,7 @@ class Leaf {
     it.key.k[1] = v_[i].id[1];
     it.key.k[2] = v_[j].id[0];
     it.key.k[3] = v_[j].id[1];
-    if (auto c = cache.find(it.key); c != cache.end()) return c->second;
+    if (Item hit; cache.find(it.key, hit)) return hit;
     const Vec3 p = pos(i), q = pos(j);
     const double sign0 = f_[i] < 0.0 ? 1.0 : -1.0;  // orient so f < 0 at t = 0
     double t =
@@ -413,7 +446,7 @@ class Leaf {
     SiteCandidate best;
     f_at(it.x, s_[i], s_[j], &best);
     it.site = best.site;
-    cache.emplace(it.key, it);
+    cache.put(it.key, it);
     return it;
   }
 
@@ -512,7 +545,7 @@ class Leaf {
   /// or, when a third site is nearer there, the chains through the site nearest the midpoint
   /// (depth-limited). False when a crease point could not be solved.
   bool face_chain(const int (&c)[3], SiteId a, const Vec3& xa, SiteId b, const Vec3& xb, int depth,
-                  std::unordered_map<Key, Item, KeyHash>& cache, std::vector<Item>& out) const {
+                  ItemMap& cache, std::vector<Item>& out) const {
     if (!cx_.crease_pair(a, b)) return true;
     const Vec3 m = 0.5 * (xa + xb);
     Item fp;
@@ -538,8 +571,8 @@ class Leaf {
 
   /// The point of the face (corners c) on the offset and on the sheet of the roots' labels: a
   /// function of the face, the pair and the two roots (all shared by the face's two leaves).
-  bool face_point(const int (&c)[3], SiteId a, SiteId b, const Vec3& start,
-                  std::unordered_map<Key, Item, KeyHash>& cache, Item& out) const {
+  bool face_point(const int (&c)[3], SiteId a, SiteId b, const Vec3& start, ItemMap& cache,
+                  Item& out) const {
     int o[3] = {c[0], c[1], c[2]};
     std::sort(o, o + 3, [&](int a, int b) { return vert_less(v_[a], v_[b]); });
     const SiteId A = std::min(a, b), B = std::max(a, b);
@@ -550,10 +583,7 @@ class Leaf {
     }
     out.key.s[0] = A;
     out.key.s[1] = B;
-    if (auto it = cache.find(out.key); it != cache.end()) {
-      out = it->second;
-      return out.exact;
-    }
+    if (cache.find(out.key, out)) return out.exact;
     const Vec3 origin = pos(o[0]);
     Eigen::Matrix<double, 3, 2> E;
     E.col(0) = pos(o[1]) - origin;
@@ -571,7 +601,7 @@ class Leaf {
     out.site = A;
     out.label[0] = A;
     out.label[1] = B;
-    cache.emplace(out.key, out);
+    cache.put(out.key, out);
     return out.exact;
   }
 
@@ -689,10 +719,12 @@ class Leaf {
   bool fallback_ = false;
 };
 
-/// The caches of a block of leaves: points by key, and grid edges' split points.
+/// Points by key and grid edges' split points. Each is a function of its key alone (of the
+/// grid edge or face it lies on, not of the leaf asking), so one cache serves every leaf on
+/// every thread, through the refinement and the extraction, and gives each the same answer.
 struct Caches {
-  std::unordered_map<Key, Item, KeyHash> items;
-  std::unordered_map<Key, std::pair<bool, Vert>, KeyHash> splits;
+  ItemMap items;
+  SharedMap<std::pair<bool, Vert>> splits;
 };
 
 /// The offset pieces of one leaf: the points and triangles of all its pieces' polygons.
@@ -714,9 +746,9 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
   key.kind = 4;
   key.k[0] = a.id[0];
   key.k[1] = b.id[0];
-  if (auto it = caches.splits.find(key); it != caches.splits.end()) {
-    p = it->second.second;
-    return it->second.first;
+  if (std::pair<bool, Vert> hit; caches.splits.find(key, hit)) {
+    p = hit.second;
+    return hit.first;
   }
   auto gap = [&](double t) {
     const Vec3 x = a.x + t * (b.x - a.x);
@@ -738,7 +770,7 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
       split = (p.f < 0.0) != (a.f < 0.0);
     }
   }
-  caches.splits.emplace(key, std::make_pair(split, p));
+  caches.splits.put(key, std::make_pair(split, p));
   return split;
 }
 
@@ -1300,15 +1332,14 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     }
   };
   const double grid_share = 0.4;  // of the tolerance, for the grid's triangles
-  g.refine = [&](const voronoi::CellView& v) {
-    double lower, upper, D;
-    bounds(v, lower, upper, D);
-    if (R < lower || R > upper) return false;
-    const bool touching = lower <= 0.0;  // may touch the input surface
-    std::array<int, 4> sides;
-    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
-    if (touching) {
-      if (tube) return true;
+  Caches caches;                  // shared by the refinement and the extraction
+  // A cell that holds none of the offset, from its corners alone: the grid gives it no label
+  // set, the refinement and the extraction skip it.
+  auto holds_none = [&](const voronoi::CellView& v, double lower, double upper, double D,
+                        const std::array<int, 4>& sides) {
+    if (R < lower || R > upper) return true;
+    if (tube) return false;
+    if (lower <= 0.0) {
       // The signed distance sd is 1-Lipschitz too, and the offset is sd = r: a cell that
       // straddles the input with its corners inside deep enough (outward) or outside far
       // enough (inward) holds none of it.
@@ -1319,17 +1350,34 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
         s_lower = std::max(s_lower, sd - D);
         s_upper = std::min(s_upper, sd + D);
       }
-      if (distance < s_lower || distance > s_upper) return false;
-    } else if (!tube && sides[0] * distance < 0.0) {
-      return false;  // the other side (a leaf that misses the input has one side)
+      return distance < s_lower || distance > s_upper;
     }
+    return sides[0] * distance < 0.0;  // the other side (a leaf that misses the input has one)
+  };
+  auto corner_sides = [&](const voronoi::CellView& v) {
+    std::array<int, 4> sides;
+    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
+    return sides;
+  };
+  g.cull = [&](const voronoi::CellView& v) {
+    double lower, upper, D;
+    bounds(v, lower, upper, D);
+    if (R < lower || R > upper) return true;  // before the sides, which may cost more
+    return holds_none(v, lower, upper, D, corner_sides(v));
+  };
+  g.refine = [&](const voronoi::CellView& v) {
+    double lower, upper, D;
+    bounds(v, lower, upper, D);
+    const std::array<int, 4> sides = corner_sides(v);
+    if (holds_none(v, lower, upper, D, sides)) return false;  // a root cell
+    const bool touching = lower <= 0.0;                       // may touch the input surface
+    if (touching && tube) return true;
     // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
     auto f_at = [&](const Vec3& x, SiteId hint = voronoi::kNoSite) {
       const SiteCandidate b = sites.nearest_among(v.labels, x, hint);
       const int s = touching ? cx.side(x, b.site, b.point, b.sq) : sides[0];
       return s * std::sqrt(b.sq) - cx.r;
     };
-    Caches caches;
     LeafMesh lm;
     polygonize_leaf(cx, v, 0, sides, caches, lm);
     if (!lm.crossed) {
@@ -1370,8 +1418,9 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   for (std::uint32_t l : leaves) {
     double lower, upper, D;
     const voronoi::CellView v = grid.view(l);
+    if (!v.cell.labeled) continue;  // culled
     bounds(v, lower, upper, D);
-    if (R < lower || R > upper) continue;
+    if (R < lower || R > upper) continue;  // a root cell
     for (std::uint32_t c : v.cell.corner) wanted[c] = 1;
   }
   auto work = [&](auto&& fn) {
@@ -1394,14 +1443,13 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   work([&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
       BlockOutput& out = blocks[bi];
-      Caches caches;
       std::unordered_map<Key, std::uint32_t, KeyHash> local;
       LeafMesh lm;
       const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
       for (std::size_t li = bi * kBlock; li < end; ++li) {
         const std::uint32_t l = leaves[li];
         const voronoi::CellView v = grid.view(l);
-        bool wanted_leaf = true;
+        bool wanted_leaf = v.cell.labeled;
         for (std::uint32_t c : v.cell.corner) wanted_leaf = wanted_leaf && wanted[c];
         if (!wanted_leaf) continue;
         std::array<int, 4> sides;

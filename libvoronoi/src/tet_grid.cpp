@@ -45,7 +45,8 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   const int base = std::max(1, options.base_cubes);
   const double h0 = ext.maxCoeff() / base;
   for (int k = 0; k < 3; ++k) {
-    cubes_[k] = std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(ext[k] / h0 - 1e-9)));
+    cubes_[k] =
+        std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(ext[k] / h0 - 1e-9)));
   }
   // Lattice: 2^C units per base cube, C = ceil(max_depth / 3), all coordinates < 2^21.
   int max_depth = std::clamp(options.max_depth, 0, 60);
@@ -164,7 +165,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       settled.resize(cells_.size(), 0);
       tbb::parallel_for(std::size_t(0), leaves_.size(), [&](std::size_t i) {
         const Cell& c = cells_[leaves_[i]];
-        if (settled[leaves_[i]] || c.depth >= max_depth) return;
+        if (settled[leaves_[i]] || !c.labeled || c.depth >= max_depth) return;
         want[i] = refine(view(leaves_[i]));
         if (!want[i]) settled[leaves_[i]] = 1;
       });
@@ -183,12 +184,12 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
         work.pop_front();
         if (cells_[c].leaf() && hanging(c)) split(c);
       }
-      // 3. Label the new cells, parents before children (ascending depth), in parallel within
-      //    a depth; then the new corners from the set of the cell that created them.
+      // 3. Label the new corners from the set of the cell that created them, then the new
+      //    cells, parents before children (ascending depth), in parallel within a depth.
       std::stable_sort(new_cells.begin(), new_cells.end(), [&](std::uint32_t a, std::uint32_t b) {
         return cells_[a].depth < cells_[b].depth;
       });
-      label_new(new_cells, new_corners);
+      label_new(new_cells, new_corners, options.cull);
       leaves_.clear();
       for (std::uint32_t c = 0; c < cells_.size(); ++c) {
         if (cells_[c].leaf()) leaves_.push_back(c);
@@ -224,8 +225,8 @@ void TetGrid::bisect(std::uint32_t ci, std::vector<std::uint32_t>& new_cells,
   const auto a = corner_coords(corners_[c.corner[0]].key);
   const auto b = corner_coords(corners_[c.corner[k]].key);
   const std::size_t before = corners_.size();
-  const std::uint32_t z = corner_at({(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2},
-                                    new_corners);
+  const std::uint32_t z =
+      corner_at({(a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2}, new_corners);
   if (corners_.size() > before) corner_source_.push_back(ci);
   // Maubach: T1 = (x0..x_{k-1}, z, x_{k+1}..x3), T2 = (x1..x_k, z, x_{k+1}..x3).
   Cell t1, t2;
@@ -245,43 +246,60 @@ void TetGrid::bisect(std::uint32_t ci, std::vector<std::uint32_t>& new_cells,
   new_cells.push_back(first + 1);
 }
 
+std::span<const SiteId> TetGrid::labels_or_ancestor(std::uint32_t c) const {
+  while (!cells_[c].labeled) c = cells_[c].parent;  // roots are labeled
+  return labels(cells_[c]);
+}
+
 void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
-                        std::span<const std::uint32_t> new_corners) {
+                        std::span<const std::uint32_t> new_corners,
+                        const std::function<bool(const CellView&)>& cull) {
+  // Corners first (the cull test reads them). A corner's source cell made it this round, so
+  // it or an ancestor holds a set. New cells are unlabeled until their depth comes below.
+  for (std::uint32_t c : new_cells) cells_[c].labeled = false;
+  const std::uint32_t first_new =
+      new_corners.empty() ? 0 : *std::min_element(new_corners.begin(), new_corners.end());
+  tbb::parallel_for(std::size_t(0), new_corners.size(), [&](std::size_t i) {
+    Corner& corner = corners_[new_corners[i]];
+    const CornerKey key = corner.key;
+    const std::uint32_t source = corner_source_[new_corners[i]];
+    // The corner is the midpoint of the source's refinement edge: its first end's label is near.
+    const std::uint32_t end = cells_[source].corner[0];
+    corner = nearest_corner(*sites_, labels_or_ancestor(source), corner.position,
+                            end < first_new ? corners_[end].site : kNoSite);
+    corner.key = key;
+  });
   std::vector<std::vector<SiteId>> lists(new_cells.size());
+  std::vector<char> culled(new_cells.size(), 0);
   std::size_t begin = 0;
   while (begin < new_cells.size()) {
     std::size_t end = begin;
-    while (end < new_cells.size() && cells_[new_cells[end]].depth == cells_[new_cells[begin]].depth) {
+    while (end < new_cells.size() &&
+           cells_[new_cells[end]].depth == cells_[new_cells[begin]].depth) {
       ++end;
     }
     tbb::parallel_for(begin, end, [&](std::size_t i) {
       const Cell& c = cells_[new_cells[i]];
+      if (cull) {
+        CellView v = view(new_cells[i]);
+        v.labels = {};
+        culled[i] = cull(v);
+        if (culled[i]) return;
+      }
       Vec3 pos[4];
       for (int k = 0; k < 4; ++k) pos[k] = corners_[c.corner[k]].position;
-      labeler_.filter(pos, labels(cells_[c.parent]), lists[i]);
+      labeler_.filter(pos, labels_or_ancestor(c.parent), lists[i]);
     });
     // Store this depth's sets now: the next depth filters from them.
     for (std::size_t i = begin; i < end; ++i) {
       Cell& c = cells_[new_cells[i]];
+      c.labeled = !culled[i];
       c.label_offset = static_cast<std::uint32_t>(labels_.size());
       c.label_count = static_cast<std::uint32_t>(lists[i].size());
       labels_.insert(labels_.end(), lists[i].begin(), lists[i].end());
     }
     begin = end;
   }
-  // Corners made before this round are labeled (and not written below).
-  const std::uint32_t first_new =
-      new_corners.empty() ? 0 : *std::min_element(new_corners.begin(), new_corners.end());
-  tbb::parallel_for(std::size_t(0), new_corners.size(), [&](std::size_t i) {
-    Corner& corner = corners_[new_corners[i]];
-    const CornerKey key = corner.key;
-    const Cell& source = cells_[corner_source_[new_corners[i]]];
-    // The corner is the midpoint of the source's refinement edge: its first end's label is near.
-    const std::uint32_t end = source.corner[0];
-    corner = nearest_corner(*sites_, labels(source), corner.position,
-                            end < first_new ? corners_[end].site : kNoSite);
-    corner.key = key;
-  });
 }
 
 CellView TetGrid::view(std::uint32_t ci) const {
@@ -353,7 +371,8 @@ bool TetGrid::conforming() const {
       const auto a = corner_coords(corners_[cells_[c].corner[e[0]]].key);
       const auto b = corner_coords(corners_[cells_[c].corner[e[1]]].key);
       if (((a[0] + b[0]) | (a[1] + b[1]) | (a[2] + b[2])) & 1u) continue;
-      if (corner_index_.count(corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2))) {
+      if (corner_index_.count(
+              corner_key((a[0] + b[0]) / 2, (a[1] + b[1]) / 2, (a[2] + b[2]) / 2))) {
         return false;
       }
     }

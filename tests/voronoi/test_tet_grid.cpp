@@ -3,6 +3,7 @@
 // identical for any thread count.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <random>
 
 #include "common/fixtures.h"
@@ -34,14 +35,19 @@ void check_grid(const Scene& s, const TetGridOptions& opt, std::uint64_t seed, i
   for (std::uint32_t c : g.leaves()) vol += volume(g, g.cells()[c]);
   const Vec3 ext = g.domain().max() - g.domain().min();
   EXPECT_NEAR(vol, ext.prod(), 1e-9 * ext.prod());
-  // Children's sets are subsets of their parents'.
-  std::size_t not_subset = 0;
+  // Children's sets are subsets of their nearest labeled ancestor's; culled cells have none.
+  std::size_t not_subset = 0, culled_with_set = 0;
   for (const Cell& c : g.cells()) {
-    if (c.parent == Cell::kNone) continue;
-    const auto parent = g.labels(g.cells()[c.parent]);
-    for (SiteId id : g.labels(c)) not_subset += !std::binary_search(parent.begin(), parent.end(), id);
+    if (!c.labeled) culled_with_set += !g.labels(c).empty();
+    if (c.parent == Cell::kNone || !c.labeled) continue;
+    std::uint32_t a = c.parent;
+    while (!g.cells()[a].labeled) a = g.cells()[a].parent;
+    const auto parent = g.labels(g.cells()[a]);
+    for (SiteId id : g.labels(c))
+      not_subset += !std::binary_search(parent.begin(), parent.end(), id);
   }
   EXPECT_EQ(not_subset, 0u);
+  EXPECT_EQ(culled_with_set, 0u);
   // Corner labels and distances equal brute force, bit for bit.
   std::size_t wrong_corners = 0;
   for (const Corner& c : g.corners()) {
@@ -61,6 +67,7 @@ void check_grid(const Scene& s, const TetGridOptions& opt, std::uint64_t seed, i
       ++outside;
       continue;
     }
+    if (!g.cells()[leaf].labeled) continue;  // culled: no set
     const auto L = g.labels(g.cells()[leaf]);
     missing += !std::binary_search(L.begin(), L.end(), nearest_brute_force(sites, p).site);
   }
@@ -71,7 +78,8 @@ void check_grid(const Scene& s, const TetGridOptions& opt, std::uint64_t seed, i
 }  // namespace
 
 TEST(TetGrid, DefaultRefinementIsSoundAndConforming) {
-  const std::uint64_t seed = vorotet_test::seed_for("TetGrid.DefaultRefinementIsSoundAndConforming");
+  const std::uint64_t seed =
+      vorotet_test::seed_for("TetGrid.DefaultRefinementIsSoundAndConforming");
   TetGridOptions opt;
   opt.max_depth = 12;
   check_grid(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 2, 3)), opt, seed, 20000, "box");
@@ -95,6 +103,47 @@ TEST(TetGrid, LocalRefinementStaysConforming) {
     return (v.corners[0]->position - target).norm() < 0.3 && v.cell.depth < 9;
   };
   check_grid(vorotet_test::tetrahedron(), opt, 7, 20000, "graded");
+}
+
+TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
+  // Cull every cell with a corner beyond x = 0.35 and refine the rest near a ball: the ball
+  // straddles the cut, so the closure splits culled cells and their labeled descendants are
+  // filtered from a labeled ancestor. Checks as for every grid, plus: refine never sees a
+  // culled cell (roots are always labeled), some cells are culled and some labeled leaves lie
+  // below culled ancestors.
+  TetGridOptions opt;
+  opt.max_depth = 15;
+  opt.base_cubes = 2;
+  std::atomic<int> culled_asked{0};
+  opt.cull = [](const CellView& v) {
+    EXPECT_TRUE(v.labels.empty());
+    for (const Corner* c : v.corners) {
+      if (c->position.x() > 0.35) return true;
+    }
+    return false;
+  };
+  opt.refine = [&](const CellView& v) {
+    if (v.cell.parent != Cell::kNone) {  // roots are never culled
+      for (const Corner* c : v.corners) culled_asked += c->position.x() > 0.35;
+    }
+    const Vec3 target(0.33, 0.3, 0.2);
+    for (const Corner* c : v.corners) {
+      if ((c->position - target).norm() < 0.1) return true;
+    }
+    return v.labels.size() > 1 && v.cell.depth < 6;
+  };
+  const Scene s = vorotet_test::tetrahedron();
+  check_grid(s, opt, 11, 20000, "culled");
+  EXPECT_EQ(culled_asked.load(), 0);
+  const SiteSet sites(s);
+  const TetGrid g(sites, opt);
+  std::size_t culled = 0, below_culled = 0;
+  for (const Cell& c : g.cells()) {
+    culled += !c.labeled;
+    if (c.labeled && c.parent != Cell::kNone && !g.cells()[c.parent].labeled) ++below_culled;
+  }
+  EXPECT_GT(culled, 0u);
+  EXPECT_GT(below_culled, 0u);
 }
 
 TEST(TetGrid, SameGridForOneAndTwoThreads) {

@@ -40,9 +40,10 @@ struct Cell {
   std::uint8_t tag = 3;                   ///< Maubach tag: the refinement edge is (x0, x_tag)
   std::uint8_t depth = 0;                 ///< bisections from a root Kuhn tetrahedron
   std::uint32_t parent = kNone;
-  std::uint32_t first_child = kNone;      ///< kNone for a leaf
-  std::uint32_t label_offset = 0;         ///< into TetGrid's label pool
+  std::uint32_t first_child = kNone;  ///< kNone for a leaf
+  std::uint32_t label_offset = 0;     ///< into TetGrid's label pool
   std::uint32_t label_count = 0;
+  bool labeled = true;  ///< false: culled (TetGridOptions::cull), no set
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   bool leaf() const { return first_child == kNone; }
 };
@@ -51,7 +52,7 @@ struct Cell {
 struct CellView {
   const Cell& cell;
   std::array<const Corner*, 4> corners;
-  std::span<const SiteId> labels;  ///< sound label set
+  std::span<const SiteId> labels;  ///< sound label set (empty for a culled cell)
   int distinct_corner_labels;      ///< |V(C)|
   bool exact() const { return labels.size() == static_cast<std::size_t>(distinct_corner_labels); }
 };
@@ -59,18 +60,25 @@ struct CellView {
 struct TetGridOptions {
   /// Domain box; empty (the default) means the scene bbox grown by `margin` * L.
   Eigen::AlignedBox3d domain;
-  double margin = 0.05;      ///< relative to the bbox diagonal L
-  int base_cubes = 1;        ///< cubes along the longest domain axis at depth 0 (>= 1)
-  int max_depth = 24;        ///< bisections below a root tet (3 per halving), <= 60
+  double margin = 0.05;  ///< relative to the bbox diagonal L
+  int base_cubes = 1;    ///< cubes along the longest domain axis at depth 0 (>= 1)
+  int max_depth = 24;    ///< bisections below a root tet (3 per halving), <= 60
   /// Refine a leaf while this says yes (and depth < max_depth). Default: refine until exact.
   /// Must be a pure, thread-safe function of the cell view: each leaf is asked once.
   std::function<bool(const CellView&)> refine;
-  int threads = 0;           ///< 0: TBB's default; the grid never depends on it
+  /// Optional: a cell this says yes to, seeing its corners only (its view's labels are empty),
+  /// is a leaf the consumer will not look into: it gets no label set (Cell::labeled false) and
+  /// is not asked `refine` (the conforming closure may still split it; its descendants' sets are
+  /// then filtered from the nearest labeled ancestor's). Pure and thread-safe, like `refine`.
+  /// Root cells are always labeled.
+  std::function<bool(const CellView&)> cull;
+  int threads = 0;  ///< 0: TBB's default; the grid never depends on it
 };
 
 /// The adaptive grid. Built once by refining from the root Kuhn tetrahedra of the base cubes;
 /// conforming (no hanging vertices) after every round. Label sets come from the hierarchical
-/// labeler (each child's set filtered from its parent's).
+/// labeler (each child's set filtered from its parent's, or from its nearest labeled ancestor's
+/// below culled cells).
 class TetGrid {
  public:
   /// Builds and refines the grid. Cost: proportional to the cells created times their sets.
@@ -106,7 +114,10 @@ class TetGrid {
               std::vector<std::uint32_t>& new_corners);
   std::uint32_t corner_at(const std::array<std::uint32_t, 3>& ijk,
                           std::vector<std::uint32_t>& new_corners);
-  void label_new(std::span<const std::uint32_t> new_cells, std::span<const std::uint32_t> corners);
+  void label_new(std::span<const std::uint32_t> new_cells, std::span<const std::uint32_t> corners,
+                 const std::function<bool(const CellView&)>& cull);
+  /// The set of c, or of its nearest labeled ancestor when c is culled (sound for c).
+  std::span<const SiteId> labels_or_ancestor(std::uint32_t c) const;
   bool child_contains(const Cell& parent, const Vec3& p) const;
 
   const SiteSet* sites_;
@@ -120,7 +131,7 @@ class TetGrid {
   std::vector<Corner> corners_;
   std::unordered_map<CornerKey, std::uint32_t> corner_index_;
   std::vector<SiteId> labels_;
-  std::vector<std::uint32_t> leaves_;  // ascending cell index
+  std::vector<std::uint32_t> leaves_;         // ascending cell index
   std::vector<std::uint32_t> corner_source_;  // corner -> a cell whose set holds its label
 };
 
