@@ -916,66 +916,53 @@ class Simplifier {
   Simplifier(const Simplifier&) = delete;
   Simplifier& operator=(const Simplifier&) = delete;
 
-  /// Collapses until no legal collapse is left. Each vertex's best collapse is kept in a heap
-  /// ordered by (length, vertex); after a collapse the one-ring of the removed vertex (every
-  /// vertex whose faces or points it changed) is looked at again. The geometric tests come
-  /// first and OpenMesh's topological test only for the best candidate that passes them
-  /// (OpenMesh's decimater runs it on every candidate: half its time, measured).
+  /// Collapses until no legal collapse is left, shortest first. Every outgoing halfedge of a
+  /// vertex is a candidate in a heap ordered by (squared length, vertex, halfedge); a candidate
+  /// is judged (priority(), then OpenMesh's topological test) only when it reaches the top, and
+  /// a collapse re-queues every candidate of the vertices whose faces or points it changed (the
+  /// one-ring of the removed vertex). A candidate judged illegal waits for such a change.
+  /// Judging at the top, not when queued, skips the candidates a shorter legal one makes moot
+  /// (fandisk +1%: the same mesh in half the time of keeping each vertex's best judged).
   void run() {
     Mesh& m = mesh_;
     std::vector<std::uint32_t> stamp(m.n_vertices(), 0);
     struct Entry {
-      float priority;
+      float length;
       int vertex;
+      int halfedge;
       std::uint32_t stamp;
-      Mesh::HalfedgeHandle h;
       bool operator<(const Entry& o) const {  // std heap: the top is the largest
-        return priority != o.priority ? priority > o.priority : vertex > o.vertex;
+        if (length != o.length) return length > o.length;
+        return vertex != o.vertex ? vertex > o.vertex : halfedge > o.halfedge;
       }
     };
     std::vector<Entry> heap;
-    std::vector<std::pair<float, Mesh::HalfedgeHandle>> candidates;
-    auto update = [&](Mesh::VertexHandle v) {
+    auto queue = [&](Mesh::VertexHandle v) {
       const std::uint32_t st = ++stamp[v.idx()];
       if (m.status(v).deleted() || m.status(v).locked()) return;
-      candidates.clear();
+      const Point p0 = m.point(v);
       for (auto h : m.voh_range(v)) {
-        const CollapseInfo ci(m, h);
-        const float p = priority(ci);
-        if (p >= 0.0f) candidates.push_back({p, h});
-      }
-      std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first < b.first : a.second.idx() < b.second.idx();
-      });
-      for (const auto& [p, h] : candidates) {
-        if (!topology_ok(CollapseInfo(m, h))) continue;
-        heap.push_back({p, v.idx(), st, h});
+        const auto length = static_cast<float>((m.point(m.to_vertex_handle(h)) - p0).sqrnorm());
+        heap.push_back({length, v.idx(), h.idx(), st});
         std::push_heap(heap.begin(), heap.end());
-        return;
       }
     };
-    for (auto v : m.vertices()) update(v);
+    for (auto v : m.vertices()) queue(v);
     std::vector<Mesh::VertexHandle> support;
     while (!heap.empty()) {
       std::pop_heap(heap.begin(), heap.end());
       const Entry e = heap.back();
       heap.pop_back();
       if (e.stamp != stamp[e.vertex]) continue;  // superseded
-      const CollapseInfo ci(m, e.h);
-      // The geometry around v0 is as evaluated (any change re-stamps v0), but the link
-      // condition and the back-to-back test also read v1's one-ring, which collapses away from
-      // v0 change: both are tested again (priority() is a pure function of the mesh).
-      if (!topology_ok(ci) || priority(ci) < 0.0f) {
-        update(ci.v0);
-        continue;
-      }
+      const CollapseInfo ci(m, Mesh::HalfedgeHandle(e.halfedge));
+      if (priority(ci) < 0.0f || !topology_ok(ci)) continue;
       support.clear();
       for (auto w : m.vv_range(ci.v0)) support.push_back(w);
       preprocess(ci);
-      m.collapse(e.h);
+      m.collapse(ci.v0v1);
       postprocess();
       ++stamp[ci.v0.idx()];
-      for (auto w : support) update(w);
+      for (auto w : support) queue(w);
     }
   }
 
