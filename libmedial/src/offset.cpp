@@ -1290,6 +1290,10 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   g.base_cubes = options.resolution;
   g.max_depth = options.max_depth;
   g.threads = options.threads;
+  // The leaves' sets serve exact nearest queries only: filtering them once per halving of the
+  // cell size (not per bisection) gives the same nearest sites for fewer filters (fandisk and
+  // armadillo +1%: the same output byte for byte, grid time -10 to -20%).
+  g.label_every = 3;
   // Bounds on d over a cell (diameter D). Lower: d is 1-Lipschitz. Upper: also, and for any
   // site s, d <= d_s and d_s (distance to a convex set) is convex, so its maximum over the tet
   // is at a corner: d <= max_i d_s(x_i), taken for the corners' nearest sites. Near the input

@@ -189,7 +189,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       std::stable_sort(new_cells.begin(), new_cells.end(), [&](std::uint32_t a, std::uint32_t b) {
         return cells_[a].depth < cells_[b].depth;
       });
-      label_new(new_cells, new_corners, options.cull);
+      label_new(new_cells, new_corners, options);
       leaves_.clear();
       for (std::uint32_t c = 0; c < cells_.size(); ++c) {
         if (cells_[c].leaf()) leaves_.push_back(c);
@@ -252,8 +252,9 @@ std::span<const SiteId> TetGrid::labels_or_ancestor(std::uint32_t c) const {
 }
 
 void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
-                        std::span<const std::uint32_t> new_corners,
-                        const std::function<bool(const CellView&)>& cull) {
+                        std::span<const std::uint32_t> new_corners, const TetGridOptions& options) {
+  const auto& cull = options.cull;
+  const int every = std::max(1, options.label_every);
   // Corners first (the cull test reads them). A corner's source cell made it this round, so
   // it or an ancestor holds a set. New cells are unlabeled until their depth comes below.
   for (std::uint32_t c : new_cells) cells_[c].labeled = false;
@@ -271,6 +272,7 @@ void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
   });
   std::vector<std::vector<SiteId>> lists(new_cells.size());
   std::vector<char> culled(new_cells.size(), 0);
+  auto shares = [&](const Cell& c) { return c.depth % every != 0; };
   std::size_t begin = 0;
   while (begin < new_cells.size()) {
     std::size_t end = begin;
@@ -286,6 +288,7 @@ void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
         culled[i] = cull(v);
         if (culled[i]) return;
       }
+      if (shares(c)) return;
       Vec3 pos[4];
       for (int k = 0; k < 4; ++k) pos[k] = corners_[c.corner[k]].position;
       labeler_.filter(pos, labels_or_ancestor(c.parent), lists[i]);
@@ -294,6 +297,12 @@ void TetGrid::label_new(std::span<const std::uint32_t> new_cells,
     for (std::size_t i = begin; i < end; ++i) {
       Cell& c = cells_[new_cells[i]];
       c.labeled = !culled[i];
+      if (c.labeled && shares(c)) {
+        const std::span<const SiteId> a = labels_or_ancestor(c.parent);
+        c.label_offset = static_cast<std::uint32_t>(a.data() - labels_.data());
+        c.label_count = static_cast<std::uint32_t>(a.size());
+        continue;
+      }
       c.label_offset = static_cast<std::uint32_t>(labels_.size());
       c.label_count = static_cast<std::uint32_t>(lists[i].size());
       labels_.insert(labels_.end(), lists[i].begin(), lists[i].end());

@@ -110,10 +110,12 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   // straddles the cut, so the closure splits culled cells and their labeled descendants are
   // filtered from a labeled ancestor. Checks as for every grid, plus: refine never sees a
   // culled cell (roots are always labeled), some cells are culled and some labeled leaves lie
-  // below culled ancestors.
+  // below culled ancestors. Sets are filtered every third depth (label_every): the cells
+  // between share their ancestor's, which must be as sound.
   TetGridOptions opt;
   opt.max_depth = 15;
   opt.base_cubes = 2;
+  opt.label_every = 3;
   std::atomic<int> culled_asked{0};
   opt.cull = [](const CellView& v) {
     EXPECT_TRUE(v.labels.empty());
@@ -137,13 +139,22 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   EXPECT_EQ(culled_asked.load(), 0);
   const SiteSet sites(s);
   const TetGrid g(sites, opt);
-  std::size_t culled = 0, below_culled = 0;
+  std::size_t culled = 0, below_culled = 0, shared = 0, filtered_off_depth = 0;
   for (const Cell& c : g.cells()) {
     culled += !c.labeled;
     if (c.labeled && c.parent != Cell::kNone && !g.cells()[c.parent].labeled) ++below_culled;
+    if (!c.labeled || c.parent == Cell::kNone) continue;
+    std::uint32_t a = c.parent;
+    while (!g.cells()[a].labeled) a = g.cells()[a].parent;
+    const bool same =
+        g.cells()[a].label_offset == c.label_offset && g.cells()[a].label_count == c.label_count;
+    shared += same;
+    filtered_off_depth += c.depth % 3 != 0 && !same;
   }
   EXPECT_GT(culled, 0u);
   EXPECT_GT(below_culled, 0u);
+  EXPECT_GT(shared, 0u);
+  EXPECT_EQ(filtered_off_depth, 0u);
 }
 
 TEST(TetGrid, SameGridForOneAndTwoThreads) {

@@ -72,6 +72,10 @@ struct TetGridOptions {
   /// then filtered from the nearest labeled ancestor's). Pure and thread-safe, like `refine`.
   /// Root cells are always labeled.
   std::function<bool(const CellView&)> cull;
+  /// Filter a cell's set only at depths that are multiples of this (>= 1; 3 halves the cell
+  /// size between filters); a cell between shares its nearest filtered ancestor's set (sound,
+  /// larger, stored once). Fewer filters for consumers that ask for exact nearest sites only.
+  int label_every = 1;
   int threads = 0;  ///< 0: TBB's default; the grid never depends on it
 };
 
@@ -115,7 +119,7 @@ class TetGrid {
   std::uint32_t corner_at(const std::array<std::uint32_t, 3>& ijk,
                           std::vector<std::uint32_t>& new_corners);
   void label_new(std::span<const std::uint32_t> new_cells, std::span<const std::uint32_t> corners,
-                 const std::function<bool(const CellView&)>& cull);
+                 const TetGridOptions& options);
   /// The set of c, or of its nearest labeled ancestor when c is culled (sound for c).
   std::span<const SiteId> labels_or_ancestor(std::uint32_t c) const;
   bool child_contains(const Cell& parent, const Vec3& p) const;
