@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <functional>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 namespace voronoi {
@@ -61,7 +63,6 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
 
   // Root cells: the 6 Kuhn tetrahedra of every base cube; their parent set is every site.
   std::vector<std::uint32_t> new_corners;
-  const std::vector<SiteId> all = labeler_.all_sites();
   for (std::uint32_t ck = 0; ck < cubes_[2]; ++ck) {
     for (std::uint32_t cj = 0; cj < cubes_[1]; ++cj) {
       for (std::uint32_t ci = 0; ci < cubes_[0]; ++ci) {
@@ -78,38 +79,80 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       }
     }
   }
-  // Root labels: each base cube's set from all sites (the labeler takes a box's 8 corners), its
-  // 6 tetrahedra's from the cube's (sound: the cube holds them). Root corners from all sites.
+  // Root labels. Boxes of base cubes, halved along their longest side down to single cubes,
+  // are each filtered from their parent box's set (the labeler takes a box's 8 corners; the
+  // whole domain's parent is every site). Root corners are labeled from the set of a cube
+  // holding them, a cube's 6 tetrahedra filtered from the cube's set, except those the cull
+  // rejects: they keep no set, and the cube's set stands for their ancestor's. All sound: a
+  // box holds its sub-boxes, cells and corners. Filtering every cube from all sites, and every
+  // root tetrahedron, took 3.1 s of armadillo's -5% offset (392 cubes, 156k sites).
   corner_source_.assign(corners_.size(), Cell::kNone);
   {
-    std::vector<std::vector<SiteId>> lists(cells_.size());
-    tbb::parallel_for(std::size_t(0), cells_.size() / 6, [&](std::size_t cube) {
-      // The 8 corners of the cube: x0 of its first tet plus every sum of the three steps.
-      const Cell& first = cells_[6 * cube];
-      const Vec3 lo = corners_[first.corner[0]].position;
-      const Vec3 hi = corners_[first.corner[3]].position;
-      Vec3 box[8];
-      for (int b = 0; b < 8; ++b) {
-        box[b] = Vec3(b & 1 ? hi[0] : lo[0], b & 2 ? hi[1] : lo[1], b & 4 ? hi[2] : lo[2]);
+    const std::size_t ncubes = cells_.size() / 6;
+    std::vector<std::vector<SiteId>> cube_sets(ncubes);
+    using Range = std::array<std::uint32_t, 6>;  // [lo, hi) in base cubes per axis
+    std::function<void(const Range&, std::span<const SiteId>)> halve =
+        [&](const Range& r, std::span<const SiteId> parent) {
+          Vec3 box[8];
+          for (int b = 0; b < 8; ++b) {
+            box[b] = lattice_point((b & 1 ? r[3] : r[0]) * cube_side_,
+                                   (b & 2 ? r[4] : r[1]) * cube_side_,
+                                   (b & 4 ? r[5] : r[2]) * cube_side_);
+          }
+          std::vector<SiteId> mine;
+          labeler_.filter(box, parent, mine);
+          int axis = 0;
+          for (int k = 1; k < 3; ++k) {
+            if (r[k + 3] - r[k] > r[axis + 3] - r[axis]) axis = k;
+          }
+          if (r[axis + 3] - r[axis] == 1) {
+            cube_sets[(std::size_t(r[2]) * cubes_[1] + r[1]) * cubes_[0] + r[0]] = std::move(mine);
+            return;
+          }
+          Range a = r, b = r;
+          a[axis + 3] = b[axis] = (r[axis] + r[axis + 3]) / 2;
+          tbb::parallel_invoke([&] { halve(a, mine); }, [&] { halve(b, mine); });
+        };
+    halve({0, 0, 0, cubes_[0], cubes_[1], cubes_[2]}, labeler_.all_sites());
+    tbb::parallel_for(std::size_t(0), corners_.size(), [&](std::size_t i) {
+      const CornerKey key = corners_[i].key;
+      const auto x = corner_coords(key);
+      std::size_t cube = 0;
+      for (int k = 2; k >= 0; --k) {
+        cube = cube * cubes_[k] + std::min(x[k] / cube_side_, cubes_[k] - 1);
       }
-      std::vector<SiteId> cube_list;
-      labeler_.filter(box, all, cube_list);
-      for (std::size_t c = 6 * cube; c < 6 * cube + 6; ++c) {
-        Vec3 pos[4];
-        for (int i = 0; i < 4; ++i) pos[i] = corners_[cells_[c].corner[i]].position;
-        labeler_.filter(pos, cube_list, lists[c]);
-      }
+      corners_[i] = nearest_corner(sites, cube_sets[cube], corners_[i].position);
+      corners_[i].key = key;
     });
+    std::vector<std::vector<SiteId>> lists(cells_.size());
+    std::vector<char> culled(cells_.size(), 0);
+    tbb::parallel_for(std::size_t(0), cells_.size(), [&](std::size_t c) {
+      if (options.cull) {
+        CellView v = view(static_cast<std::uint32_t>(c));
+        v.labels = {};
+        culled[c] = options.cull(v);
+        if (culled[c]) return;
+      }
+      Vec3 pos[4];
+      for (int i = 0; i < 4; ++i) pos[i] = corners_[cells_[c].corner[i]].position;
+      labeler_.filter(pos, cube_sets[c / 6], lists[c]);
+    });
+    cube_labels_.assign(ncubes, {0, 0});
     for (std::size_t c = 0; c < cells_.size(); ++c) {
+      if (culled[c]) {
+        cells_[c].labeled = false;
+        auto& [offset, count] = cube_labels_[c / 6];
+        if (count == 0 && !cube_sets[c / 6].empty()) {
+          offset = static_cast<std::uint32_t>(labels_.size());
+          count = static_cast<std::uint32_t>(cube_sets[c / 6].size());
+          labels_.insert(labels_.end(), cube_sets[c / 6].begin(), cube_sets[c / 6].end());
+        }
+        continue;
+      }
       cells_[c].label_offset = static_cast<std::uint32_t>(labels_.size());
       cells_[c].label_count = static_cast<std::uint32_t>(lists[c].size());
       labels_.insert(labels_.end(), lists[c].begin(), lists[c].end());
     }
-    tbb::parallel_for(std::size_t(0), corners_.size(), [&](std::size_t i) {
-      const CornerKey key = corners_[i].key;
-      corners_[i] = nearest_corner(sites, all, corners_[i].position);
-      corners_[i].key = key;
-    });
   }
   for (std::uint32_t c = 0; c < cells_.size(); ++c) leaves_.push_back(c);
 
@@ -247,7 +290,13 @@ void TetGrid::bisect(std::uint32_t ci, std::vector<std::uint32_t>& new_cells,
 }
 
 std::span<const SiteId> TetGrid::labels_or_ancestor(std::uint32_t c) const {
-  while (!cells_[c].labeled) c = cells_[c].parent;  // roots are labeled
+  while (!cells_[c].labeled) {
+    if (cells_[c].parent == Cell::kNone) {  // a culled root: its base cube's set
+      const auto& [offset, count] = cube_labels_[c / 6];
+      return {labels_.data() + offset, count};
+    }
+    c = cells_[c].parent;
+  }
   return labels(cells_[c]);
 }
 

@@ -35,13 +35,16 @@ void check_grid(const Scene& s, const TetGridOptions& opt, std::uint64_t seed, i
   for (std::uint32_t c : g.leaves()) vol += volume(g, g.cells()[c]);
   const Vec3 ext = g.domain().max() - g.domain().min();
   EXPECT_NEAR(vol, ext.prod(), 1e-9 * ext.prod());
-  // Children's sets are subsets of their nearest labeled ancestor's; culled cells have none.
+  // Children's sets are subsets of their nearest labeled ancestor's (below a culled root:
+  // of its base cube's, which is not public; soundness at random points checks them); culled
+  // cells have none.
   std::size_t not_subset = 0, culled_with_set = 0;
   for (const Cell& c : g.cells()) {
     if (!c.labeled) culled_with_set += !g.labels(c).empty();
     if (c.parent == Cell::kNone || !c.labeled) continue;
     std::uint32_t a = c.parent;
-    while (!g.cells()[a].labeled) a = g.cells()[a].parent;
+    while (a != Cell::kNone && !g.cells()[a].labeled) a = g.cells()[a].parent;
+    if (a == Cell::kNone) continue;
     const auto parent = g.labels(g.cells()[a]);
     for (SiteId id : g.labels(c))
       not_subset += !std::binary_search(parent.begin(), parent.end(), id);
@@ -109,9 +112,10 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   // Cull every cell with a corner beyond x = 0.35 and refine the rest near a ball: the ball
   // straddles the cut, so the closure splits culled cells and their labeled descendants are
   // filtered from a labeled ancestor. Checks as for every grid, plus: refine never sees a
-  // culled cell (roots are always labeled), some cells are culled and some labeled leaves lie
-  // below culled ancestors. Sets are filtered every third depth (label_every): the cells
-  // between share their ancestor's, which must be as sound.
+  // culled cell (roots included), some cells are culled (roots included) and some labeled
+  // leaves lie below culled ancestors (roots included: their base cube's set stands in). Sets are
+  // filtered every third depth (label_every): the cells between share their ancestor's, which must
+  // be as sound.
   TetGridOptions opt;
   opt.max_depth = 15;
   opt.base_cubes = 2;
@@ -125,9 +129,7 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
     return false;
   };
   opt.refine = [&](const CellView& v) {
-    if (v.cell.parent != Cell::kNone) {  // roots are never culled
-      for (const Corner* c : v.corners) culled_asked += c->position.x() > 0.35;
-    }
+    for (const Corner* c : v.corners) culled_asked += c->position.x() > 0.35;
     const Vec3 target(0.33, 0.3, 0.2);
     for (const Corner* c : v.corners) {
       if ((c->position - target).norm() < 0.1) return true;
@@ -139,20 +141,28 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   EXPECT_EQ(culled_asked.load(), 0);
   const SiteSet sites(s);
   const TetGrid g(sites, opt);
-  std::size_t culled = 0, below_culled = 0, shared = 0, filtered_off_depth = 0;
+  std::size_t culled = 0, culled_roots = 0, below_culled = 0, below_culled_root = 0, shared = 0,
+              filtered_off_depth = 0;
   for (const Cell& c : g.cells()) {
     culled += !c.labeled;
+    culled_roots += !c.labeled && c.parent == Cell::kNone;
     if (c.labeled && c.parent != Cell::kNone && !g.cells()[c.parent].labeled) ++below_culled;
     if (!c.labeled || c.parent == Cell::kNone) continue;
     std::uint32_t a = c.parent;
-    while (!g.cells()[a].labeled) a = g.cells()[a].parent;
+    while (a != Cell::kNone && !g.cells()[a].labeled) a = g.cells()[a].parent;
+    if (a == Cell::kNone) {
+      ++below_culled_root;
+      continue;
+    }
     const bool same =
         g.cells()[a].label_offset == c.label_offset && g.cells()[a].label_count == c.label_count;
     shared += same;
     filtered_off_depth += c.depth % 3 != 0 && !same;
   }
   EXPECT_GT(culled, 0u);
+  EXPECT_GT(culled_roots, 0u);
   EXPECT_GT(below_culled, 0u);
+  EXPECT_GT(below_culled_root, 0u);
   EXPECT_GT(shared, 0u);
   EXPECT_EQ(filtered_off_depth, 0u);
 }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <span>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "voronoi/labeler.h"
@@ -69,8 +70,8 @@ struct TetGridOptions {
   /// Optional: a cell this says yes to, seeing its corners only (its view's labels are empty),
   /// is a leaf the consumer will not look into: it gets no label set (Cell::labeled false) and
   /// is not asked `refine` (the conforming closure may still split it; its descendants' sets are
-  /// then filtered from the nearest labeled ancestor's). Pure and thread-safe, like `refine`.
-  /// Root cells are always labeled.
+  /// then filtered from the nearest labeled ancestor's, or from the base cube's below a culled
+  /// root). Pure and thread-safe, like `refine`.
   std::function<bool(const CellView&)> cull;
   /// Filter a cell's set only at depths that are multiples of this (>= 1; 3 halves the cell
   /// size between filters); a cell between shares its nearest filtered ancestor's set (sound,
@@ -120,7 +121,8 @@ class TetGrid {
                           std::vector<std::uint32_t>& new_corners);
   void label_new(std::span<const std::uint32_t> new_cells, std::span<const std::uint32_t> corners,
                  const TetGridOptions& options);
-  /// The set of c, or of its nearest labeled ancestor when c is culled (sound for c).
+  /// The set of c, or of its nearest labeled ancestor when c is culled, or of its base cube
+  /// when no ancestor is labeled (sound for c).
   std::span<const SiteId> labels_or_ancestor(std::uint32_t c) const;
   bool child_contains(const Cell& parent, const Vec3& p) const;
 
@@ -137,6 +139,8 @@ class TetGrid {
   std::vector<SiteId> labels_;
   std::vector<std::uint32_t> leaves_;         // ascending cell index
   std::vector<std::uint32_t> corner_source_;  // corner -> a cell whose set holds its label
+  // Base cube -> its set in labels_ (offset, count), stored when one of its roots is culled.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> cube_labels_;
 };
 
 }  // namespace voronoi
