@@ -901,6 +901,86 @@ constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 ///     the same crease), v1 is its neighbour on it, and v0 is within `deviation` of the new
 ///     crease edge: creases lose vertices only along themselves.
 /// With `min_cos` = -1 and a round-off `deviation` only flat regions merge.
+/// A min-heap of collapse candidates (squared length, vertex, halfedge), at most one per
+/// halfedge, which can be updated or removed in place.
+class Candidates {
+ public:
+  struct Entry {
+    float length;
+    int vertex;
+    int halfedge;
+    bool operator<(const Entry& o) const {
+      if (length != o.length) return length < o.length;
+      return vertex != o.vertex ? vertex < o.vertex : halfedge < o.halfedge;
+    }
+  };
+  explicit Candidates(std::size_t halfedges) : at_(halfedges, -1) {}
+  bool empty() const { return heap_.empty(); }
+  /// Inserts e, or moves its halfedge's entry to e.
+  void set(const Entry& e) {
+    int i = at_[e.halfedge];
+    if (i < 0) {
+      i = static_cast<int>(heap_.size());
+      heap_.push_back(e);
+    } else {
+      const Entry old = heap_[i];
+      if (!(old < e) && !(e < old)) return;
+      heap_[i] = e;
+      if (old < e) return down(i);
+    }
+    up(i);
+  }
+  /// Removes the entry of `halfedge` when `vertex` holds it.
+  void erase(int halfedge, int vertex) {
+    const int i = at_[halfedge];
+    if (i < 0 || heap_[i].vertex != vertex) return;
+    at_[halfedge] = -1;
+    const Entry last = heap_.back();
+    heap_.pop_back();
+    if (i == static_cast<int>(heap_.size())) return;
+    heap_[i] = last;
+    at_[last.halfedge] = i;
+    up(i);
+    down(at_[last.halfedge]);
+  }
+  Entry pop() {
+    const Entry top = heap_.front();
+    erase(top.halfedge, top.vertex);
+    return top;
+  }
+
+ private:
+  void place(int i, const Entry& e) {
+    heap_[i] = e;
+    at_[e.halfedge] = i;
+  }
+  void up(int i) {
+    const Entry e = heap_[i];
+    while (i > 0) {
+      const int p = (i - 1) / 2;
+      if (!(e < heap_[p])) break;
+      place(i, heap_[p]);
+      i = p;
+    }
+    place(i, e);
+  }
+  void down(int i) {
+    const Entry e = heap_[i];
+    const int n = static_cast<int>(heap_.size());
+    for (;;) {
+      int c = 2 * i + 1;
+      if (c >= n) break;
+      if (c + 1 < n && heap_[c + 1] < heap_[c]) ++c;
+      if (!(heap_[c] < e)) break;
+      place(i, heap_[c]);
+      i = c;
+    }
+    place(i, e);
+  }
+  std::vector<Entry> heap_;
+  std::vector<int> at_;  ///< halfedge -> its entry's index, -1 when none
+};
+
 class Simplifier {
  public:
   using Mesh = TriMesh;
@@ -923,37 +1003,37 @@ class Simplifier {
   /// one-ring of the removed vertex). A candidate judged illegal waits for such a change.
   /// Judging at the top, not when queued, skips the candidates a shorter legal one makes moot
   /// (fandisk +1%: the same mesh in half the time of keeping each vertex's best judged).
+  /// The heap holds one entry per halfedge, updated in place (a lazy heap of stale entries
+  /// grew to millions, and its sifting was most of the simplification's time).
   void run() {
     Mesh& m = mesh_;
-    std::vector<std::uint32_t> stamp(m.n_vertices(), 0);
-    struct Entry {
-      float length;
-      int vertex;
-      int halfedge;
-      std::uint32_t stamp;
-      bool operator<(const Entry& o) const {  // std heap: the top is the largest
-        if (length != o.length) return length > o.length;
-        return vertex != o.vertex ? vertex > o.vertex : halfedge > o.halfedge;
-      }
+    Candidates heap(m.n_halfedges());
+    // The halfedges each vertex holds candidates for (its outgoing ones when last queued).
+    std::vector<std::vector<int>> held(m.n_vertices());
+    auto drop_all = [&](Mesh::VertexHandle v) {
+      for (int h : held[v.idx()]) heap.erase(h, v.idx());
+      held[v.idx()].clear();
     };
-    std::vector<Entry> heap;
+    std::vector<int> before;
     auto queue = [&](Mesh::VertexHandle v) {
-      const std::uint32_t st = ++stamp[v.idx()];
-      if (m.status(v).deleted() || m.status(v).locked()) return;
+      if (m.status(v).deleted() || m.status(v).locked()) return drop_all(v);
+      before.swap(held[v.idx()]);
+      auto& now = held[v.idx()];
+      now.clear();
       const Point p0 = m.point(v);
       for (auto h : m.voh_range(v)) {
         const auto length = static_cast<float>((m.point(m.to_vertex_handle(h)) - p0).sqrnorm());
-        heap.push_back({length, v.idx(), h.idx(), st});
-        std::push_heap(heap.begin(), heap.end());
+        heap.set({length, v.idx(), h.idx()});
+        now.push_back(h.idx());
+      }
+      for (int h : before) {  // no longer outgoing: removed or moved by a collapse
+        if (std::find(now.begin(), now.end(), h) == now.end()) heap.erase(h, v.idx());
       }
     };
     for (auto v : m.vertices()) queue(v);
     std::vector<Mesh::VertexHandle> support;
     while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end());
-      const Entry e = heap.back();
-      heap.pop_back();
-      if (e.stamp != stamp[e.vertex]) continue;  // superseded
+      const Candidates::Entry e = heap.pop();
       const CollapseInfo ci(m, Mesh::HalfedgeHandle(e.halfedge));
       if (priority(ci) < 0.0f || !topology_ok(ci)) continue;
       support.clear();
@@ -961,7 +1041,7 @@ class Simplifier {
       preprocess(ci);
       m.collapse(ci.v0v1);
       postprocess();
-      ++stamp[ci.v0.idx()];
+      drop_all(ci.v0);
       for (auto w : support) queue(w);
     }
   }
