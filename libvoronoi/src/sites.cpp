@@ -182,6 +182,15 @@ SiteSet::SiteSet(const Scene& scene) : vertices_(&scene.vertices) {
     for (int i = 0; i < n; ++i) r = std::max(r, (X[st.v[i]] - c).norm());
     spheres_[id] = {c, r};
   }
+  // Face slabs: how far a face's corners are off the plane through its centroid normal to its
+  // pseudonormal (rounding; the face, their hull, lies within it).
+  face_slab_.assign(sites_.size() - first_face_, 0.0);
+  for (SiteId f = first_face_; f < sites_.size(); ++f) {
+    for (std::uint32_t v : sites_[f].v) {
+      face_slab_[f - first_face_] = std::max(
+          face_slab_[f - first_face_], std::abs(pseudonormals_[f].dot(X[v] - spheres_[f].center)));
+    }
+  }
 }
 
 std::span<const SiteId> SiteSet::vertex_edges(SiteId v) const {
@@ -267,8 +276,22 @@ SiteCandidate SiteSet::nearest_among(std::span<const SiteId> ids, const Vec3& p,
   if (hint != kNoSite) take(hint);
   for (SiteId id : ids) {
     const Sphere& b = spheres_[id];
+    const Vec3 v = p - b.center;
     const double far = reach + b.radius;
-    if ((p - b.center).squaredNorm() <= far * far) take(id);
+    if (v.squaredNorm() > far * far) continue;
+    if (id >= first_face_) {
+      // A face lies in its ball and in a slab about its plane (normal n, half-width w), so
+      // d^2 >= (|n.v| - w)+^2 + (|v - (n.v) n| - radius)+^2, for any unit n; slack 1e-12 of
+      // the lengths covers rounding. Far tighter than the ball when p is farther from the face
+      // than the face is wide: most faces the ball lets through at an offset's distance.
+      const Vec3& n = pseudonormals_[id];
+      const double h = n.dot(v);
+      const double slack = 1e-12 * far + face_slab_[id - first_face_];
+      const double across = std::max(0.0, std::abs(h) - slack);
+      const double along = std::max(0.0, (v - h * n).norm() - b.radius - slack);
+      if (across * across + along * along > reach * reach) continue;
+    }
+    take(id);
   }
   return best;
 }

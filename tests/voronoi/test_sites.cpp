@@ -124,3 +124,51 @@ TEST(Sites, NearestAmongPrunedAndHintedIsTheBruteForceLabel) {
     }
   }
 }
+
+TEST(Sites, NearestAmongFaceBoundKeepsSliversHugeFacesAndFarCoordinates) {
+  // nearest_among also skips a face when a lower bound from its plane and ball (the slab its
+  // corners span about the plane, for rounding) exceeds the best so far. Faces where that bound
+  // is delicate: needles and slivers (normals from near-parallel edges), a face 1e6 times larger
+  // than the gaps to it, all 1e6 from the origin; points at 1e-9 to 1e2 from them, many on
+  // ties between coplanar faces. The answer must stay the brute force's, bit for bit.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Vec3 far(1e6, -2e6, 3e5);
+  std::vector<Vec3> v;
+  std::vector<Tri> t;
+  auto add = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
+    const auto i = static_cast<std::uint32_t>(v.size());
+    v.push_back(far + a);
+    v.push_back(far + b);
+    v.push_back(far + c);
+    t.push_back({i, i + 1, i + 2});
+  };
+  add(Vec3(-1e3, -1e3, 0), Vec3(1e3, -1e3, 0), Vec3(0, 1e3, 0));  // huge
+  add(Vec3(-1e3, -1e3, 0), Vec3(0, 1e3, 0), Vec3(-1e3, 1e3, 0));  // coplanar neighbour
+  for (int i = 0; i < 60; ++i) {
+    const Vec3 a(u(rng), u(rng), u(rng)), d = Vec3(u(rng), u(rng), u(rng)).normalized();
+    const Vec3 side = d.cross(Vec3(u(rng), u(rng), u(rng))).normalized();
+    const double height = std::pow(10.0, -1.0 - 7.0 * (i % 8) / 7.0);  // 0.1 .. 1e-8
+    add(a, a + d, a + 0.5 * d + height * side);                        // sliver
+    add(a, a + 1e-3 * d, a + 2.0 * side);                              // needle
+  }
+  const Scene s = make_scene(v, t);
+  const SiteSet sites(s);
+  std::vector<SiteId> ids(sites.size());
+  for (SiteId i = 0; i < sites.size(); ++i) ids[i] = i;
+  std::size_t checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    // Near a random corner, at a random scale, or above the huge face.
+    const Vec3 x = v[static_cast<std::size_t>(i) % v.size()];
+    const double scale = std::pow(10.0, -9.0 + 11.0 * (i % 12) / 11.0);
+    const Vec3 p = i % 5 == 0 ? Vec3(far + Vec3(300.0 * u(rng), 300.0 * u(rng), scale * u(rng)))
+                              : Vec3(x + scale * Vec3(u(rng), u(rng), u(rng)));
+    const Nearest brute = nearest_brute_force(sites, p);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    const SiteCandidate got = sites.nearest_among(ids, p);
+    ASSERT_EQ(got.site, brute.site) << "point " << i;
+    ASSERT_EQ(std::sqrt(got.sq), brute.distance) << "point " << i;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3000u);
+}

@@ -108,7 +108,8 @@ class SiteSet {
     Vec3 center;
     double radius;
   };
-  std::vector<Sphere> spheres_;  // per site: a ball holding its closure (nearest_among's pruning)
+  std::vector<Sphere> spheres_;    // per site: a ball holding its closure (nearest_among's pruning)
+  std::vector<double> face_slab_;  // per face: its corners' largest distance off its plane
 };
 
 /// Deterministic total order of labels: smaller squared distance, then vertex before edge
