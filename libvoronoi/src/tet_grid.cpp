@@ -87,7 +87,16 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   // box holds its sub-boxes, cells and corners. Filtering every cube from all sites, and every
   // root tetrahedron, took 3.1 s of armadillo's -5% offset (392 cubes, 156k sites).
   corner_source_.assign(corners_.size(), Cell::kNone);
-  {
+  // Both stages run in an arena of `threads` when given (the grid never depends on it).
+  auto in_arena = [&](auto&& stage) {
+    if (options.threads > 0) {
+      tbb::task_arena arena(options.threads);
+      arena.execute(stage);
+    } else {
+      stage();
+    }
+  };
+  in_arena([&] {
     const std::size_t ncubes = cells_.size() / 6;
     std::vector<std::vector<SiteId>> cube_sets(ncubes);
     using Range = std::array<std::uint32_t, 6>;  // [lo, hi) in base cubes per axis
@@ -153,7 +162,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       cells_[c].label_count = static_cast<std::uint32_t>(lists[c].size());
       labels_.insert(labels_.end(), lists[c].begin(), lists[c].end());
     }
-  }
+  });
   for (std::uint32_t c = 0; c < cells_.size(); ++c) leaves_.push_back(c);
 
   auto refine = options.refine;
@@ -239,12 +248,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       }
     }
   };
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute(run);
-  } else {
-    run();
-  }
+  in_arena(run);
 }
 
 std::uint32_t TetGrid::corner_at(const std::array<std::uint32_t, 3>& ijk,

@@ -6,6 +6,8 @@
 #include <atomic>
 #include <random>
 
+#include <tbb/task_arena.h>
+
 #include "common/fixtures.h"
 #include "voronoi/nearest.h"
 #include "voronoi/tet_grid.h"
@@ -165,6 +167,36 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   EXPECT_GT(below_culled_root, 0u);
   EXPECT_GT(shared, 0u);
   EXPECT_EQ(filtered_off_depth, 0u);
+}
+
+TEST(TetGrid, OneThreadMeansOneThroughout) {
+  // `threads` = 1 confines every stage, the root labels included, to an arena of one thread:
+  // the cull and the predicate see it from the roots on.
+  TetGridOptions opt;
+  opt.max_depth = 9;
+  opt.base_cubes = 2;
+  opt.threads = 1;
+  std::atomic<int> widest{0}, asked{0};
+  auto note = [&] {
+    ++asked;
+    int w = widest.load();
+    const int now = tbb::this_task_arena::max_concurrency();
+    while (now > w && !widest.compare_exchange_weak(w, now)) {
+    }
+  };
+  opt.cull = [&](const CellView&) {
+    note();
+    return false;
+  };
+  opt.refine = [&](const CellView& v) {
+    note();
+    return v.labels.size() > 1 && v.cell.depth < 6;
+  };
+  const Scene s = vorotet_test::tetrahedron();
+  const SiteSet sites(s);
+  const TetGrid g(sites, opt);
+  EXPECT_GT(asked.load(), 48);  // the 48 roots' culls and more
+  EXPECT_EQ(widest.load(), 1);
 }
 
 TEST(TetGrid, SameGridForOneAndTwoThreads) {
