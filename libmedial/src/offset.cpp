@@ -884,23 +884,6 @@ void flip_slivers(TriMesh& mesh) {
 /// whose pair is unknown).
 constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 
-/// The offset's simplification: greedy half-edge collapses, shortest first; every kept vertex
-/// keeps its exact position. Every vertex lies exactly on the offset and knows the offset's
-/// exact normals there (two at a crease point, one per side; zero where unknown: a junction).
-/// A collapse v0 -> v1 is legal when, after it:
-/// (1) v0 and every vertex removed before from the faces around v0 (kept per face with its
-///     normals, as OpenMesh's ModHausdorffT keeps points) lie within `deviation` of a new face
-///     that is within acos(`min_cos`) of an exact normal there;
-/// (2) every new face is within that angle of an exact normal at its corners, does not turn
-///     over and is not a sliver (exact predicates see a sliver cross its neighbours). With (1)
-///     the offset is then a graph of bounded slope over the face through points within
-///     `deviation` of it, so the face stays close to it between the points too; (1) alone let
-///     faces bridge curved parts (fandisk +1% at 0.5 tolerance: face samples 7.8 tolerances
-///     off);
-/// (3) v0 is not a sharp crease point, unless it is a plain point of one (two neighbours on
-///     the same crease), v1 is its neighbour on it, and v0 is within `deviation` of the new
-///     crease edge: creases lose vertices only along themselves.
-/// With `min_cos` = -1 and a round-off `deviation` only flat regions merge.
 /// A min-heap of collapse candidates (squared length, vertex, halfedge), at most one per
 /// halfedge, which can be updated or removed in place.
 class Candidates {
@@ -981,6 +964,23 @@ class Candidates {
   std::vector<int> at_;  ///< halfedge -> its entry's index, -1 when none
 };
 
+/// The offset's simplification: greedy half-edge collapses, shortest first; every kept vertex
+/// keeps its exact position. Every vertex lies exactly on the offset and knows the offset's
+/// exact normals there (two at a crease point, one per side; zero where unknown: a junction).
+/// A collapse v0 -> v1 is legal when, after it:
+/// (1) v0 and every vertex removed before from the faces around v0 (kept per face with its
+///     normals, as OpenMesh's ModHausdorffT keeps points) lie within `deviation` of a new face
+///     that is within acos(`min_cos`) of an exact normal there;
+/// (2) every new face is within that angle of an exact normal at its corners, does not turn
+///     over and is not a sliver (exact predicates see a sliver cross its neighbours). With (1)
+///     the offset is then a graph of bounded slope over the face through points within
+///     `deviation` of it, so the face stays close to it between the points too; (1) alone let
+///     faces bridge curved parts (fandisk +1% at 0.5 tolerance: face samples 7.8 tolerances
+///     off);
+/// (3) v0 is not a sharp crease point, unless it is a plain point of one (two neighbours on
+///     the same crease), v1 is its neighbour on it, and v0 is within `deviation` of the new
+///     crease edge: creases lose vertices only along themselves.
+/// With `min_cos` = -1 and a round-off `deviation` only flat regions merge.
 class Simplifier {
  public:
   using Mesh = TriMesh;
