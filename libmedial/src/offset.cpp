@@ -7,7 +7,6 @@
 #include "medial/offset.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 #include <OpenMesh/Core/System/omstream.hh>
 #include <OpenMesh/Tools/Decimater/CollapseInfoT.hh>
 
@@ -27,6 +26,7 @@
 #include "voronoi/polygonize.h"
 #include "voronoi/root_finding.h"
 #include "voronoi/tet_grid.h"
+#include "voronoi/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace medial {
@@ -1494,15 +1494,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     if (R < lower || R > upper) continue;  // a root cell
     for (std::uint32_t c : v.cell.corner) wanted[c] = 1;
   }
-  auto work = [&](auto&& fn) {
-    if (options.threads > 0) {
-      tbb::task_arena arena(options.threads);
-      arena.execute(fn);
-    } else {
-      fn();
-    }
-  };
-  work([&] {
+  voronoi::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t(0), side.size(), [&](std::size_t c) {
       if (wanted[c]) side[c] = static_cast<std::int8_t>(cx.side(grid.corners()[c]));
     });
@@ -1511,7 +1503,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   constexpr std::size_t kBlock = 512;
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
   std::vector<BlockOutput> blocks(nblocks);
-  work([&] {
+  voronoi::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
       BlockOutput& out = blocks[bi];
       std::unordered_map<Key, std::uint32_t, KeyHash> local;

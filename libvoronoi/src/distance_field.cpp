@@ -13,10 +13,10 @@
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
-#include <tbb/task_arena.h>
 
 #include "voronoi/labeler.h"
 #include "voronoi/nearest.h"
+#include "voronoi/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -259,12 +259,7 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
   Context cx{sites, labeler, options, winding.get(), bvh, r, band_length, {}, {}, {}, {0}, {false}, {}, 0};
 
   const IBox whole{{0, 0, 0}, {g.dims[0], g.dims[1], g.dims[2]}};
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute([&] { process(cx, whole, {}, false); });
-  } else {
-    process(cx, whole, {}, false);
-  }
+  run_with_threads(options.threads, [&] { process(cx, whole, {}, false); });
   if (cx.cancelled) {
     r.values.clear();
     r.sites.clear();

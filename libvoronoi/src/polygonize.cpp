@@ -11,9 +11,9 @@
 
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include "voronoi/root_finding.h"
+#include "voronoi/threads.h"
 #include "voronoi/union_find.h"
 #include "voronoi/winding_number.h"
 
@@ -867,12 +867,7 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
       }
     });
   };
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute(work);
-  } else {
-    work();
-  }
+  run_with_threads(options.threads, work);
 
   // Weld blocks in leaf order by global keys: the numbering depends only on the grid.
   VoronoiSurface surface;

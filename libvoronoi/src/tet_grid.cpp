@@ -7,7 +7,8 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
-#include <tbb/task_arena.h>
+
+#include "voronoi/threads.h"
 
 namespace voronoi {
 
@@ -88,15 +89,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   // root tetrahedron, took 3.1 s of armadillo's -5% offset (392 cubes, 156k sites).
   corner_source_.assign(corners_.size(), Cell::kNone);
   // Both stages run in an arena of `threads` when given (the grid never depends on it).
-  auto in_arena = [&](auto&& stage) {
-    if (options.threads > 0) {
-      tbb::task_arena arena(options.threads);
-      arena.execute(stage);
-    } else {
-      stage();
-    }
-  };
-  in_arena([&] {
+  run_with_threads(options.threads, [&] {
     const std::size_t ncubes = cells_.size() / 6;
     std::vector<std::vector<SiteId>> cube_sets(ncubes);
     using Range = std::array<std::uint32_t, 6>;  // [lo, hi) in base cubes per axis
@@ -248,7 +241,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
       }
     }
   };
-  in_arena(run);
+  run_with_threads(options.threads, run);
 }
 
 std::uint32_t TetGrid::corner_at(const std::array<std::uint32_t, 3>& ijk,

@@ -1,0 +1,12 @@
+// Thread limits of the parallel stages: one way to honour an options' `threads`.
+#pragma once
+
+#include <functional>
+
+namespace voronoi {
+
+/// Runs `stage` in a TBB arena of `threads` threads, or as called (TBB's default) when
+/// `threads` <= 0. Results never depend on it; only how many cores the stage may use.
+void run_with_threads(int threads, const std::function<void()>& stage);
+
+}  // namespace voronoi

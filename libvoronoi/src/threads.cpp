@@ -1,0 +1,16 @@
+#include "voronoi/threads.h"
+
+#include <tbb/task_arena.h>
+
+namespace voronoi {
+
+void run_with_threads(int threads, const std::function<void()>& stage) {
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(stage);
+  } else {
+    stage();
+  }
+}
+
+}  // namespace voronoi
