@@ -108,7 +108,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
             if (r[k + 3] - r[k] > r[axis + 3] - r[axis]) axis = k;
           }
           if (r[axis + 3] - r[axis] == 1) {
-            cube_sets[(std::size_t(r[2]) * cubes_[1] + r[1]) * cubes_[0] + r[0]] = std::move(mine);
+            cube_sets[cube_index({r[0], r[1], r[2]})] = std::move(mine);
             return;
           }
           Range a = r, b = r;
@@ -118,12 +118,9 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
     halve({0, 0, 0, cubes_[0], cubes_[1], cubes_[2]}, labeler_.all_sites());
     tbb::parallel_for(std::size_t(0), corners_.size(), [&](std::size_t i) {
       const CornerKey key = corners_[i].key;
-      const auto x = corner_coords(key);
-      std::size_t cube = 0;
-      for (int k = 2; k >= 0; --k) {
-        cube = cube * cubes_[k] + std::min(x[k] / cube_side_, cubes_[k] - 1);
-      }
-      corners_[i] = nearest_corner(sites, cube_sets[cube], corners_[i].position);
+      auto cube = corner_coords(key);
+      for (int k = 0; k < 3; ++k) cube[k] = std::min(cube[k] / cube_side_, cubes_[k] - 1);
+      corners_[i] = nearest_corner(sites, cube_sets[cube_index(cube)], corners_[i].position);
       corners_[i].key = key;
     });
     std::vector<std::vector<SiteId>> lists(cells_.size());
@@ -397,7 +394,7 @@ bool TetGrid::child_contains(const Cell& parent, const Vec3& p) const {
 std::uint32_t TetGrid::locate(const Vec3& p) const {
   if (!domain_.contains(p)) return Cell::kNone;
   const Vec3 u = (p - origin_) / (unit_ * cube_side_);
-  std::uint32_t cube[3];
+  std::array<std::uint32_t, 3> cube;
   Vec3 local;
   for (int k = 0; k < 3; ++k) {
     const double f = std::floor(u[k]);
@@ -413,7 +410,7 @@ std::uint32_t TetGrid::locate(const Vec3& p) const {
       break;
     }
   }
-  std::uint32_t c = ((cube[2] * cubes_[1] + cube[1]) * cubes_[0] + cube[0]) * 6 + which;
+  std::uint32_t c = cube_index(cube) * 6 + which;
   while (!cells_[c].leaf()) {
     c = child_contains(cells_[c], p) ? cells_[c].first_child : cells_[c].first_child + 1;
   }

@@ -125,6 +125,10 @@ class TetGrid {
   /// when no ancestor is labeled (sound for c).
   std::span<const SiteId> labels_or_ancestor(std::uint32_t c) const;
   bool child_contains(const Cell& parent, const Vec3& p) const;
+  /// Index of a base cube (x fastest); its root tetrahedra are 6 i .. 6 i + 5.
+  std::uint32_t cube_index(const std::array<std::uint32_t, 3>& c) const {
+    return (c[2] * cubes_[1] + c[1]) * cubes_[0] + c[0];
+  }
 
   const SiteSet* sites_;
   Labeler labeler_;
