@@ -178,7 +178,7 @@ class Leaf {
   /// `v`: the tet's vertices; `cell`, `sub`: the leaf and the piece (for the centre's key).
   Leaf(const Context& cx, const voronoi::CellView& view, const std::array<Vert, 4>& v,
        std::uint64_t cell, std::uint64_t sub)
-      : cx_(cx), view_(view), v_(v), cell_(cell), sub_(sub) {
+      : cx_(cx), view_(view), v_(v), cell_(cell), sub_(sub), hint_(v[0].site) {
     for (int i = 0; i < 4; ++i) {
       s_[i] = v[i].side;
       f_[i] = v[i].f;
@@ -295,7 +295,7 @@ class Leaf {
         if (!check_normals) continue;
         const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
         const Vec3 m = (p + q + r) / 3.0;
-        const SiteCandidate near = cx_.sites.nearest_among(view_.labels, m);
+        const SiteCandidate near = nearest(m);
         const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq) : s_[0];
         if ((q - p).cross(r - p).dot(side * (m - near.point)) <= 0.0) ++folds;
       }
@@ -419,7 +419,7 @@ class Leaf {
 
   /// f = s d - r at x, where the edge's corners have sides si, sj.
   double f_at(const Vec3& x, int si, int sj, SiteCandidate* out = nullptr) const {
-    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, x);
+    const SiteCandidate best = nearest(x);
     if (out) *out = best;
     const int s = si == sj ? si : cx_.side(x, best.site, best.point, best.sq);
     return s * std::sqrt(best.sq) - cx_.r;
@@ -520,7 +520,7 @@ class Leaf {
   /// x lies on the offset: its exact distance to the input (through the leaf's sound label
   /// set) is R.
   bool on_offset(const Vec3& x) const {
-    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, x);
+    const SiteCandidate best = nearest(x);
     return best.site != voronoi::kNoSite && std::abs(std::sqrt(best.sq) - cx_.R) <= cx_.tol;
   }
 
@@ -554,7 +554,7 @@ class Leaf {
       return true;
     }
     if (depth == 0) return false;
-    const SiteId mid = cx_.sites.nearest_among(view_.labels, m).site;
+    const SiteId mid = nearest(m).site;
     if (mid == a || mid == b || mid == voronoi::kNoSite) return false;
     const std::size_t first = out.size();
     if (!face_chain(c, a, xa, mid, m, depth - 1, cache, out)) return false;
@@ -564,7 +564,7 @@ class Leaf {
     // before the face, mid has no region there and the points come in the wrong order (a fold).
     if (second > first && out.size() > second) {
       const Vec3 junction = 0.5 * (out[second - 1].x + out[second].x);
-      if (cx_.sites.nearest_among(view_.labels, junction).site != mid) return false;
+      if (nearest(junction).site != mid) return false;
     }
     return true;
   }
@@ -671,7 +671,7 @@ class Leaf {
       return c;
     }
     // The line g + t w, w the distance gradient at g, clipped to the tet.
-    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, g);
+    const SiteCandidate best = nearest(g);
     if (best.site != voronoi::kNoSite && best.sq > 0.0) {
       const Vec3 w = (g - best.point).normalized();
       const Eigen::Vector3d u0 = lu.solve(g - origin), du = lu.solve(w);
@@ -707,10 +707,19 @@ class Leaf {
     return c;
   }
 
+  /// The nearest site of x in the leaf's set, the last answer offered first: it only tightens
+  /// the search's bound sooner (the answer is the same, SiteSet::nearest_among).
+  SiteCandidate nearest(const Vec3& x) const {
+    const SiteCandidate best = cx_.sites.nearest_among(view_.labels, x, hint_);
+    if (best.site != voronoi::kNoSite) hint_ = best.site;
+    return best;
+  }
+
   const Context& cx_;
   voronoi::CellView view_;
   std::array<Vert, 4> v_;
   std::uint64_t cell_, sub_;
+  mutable SiteId hint_;  ///< the last nearest site found (nearest())
   int s_[4];
   double f_[4];
   std::vector<Item> items_;
@@ -761,7 +770,7 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
     const double t = voronoi::illinois(gap, g0, g1, 1e-3 * cx.tol);
     if (t > 1e-9 && t < 1.0 - 1e-9) {
       p.x = a.x + t * (b.x - a.x);
-      const SiteCandidate best = cx.sites.nearest_among(view.labels, p.x);
+      const SiteCandidate best = cx.sites.nearest_among(view.labels, p.x, a.site);
       p.id[0] = a.id[0];
       p.id[1] = b.id[0];
       p.site = best.site;
@@ -1455,15 +1464,35 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       // The offset may still enter the leaf between its corners: refine when f changes sign
       // at an edge midpoint or the centroid.
       const bool neg = sides[0] * std::sqrt(v.corners[0]->sq_distance) - cx.r < 0.0;
+      // Whether f at x has the other sign than the corners': from bounds on d alone when they
+      // fix it (d <= d_s for the corners' sites s, d >= d_i - |x - x_i|; a leaf that does not
+      // touch the input has one side), else exactly. The same answer either way.
+      auto flips = [&](const Vec3& x, SiteId hint) {
+        if (!touching) {
+          double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+          for (const voronoi::Corner* k : v.corners) {
+            lo = std::max(lo, std::sqrt(k->sq_distance) - (x - k->position).norm());
+            if (k->site != voronoi::kNoSite) {
+              hi = std::min(hi, std::sqrt(sites.squared_distance(k->site, x)));
+            }
+          }
+          const double f_lo = sides[0] > 0 ? lo - cx.r : -hi - cx.r;
+          const double f_hi = sides[0] > 0 ? hi - cx.r : -lo - cx.r;
+          if (f_hi < -cx.tol) return !neg;  // f < 0 at x
+          if (f_lo > cx.tol) return neg;    // f > 0 at x
+        }
+        return (f_at(x, hint) < 0.0) != neg;
+      };
       Vec3 c = Vec3::Zero();
       for (int i = 0; i < 4; ++i) {
         c += 0.25 * v.corners[i]->position;
         for (int j = i + 1; j < 4; ++j) {
-          const Vec3 m = 0.5 * (v.corners[i]->position + v.corners[j]->position);
-          if ((f_at(m) < 0.0) != neg) return true;
+          if (flips(0.5 * (v.corners[i]->position + v.corners[j]->position), v.corners[i]->site)) {
+            return true;
+          }
         }
       }
-      return (f_at(c) < 0.0) != neg;
+      return flips(c, v.corners[0]->site);
     }
     // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
     // of the tolerance (the simplification may use `simplify_share` more).

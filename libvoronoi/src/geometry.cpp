@@ -30,7 +30,11 @@ bool open_segment_candidate(const Vec3& p, const Vec3& a, const Vec3& b, double&
   const Vec3 d = b - a;
   const double dd = d.squaredNorm();
   if (!(dd > 0.0)) return false;
-  const double t = (p - a).dot(d) / dd;
+  // The foot's side tests before the division (most segments offered fail them): s > 0 and
+  // s < dd are implied by 0 < t < 1, which is then tested as before.
+  const double s = (p - a).dot(d);
+  if (!(s > 0.0 && s < dd)) return false;
+  const double t = s / dd;
   if (!(t > 0.0 && t < 1.0)) return false;
   point = a + t * d;
   sq = (p - point).squaredNorm();
