@@ -759,13 +759,28 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
     p = hit.second;
     return hit.first;
   }
-  auto gap = [&](double t) {
-    const Vec3 x = a.x + t * (b.x - a.x);
-    return std::sqrt(cx.sites.squared_distance(a.site, x)) -
-           std::sqrt(cx.sites.squared_distance(b.site, x));
+  auto dist = [&](SiteId s, double t) {
+    return std::sqrt(cx.sites.squared_distance(s, a.x + t * (b.x - a.x)));
   };
+  auto gap = [&](double t) { return dist(a.site, t) - dist(b.site, t); };
   bool split = false;
-  const double g0 = gap(0.0), g1 = gap(1.0);
+  const double dA0 = dist(a.site, 0.0), dB0 = dist(b.site, 0.0);
+  const double dA1 = dist(a.site, 1.0), dB1 = dist(b.site, 1.0);
+  const double g0 = dA0 - dB0, g1 = dA1 - dB1;  // gap(0), gap(1)
+  // Bounds on d along the edge: d >= (d(a) + d(b) - |ab|) / 2 (1-Lipschitz), and d <= min(d_A,
+  // d_B), each convex, so below their chords, whose crossing bounds it above. Where the edge
+  // misses the input (one side) and f's sign at every distance they allow is the corners',
+  // the edge is not split: the same answer without the solve.
+  const double lowest = 0.5 * (dA0 + dB1 - (b.x - a.x).norm()) - cx.tol;
+  if (g0 < 0.0 && g1 > 0.0 && lowest > 0.0 && a.side == b.side) {
+    const double highest = dA0 + g0 / (g0 - g1) * (dA1 - dA0) + cx.tol;
+    const double f_lo = a.side > 0 ? lowest - cx.r : -highest - cx.r;
+    const double f_hi = a.side > 0 ? highest - cx.r : -lowest - cx.r;
+    if (a.f < 0.0 ? f_hi < 0.0 : f_lo > 0.0) {
+      caches.splits.put(key, std::make_pair(false, p));
+      return false;
+    }
+  }
   if (g0 < 0.0 && g1 > 0.0) {
     const double t = voronoi::illinois(gap, g0, g1, 1e-3 * cx.tol);
     if (t > 1e-9 && t < 1.0 - 1e-9) {
