@@ -61,6 +61,7 @@
 #include <string>
 #include <vector>
 
+#include "allocator.h"
 #include "bench_common.h"
 #include "bench_parts.h"
 #include "medial/offset.h"
@@ -769,6 +770,7 @@ int run_parent(const Options& o, const std::string& command) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  vorotet_apps::keep_freed_memory();  // for every method run (each --one child runs main)
   Options o;
   o.data_dir = vorotet_bench::source_root() + "/data/cgal";
   o.doc = vorotet_bench::source_root() + "/docs/BENCHMARKS.md";

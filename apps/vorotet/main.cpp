@@ -2,9 +2,11 @@
 #include <exception>
 #include <iostream>
 
+#include "../allocator.h"
 #include "cli.h"
 
 int main(int argc, char** argv) {
+  vorotet_apps::keep_freed_memory();
   using namespace vorotet_cli;
   CLI::App app{"vorotet: Voronoi diagrams of triangles in 3D, medial axes, offsets, distances"};
   app.require_subcommand(1);
