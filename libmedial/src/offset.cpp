@@ -1402,7 +1402,9 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   // site s, d <= d_s and d_s (distance to a convex set) is convex, so its maximum over the tet
   // is at a corner: d <= max_i d_s(x_i), taken for the corners' nearest sites. Near the input
   // this is what lets a cell larger than R that straddles one face go unrefined.
-  auto bounds = [&sites](const voronoi::CellView& v, double& lower, double& upper, double& D) {
+  // When R < lower already (the cell is beyond the offset), the upper bound is not needed by
+  // any caller and is left at the Lipschitz one.
+  auto bounds = [&sites, R](const voronoi::CellView& v, double& lower, double& upper, double& D) {
     D = 0.0;
     for (int i = 0; i < 4; ++i) {
       for (int j = i + 1; j < 4; ++j) {
@@ -1416,6 +1418,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
       lower = std::max(lower, d - D);
       upper = std::min(upper, d + D);
     }
+    if (R < lower) return;
     for (int i = 0; i < 4; ++i) {
       const SiteId s = v.corners[i]->site;
       if (s == voronoi::kNoSite) continue;
