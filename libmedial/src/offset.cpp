@@ -1514,13 +1514,20 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     }
     // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
     // of the tolerance (the simplification may use `simplify_share` more).
+    // An edge two triangles share is sampled once (the answer is whether any sample is off).
+    std::vector<std::pair<int, int>> sampled;
     for (const auto& t : lm.tris) {
+      const SiteId hint = lm.items[t[0]].site;
       const Vec3& a = lm.items[t[0]].x;
       const Vec3& b = lm.items[t[1]].x;
       const Vec3& c = lm.items[t[2]].x;
-      for (const Vec3& x : {Vec3((a + b + c) / 3.0), Vec3(0.5 * (a + b)), Vec3(0.5 * (b + c)),
-                            Vec3(0.5 * (c + a))}) {
-        if (std::abs(f_at(x, lm.items[t[0]].site)) > grid_share * tol_abs) return true;
+      if (std::abs(f_at((a + b + c) / 3.0, hint)) > grid_share * tol_abs) return true;
+      for (int k = 0; k < 3; ++k) {
+        const std::pair<int, int> e = std::minmax(t[k], t[(k + 1) % 3]);
+        if (std::find(sampled.begin(), sampled.end(), e) != sampled.end()) continue;
+        sampled.push_back(e);
+        const Vec3 m = 0.5 * (lm.items[e.first].x + lm.items[e.second].x);
+        if (std::abs(f_at(m, hint)) > grid_share * tol_abs) return true;
       }
     }
     return false;
