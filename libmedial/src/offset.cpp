@@ -759,13 +759,16 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
     p = hit.second;
     return hit.first;
   }
-  auto dist = [&](SiteId s, double t) {
-    return std::sqrt(cx.sites.squared_distance(s, a.x + t * (b.x - a.x)));
+  auto at = [&](double t) { return Vec3(a.x + t * (b.x - a.x)); };
+  auto dist = [&](SiteId s, const Vec3& x) { return std::sqrt(cx.sites.squared_distance(s, x)); };
+  auto gap = [&](double t) {
+    const Vec3 x = at(t);
+    return dist(a.site, x) - dist(b.site, x);
   };
-  auto gap = [&](double t) { return dist(a.site, t) - dist(b.site, t); };
   bool split = false;
-  const double dA0 = dist(a.site, 0.0), dB0 = dist(b.site, 0.0);
-  const double dA1 = dist(a.site, 1.0), dB1 = dist(b.site, 1.0);
+  const Vec3 x0 = at(0.0), x1 = at(1.0);
+  const double dA0 = dist(a.site, x0), dB0 = dist(b.site, x0);
+  const double dA1 = dist(a.site, x1), dB1 = dist(b.site, x1);
   const double g0 = dA0 - dB0, g1 = dA1 - dB1;  // gap(0), gap(1)
   // Bounds on d along the edge: d >= (d(a) + d(b) - |ab|) / 2 (1-Lipschitz), and d <= min(d_A,
   // d_B), each convex, so below their chords, whose crossing bounds it above. Where the edge
