@@ -18,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
+#include <span>
 #include <tuple>
 #include <unordered_map>
 #include <vector>
@@ -165,6 +166,21 @@ class Context {
     return wn->inside(x) ? -1 : 1;
   }
   int side(const Corner& c) const { return side(c.position, c.site, c.closest, c.sq_distance); }
+  /// The same, where points of known side may answer first: when the balls around x and a
+  /// point v, radii their distances to the input, cover the segment (|x - v| < d(x) + d(v)),
+  /// the segment misses the input and a closed input's winding number is constant along it.
+  /// Only with the winding number (a pseudonormal costs less than this test); `known` are the
+  /// cell's own corners, so the answer is a function of the cell and x.
+  int side(const Vec3& x, SiteId site, const Vec3& closest, double sq,
+           std::span<const Vert> known) const {
+    if (wn != nullptr && !tube && sq > 0.0) {
+      const double d = std::sqrt(sq);
+      for (const Vert& v : known) {
+        if ((x - v.x).norm() + tol < d + v.side * (v.f + r)) return v.side;
+      }
+    }
+    return side(x, site, closest, sq);
+  }
 
   bool crease_pair(SiteId a, SiteId b) const {
     return a != b && a != voronoi::kNoSite && b != voronoi::kNoSite && creases.keep(a, b);
@@ -296,7 +312,7 @@ class Leaf {
         const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
         const Vec3 m = (p + q + r) / 3.0;
         const SiteCandidate near = nearest(m);
-        const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq) : s_[0];
+        const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq, v_) : s_[0];
         if ((q - p).cross(r - p).dot(side * (m - near.point)) <= 0.0) ++folds;
       }
       return flat * 1000000 + folds * 2;
@@ -421,7 +437,7 @@ class Leaf {
   double f_at(const Vec3& x, int si, int sj, SiteCandidate* out = nullptr) const {
     const SiteCandidate best = nearest(x);
     if (out) *out = best;
-    const int s = si == sj ? si : cx_.side(x, best.site, best.point, best.sq);
+    const int s = si == sj ? si : cx_.side(x, best.site, best.point, best.sq, v_);
     return s * std::sqrt(best.sq) - cx_.r;
   }
 
@@ -734,6 +750,10 @@ class Leaf {
 struct Caches {
   ItemMap items;
   SharedMap<std::pair<bool, Vert>> splits;
+  /// Grid corners' sides by corner key (kind 5), kept only when the winding number decides
+  /// sides: a corner is shared by ~20 cells, each asked and culled, and a winding-number query
+  /// costs about as much as a leaf's whole polygonization.
+  SharedMap<std::int8_t> sides;
 };
 
 /// The offset pieces of one leaf: the points and triangles of all its pieces' polygons.
@@ -792,7 +812,8 @@ bool split_point(const Context& cx, const voronoi::CellView& view, Vert a, Vert 
       p.id[0] = a.id[0];
       p.id[1] = b.id[0];
       p.site = best.site;
-      p.side = cx.side(p.x, best.site, best.point, best.sq);
+      const Vert ends[2] = {a, b};
+      p.side = cx.side(p.x, best.site, best.point, best.sq, ends);
       p.f = p.side * std::sqrt(best.sq) - cx.r;
       split = (p.f < 0.0) != (a.f < 0.0);
     }
@@ -1455,9 +1476,22 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     }
     return sides[0] * distance < 0.0;  // the other side (a leaf that misses the input has one)
   };
+  const bool cache_sides = wn != nullptr;
+  auto corner_side = [&](const voronoi::Corner& c) {
+    if (!cache_sides) return cx.side(c);
+    Key key;
+    key.kind = 5;
+    key.k[0] = c.key;
+    std::int8_t side;
+    if (!caches.sides.find(key, side)) {
+      side = static_cast<std::int8_t>(cx.side(c));
+      caches.sides.put(key, side);
+    }
+    return static_cast<int>(side);
+  };
   auto corner_sides = [&](const voronoi::CellView& v) {
     std::array<int, 4> sides;
-    for (int k = 0; k < 4; ++k) sides[k] = cx.side(*v.corners[k]);
+    for (int k = 0; k < 4; ++k) sides[k] = corner_side(*v.corners[k]);
     return sides;
   };
   g.cull = [&](const voronoi::CellView& v) {
@@ -1474,9 +1508,15 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
     const bool touching = lower <= 0.0;                       // may touch the input surface
     if (touching && tube) return true;
     // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
+    std::array<Vert, 4> known;
+    for (int k = 0; k < 4 && touching; ++k) {
+      known[k].x = v.corners[k]->position;
+      known[k].side = sides[k];
+      known[k].f = sides[k] * std::sqrt(v.corners[k]->sq_distance) - cx.r;
+    }
     auto f_at = [&](const Vec3& x, SiteId hint = voronoi::kNoSite) {
       const SiteCandidate b = sites.nearest_among(v.labels, x, hint);
-      const int s = touching ? cx.side(x, b.site, b.point, b.sq) : sides[0];
+      const int s = touching ? cx.side(x, b.site, b.point, b.sq, known) : sides[0];
       return s * std::sqrt(b.sq) - cx.r;
     };
     LeafMesh lm;
@@ -1553,7 +1593,7 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   }
   voronoi::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t(0), side.size(), [&](std::size_t c) {
-      if (wanted[c]) side[c] = static_cast<std::int8_t>(cx.side(grid.corners()[c]));
+      if (wanted[c]) side[c] = static_cast<std::int8_t>(corner_side(grid.corners()[c]));
     });
   });
 

@@ -289,6 +289,40 @@ TEST(Offset, InwardOffsetSplitsAndOutwardMerges) {
   }
 }
 
+TEST(Offset, OverlappingSolidsTakeTheirSidesFromTheWindingNumber) {
+  // Two boxes that overlap: the input intersects itself, so sides come from the winding number
+  // (cached per grid corner, and inferred from a cell's corner when the two points' distance
+  // balls cover the segment between them). Checked against brute force: the distance to every
+  // triangle and the brute-force winding number, in both directions; outward also against the
+  // union's analytic distance (outside both boxes it is the nearer box's).
+  const Scene two =
+      vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                             vorotet_test::box(Vec3(0.6, 0.3, 0.2), Vec3(1.5, 0.8, 1.3))});
+  const voronoi::SiteSet sites(two);
+  ASSERT_EQ(voronoi::analyze_defects(two, sites).sign_method, voronoi::SignMethod::kWindingNumber);
+  medial::OffsetOptions opt;
+  opt.tolerance = 2e-3;
+  const double L = two.diagonal();
+  const BruteSignedDistance brute(two, true);
+  for (const double r : {0.1, -0.1}) {
+    const medial::OffsetResult res = medial::offset(two, r, opt);
+    expect_valid_solid(res, r > 0 ? "overlapping boxes outward" : "overlapping boxes inward");
+    const auto dist = check_distance(res.mesh, brute, r, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << "r " << r;
+    EXPECT_LE(dist.max_sample_error, opt.tolerance)
+        << "r " << r << " at " << dist.worst_sample.transpose();
+  }
+  auto boxes = [](const Vector3d& p) {
+    return std::min(box_distance(Vector3d(0, 0, 0), Vector3d(1, 1, 1), p),
+                    box_distance(Vector3d(0.6, 0.3, 0.2), Vector3d(1.5, 0.8, 1.3), p));
+  };
+  const medial::OffsetResult out = medial::offset(two, 0.1, opt);
+  const auto dist = check_distance(out.mesh, boxes, 0.1, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9);
+  EXPECT_LE(dist.max_sample_error, opt.tolerance);
+  EXPECT_EQ(check_topology(out.mesh).components.size(), 1u);
+}
+
 TEST(Offset, HollowBoxKeepsItsVoid) {
   // A box with an inner void (inner surface inward-facing): the outward offset grows the outer
   // surface and shrinks the void; the void stays a negative-volume component.
