@@ -26,6 +26,7 @@ struct OffsetArgs {
   int max_depth = 36;
   int threads = 0;
   bool no_simplify = false;
+  bool no_union = false;
   double simplify_share = medial::OffsetOptions{}.simplify_share;
   std::string output;
 };
@@ -113,6 +114,7 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   opt.max_depth = a.max_depth;
   opt.threads = a.threads;
   opt.simplify = !a.no_simplify;
+  opt.merge_overlapping = !a.no_union;
   opt.simplify_share = a.simplify_share;
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
@@ -136,15 +138,16 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   const double seconds_write = since(t_write);
   const medial::OffsetStats& s = r.stats;
   if (!g.quiet) {
-    std::fprintf(stderr,
-                 "vorotet %s: %s at %.6g (%.3g%% of L)%s: %llu triangles, %llu vertices "
-                 "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
-                 name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
-                 s.tube ? ", open input: tube" : "", static_cast<unsigned long long>(s.triangles),
-                 static_cast<unsigned long long>(s.vertices),
-                 static_cast<unsigned long long>(s.crease_cells),
-                 static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(),
-                 since(t_start));
+    std::fprintf(
+        stderr,
+        "vorotet %s: %s at %.6g (%.3g%% of L)%s%s: %llu triangles, %llu vertices "
+        "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
+        name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
+        s.tube ? ", open input: tube" : "",
+        s.merged_objects > 0 ? ", overlapping solids merged into their union" : "",
+        static_cast<unsigned long long>(s.triangles), static_cast<unsigned long long>(s.vertices),
+        static_cast<unsigned long long>(s.crease_cells),
+        static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(), since(t_start));
   }
   Json j;
   j.begin_object();
@@ -158,6 +161,7 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
       .value("resolution", a.resolution)
       .value("max_depth", a.max_depth)
       .value("tube", s.tube)
+      .value("merged_objects", s.merged_objects)
       .value("input_triangles", scene.triangles.size())
       .value("cells", s.cells)
       .value("leaves", s.leaves)
@@ -190,6 +194,9 @@ void add_common(CLI::App* sub, OffsetArgs& a) {
   sub->add_option("--max-depth", a.max_depth,
                   "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 36)");
   sub->add_option("--threads", a.threads, "Worker threads (0: all cores); same output");
+  sub->add_flag("--no-union", a.no_union,
+                "Keep overlapping solids as given (by default they are replaced by their union's "
+                "boundary; with this flag distances also see the walls inside another solid)");
   sub->add_flag("--no-simplify", a.no_simplify,
                 "Keep the grid's triangles (no exact-vertex simplification)");
   sub->add_option("--simplify-share", a.simplify_share,

@@ -26,6 +26,7 @@
 #include "voronoi/defects.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/root_finding.h"
+#include "voronoi/solid_union.h"
 #include "voronoi/tet_grid.h"
 #include "voronoi/threads.h"
 #include "voronoi/winding_number.h"
@@ -1361,9 +1362,17 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
   mesh.release_vertex_status();
 }
 
+/// Several objects are one union: where closed solids overlap, their surfaces inside each
+/// other are no part of it, and distances must not see them (an inward offset would wrap
+/// them). The union's boundary replaces them, unless the options keep the input as given.
+voronoi::SolidUnionResult merge_overlapping(const voronoi::Scene& input,
+                                            const OffsetOptions& options) {
+  return options.merge_overlapping ? voronoi::solid_union(input) : voronoi::SolidUnionResult{};
+}
+
 }  // namespace
 
-OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOptions& options) {
+OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   OffsetResult result;
   auto fail = [&](const std::string& message) {
@@ -1380,7 +1389,14 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
     return fail("resolution must be >= 1 and max_depth in [0, 60]");
   }
-  if (scene.triangles.empty()) return fail("the scene has no triangles");
+  if (input.triangles.empty()) return fail("the scene has no triangles");
+  const voronoi::SolidUnionResult merged = merge_overlapping(input, options);
+  if (!merged.error.ok()) {
+    result.error = merged.error;
+    return result;
+  }
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : input;
+  result.stats.merged_objects = merged.merged_objects;
   const double L = scene.diagonal();
   const SiteSet sites(scene);
   voronoi::DefectOptions dopt;
@@ -1730,14 +1746,24 @@ OffsetResult offset(const voronoi::Scene& scene, double distance, const OffsetOp
   return result;
 }
 
-OffsetResult shell(const voronoi::Scene& scene, double thickness, const OffsetOptions& options) {
+OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
   OffsetResult inner;
   if (!(thickness > 0.0) || !std::isfinite(thickness)) {
     inner.error.status = Status::kInvalidArgument;
     inner.error.message = "the shell thickness must be a finite number > 0";
     return inner;
   }
-  inner = offset(scene, -thickness, options);
+  // The outer surface is the union's too; the inward offset gets the union, merged once.
+  const voronoi::SolidUnionResult merged = merge_overlapping(input, options);
+  if (!merged.error.ok()) {
+    inner.error = merged.error;
+    return inner;
+  }
+  OffsetOptions as_merged = options;
+  as_merged.merge_overlapping = false;
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : input;
+  inner = offset(scene, -thickness, as_merged);
+  inner.stats.merged_objects = merged.merged_objects;
   if (!inner.error.ok()) return inner;
   if (inner.stats.tube) {  // offset() refuses this already; kept for clarity
     inner.error.status = Status::kInvalidArgument;

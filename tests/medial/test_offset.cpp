@@ -289,35 +289,106 @@ TEST(Offset, InwardOffsetSplitsAndOutwardMerges) {
   }
 }
 
-TEST(Offset, OverlappingSolidsTakeTheirSidesFromTheWindingNumber) {
-  // Two boxes that overlap: the input intersects itself, so sides come from the winding number
-  // (cached per grid corner, and inferred from a cell's corner when the two points' distance
-  // balls cover the segment between them). Checked against brute force: the distance to every
-  // triangle and the brute-force winding number, in both directions; outward also against the
-  // union's analytic distance (outside both boxes it is the nearer box's).
+/// Signed distance to the union of the boxes [lo1, hi1] and [lo2, hi2] (analytic): outside
+/// both, the nearer box's distance; inside, minus the distance to the region outside both,
+/// which is the union of the 36 intersections of an outer half-space of one box (x_k <= lo_k or
+/// x_k >= hi_k) with one of the other, each at an exact distance.
+double union_distance(const Vector3d& lo1, const Vector3d& hi1, const Vector3d& lo2,
+                      const Vector3d& hi2, const Vector3d& p) {
+  const double outside = std::min(box_distance(lo1, hi1, p), box_distance(lo2, hi2, p));
+  if (outside >= 0.0) return outside;
+  struct Half {
+    int axis;
+    int dir;  // -1: x <= c, +1: x >= c
+    double c;
+  };
+  auto halves = [](const Vector3d& lo, const Vector3d& hi) {
+    std::vector<Half> h;
+    for (int k = 0; k < 3; ++k) h.insert(h.end(), {{k, -1, lo[k]}, {k, +1, hi[k]}});
+    return h;
+  };
+  auto gap = [&](const Half& h) {  // distance from p to the half-space
+    return std::max(0.0, h.dir > 0 ? h.c - p[h.axis] : p[h.axis] - h.c);
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (const Half& a : halves(lo1, hi1)) {
+    for (const Half& b : halves(lo2, hi2)) {
+      double d;
+      if (a.axis != b.axis) {
+        d = std::hypot(gap(a), gap(b));
+      } else if (a.dir == b.dir) {
+        d = std::max(gap(a), gap(b));
+      } else {  // lower <= x <= upper
+        const double upper = a.dir < 0 ? a.c : b.c, lower = a.dir < 0 ? b.c : a.c;
+        if (lower > upper) continue;
+        d = std::max({0.0, lower - p[a.axis], p[a.axis] - upper});
+      }
+      best = std::min(best, d);
+    }
+  }
+  return -best;
+}
+
+TEST(Offset, OverlappingSolidsAreOneUnion) {
+  // Two boxes that overlap, as two objects: the offsets are the union's (its inward offset one
+  // piece, not wrapped around the walls each box has inside the other). Checked against the
+  // union's analytic signed distance.
+  const Vector3d lo1(0, 0, 0), hi1(1, 1, 1), lo2(0.6, 0.3, 0.2), hi2(1.5, 0.8, 1.3);
   const Scene two =
-      vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                             vorotet_test::box(Vec3(0.6, 0.3, 0.2), Vec3(1.5, 0.8, 1.3))});
+      vorotet_test::combine({vorotet_test::box(lo1, hi1), vorotet_test::box(lo2, hi2)});
+  ASSERT_EQ(two.objects.size(), 2u);
+  medial::OffsetOptions opt;
+  opt.tolerance = 2e-3;
+  const double L = two.diagonal();
+  auto sd = [&](const Vector3d& p) { return union_distance(lo1, hi1, lo2, hi2, p); };
+  for (const double r : {0.1, -0.1}) {
+    const medial::OffsetResult res = medial::offset(two, r, opt);
+    expect_valid_solid(res, r > 0 ? "union outward" : "union inward");
+    EXPECT_EQ(res.stats.merged_objects, 2u);
+    EXPECT_EQ(check_topology(res.mesh).components.size(), 1u) << "r " << r;
+    const auto dist = check_distance(res.mesh, sd, r, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << "r " << r << " at "
+                                           << "vertex " << dist.worst_vertex;
+    EXPECT_LE(dist.max_sample_error, opt.tolerance) << "r " << r;
+  }
+  // The shell's outer surface is the union's too: its volume is the union's minus the inner
+  // offset's (each box's part inside the other counted once).
+  const medial::OffsetResult shell = medial::shell(two, 0.1, opt);
+  ASSERT_TRUE(shell.error.ok()) << shell.error.describe();
+  EXPECT_TRUE(check_topology(shell.mesh).valid_closed_manifold());
+  const double box_union = 1.0 + 0.9 * 0.5 * 1.1 - 0.4 * 0.5 * 0.8;
+  const medial::OffsetResult inner = medial::offset(two, -0.1, opt);
+  EXPECT_NEAR(check_volume(shell.mesh).volume, box_union - check_volume(inner.mesh).volume, 1e-9);
+}
+
+TEST(Offset, OverlappingSolidsAsGivenTakeTheirSidesFromTheWindingNumber) {
+  // The same boxes kept as given: the input intersects itself, so sides come from the winding
+  // number (cached per grid corner, and inferred from a cell's corner when the two points'
+  // distance balls cover the segment between them). Checked against brute force: the distance
+  // to every triangle and the brute-force winding number, in both directions; outward also
+  // against the union's analytic distance (outside both boxes it is the nearer box's).
+  const Vector3d lo1(0, 0, 0), hi1(1, 1, 1), lo2(0.6, 0.3, 0.2), hi2(1.5, 0.8, 1.3);
+  const Scene two =
+      vorotet_test::combine({vorotet_test::box(lo1, hi1), vorotet_test::box(lo2, hi2)});
   const voronoi::SiteSet sites(two);
   ASSERT_EQ(voronoi::analyze_defects(two, sites).sign_method, voronoi::SignMethod::kWindingNumber);
   medial::OffsetOptions opt;
   opt.tolerance = 2e-3;
+  opt.merge_overlapping = false;
   const double L = two.diagonal();
   const BruteSignedDistance brute(two, true);
   for (const double r : {0.1, -0.1}) {
     const medial::OffsetResult res = medial::offset(two, r, opt);
     expect_valid_solid(res, r > 0 ? "overlapping boxes outward" : "overlapping boxes inward");
+    EXPECT_EQ(res.stats.merged_objects, 0u);
     const auto dist = check_distance(res.mesh, brute, r, L);
     EXPECT_LE(dist.max_vertex_error, 1e-9) << "r " << r;
     EXPECT_LE(dist.max_sample_error, opt.tolerance)
         << "r " << r << " at " << dist.worst_sample.transpose();
   }
-  auto boxes = [](const Vector3d& p) {
-    return std::min(box_distance(Vector3d(0, 0, 0), Vector3d(1, 1, 1), p),
-                    box_distance(Vector3d(0.6, 0.3, 0.2), Vector3d(1.5, 0.8, 1.3), p));
-  };
+  auto sd = [&](const Vector3d& p) { return union_distance(lo1, hi1, lo2, hi2, p); };
   const medial::OffsetResult out = medial::offset(two, 0.1, opt);
-  const auto dist = check_distance(out.mesh, boxes, 0.1, L);
+  const auto dist = check_distance(out.mesh, sd, 0.1, L);
   EXPECT_LE(dist.max_vertex_error, 1e-9);
   EXPECT_LE(dist.max_sample_error, opt.tolerance);
   EXPECT_EQ(check_topology(out.mesh).components.size(), 1u);

@@ -25,6 +25,9 @@ struct OffsetOptions {
   int max_depth = 36;  ///< bisections below a base cube's tetrahedra (3 per halving), <= 60
   int threads = 0;     ///< 0: TBB's default; the output never depends on it
   double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
+  /// Replace overlapping closed solids by their union's boundary first (voronoi::solid_union);
+  /// false keeps every triangle, so distances also see the walls inside another solid.
+  bool merge_overlapping = true;
   /// Simplify the mesh with half-edge collapses that keep every remaining vertex exact: each
   /// removed vertex stays within `simplify_share` * tolerance * L of the result (the grid keeps its
   /// own triangles within 0.4 tolerances), sharp creases (see `feature_angle`) lose vertices only
@@ -40,6 +43,8 @@ struct OffsetOptions {
 
 struct OffsetStats {
   bool tube = false;        ///< the input was not closed: |d| = |r| around it
+  /// Overlapping solids replaced by their union's boundary (voronoi::solid_union), 0 if none.
+  std::uint32_t merged_objects = 0;
   std::uint64_t cells = 0;  ///< grid cells (interior and leaves)
   std::uint64_t leaves = 0;
   std::uint64_t surface_cells = 0;     ///< leaves the offset crosses
@@ -70,7 +75,9 @@ struct OffsetResult {
 
 /// The offset of `scene` at signed `distance` (scene units, != 0, finite). Closed solids (every
 /// object closed) are offset outward or inward; otherwise the tube of radius |distance| is
-/// built, and a negative distance fails with kInvalidArgument. Several objects are one union.
+/// built, and a negative distance fails with kInvalidArgument. Several objects are one union:
+/// closed solids that overlap are first replaced by their union's boundary (solid_union), so
+/// their surfaces inside each other play no part.
 OffsetResult offset(const voronoi::Scene& scene, double distance,
                     const OffsetOptions& options = {});
 
