@@ -369,6 +369,7 @@ class Leaf {
       if (!c.exact) fallback_ = true;
     }
     if (best_faults > 0) fallback_ = true;
+    folds_ = (best_faults % 1000000) / 2 > 0;
     out.insert(out.end(), best.begin(), best.end());
   }
 
@@ -430,6 +431,8 @@ class Leaf {
     return false;
   }
   bool fallback() const { return fallback_ || touching_; }
+  /// The triangulation taken has a triangle turned over against the exact offset normal.
+  bool folds() const { return folds_; }
 
  private:
   const Vec3& pos(int i) const { return v_[i].x; }
@@ -743,6 +746,7 @@ class Leaf {
   std::vector<std::uint8_t> faces_;  ///< per item, the tet faces (bit: opposite corner) it is on
   bool touching_ = false;
   bool fallback_ = false;
+  bool folds_ = false;
 };
 
 /// Points by key and grid edges' split points. Each is a function of its key alone (of the
@@ -761,7 +765,7 @@ struct Caches {
 struct LeafMesh {
   std::vector<Item> items;
   std::vector<std::array<int, 3>> tris;
-  bool crossed = false, crease = false, fallback = false;
+  bool crossed = false, crease = false, fallback = false, folds = false;
 };
 
 /// Whether the grid edge (a, b) crosses the offset twice: its corners' f have one sign, their
@@ -854,6 +858,7 @@ void polygonize_piece(const Context& cx, const voronoi::CellView& view, std::uin
   out.crossed = true;
   out.crease = out.crease || leaf.crease();
   out.fallback = out.fallback || leaf.fallback();
+  out.folds = out.folds || leaf.folds();
 }
 
 /// The offset in one leaf (corner sides `sides`): its edges that cross the offset twice are
@@ -1571,6 +1576,10 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
       }
       return flips(c, v.corners[0]->site);
     }
+    // A triangle turned over against the exact offset normal at its centroid (a fold the
+    // leaf's triangulation could not avoid, in crease and fallback cells): refined while the
+    // leaf is larger than the tolerance, smaller folds are within it (docs/offset.md).
+    if (lm.folds && D > 0.1 * tol_abs) return true;
     // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
     // of the tolerance (the simplification may use `simplify_share` more).
     // An edge two triangles share is sampled once (the answer is whether any sample is off).
@@ -1632,7 +1641,7 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
         for (int k = 0; k < 4; ++k) sides[k] = side[v.cell.corner[k]];
         lm.items.clear();
         lm.tris.clear();
-        lm.crossed = lm.crease = lm.fallback = false;
+        lm.crossed = lm.crease = lm.fallback = lm.folds = false;
         polygonize_leaf(cx, v, l, sides, caches, lm);
         if (!lm.crossed) continue;
         ++out.surface;

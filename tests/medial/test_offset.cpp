@@ -439,7 +439,29 @@ TEST(Offset, SameBytesForAnyThreadCount) {
 /// Offsets of CGAL demo meshes at 1% and 5% of L, outward and inward: valid solids, vertices at
 /// the exact distance (exact nearest query), faces within the tolerance except where a cell
 /// cut a crease (fallback cells; bounded by their size, a few tolerances).
-void check_scene(const Scene& s, const std::string& path, double tolerance) {
+/// Faces turned over: the face normal more than 90 degrees from the exact offset normal at the
+/// centroid, sign(d) (c - closest) (zero-area faces and centroids on the input skipped).
+std::size_t turned_over(const medial::TriMesh& mesh, const voronoi::NearestQuery& query) {
+  std::size_t count = 0;
+  for (auto f : mesh.faces()) {
+    std::array<Vector3d, 3> p;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) {
+      const auto& q = mesh.point(v);
+      p[k++] = Vector3d(q[0], q[1], q[2]);
+    }
+    const Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const Vector3d c = (p[0] + p[1] + p[2]) / 3.0;
+    const voronoi::Nearest near = query.nearest(c);
+    const Vector3d g = (near.signed_distance < 0.0 ? -1.0 : 1.0) * (c - near.closest);
+    if (n.squaredNorm() > 0.0 && g.squaredNorm() > 0.0 && n.dot(g) < 0.0) ++count;
+  }
+  return count;
+}
+
+/// `max_turned_over`: faces allowed to turn over (turned_over), per offset.
+void check_scene(const Scene& s, const std::string& path, double tolerance,
+                 std::size_t max_turned_over = std::numeric_limits<std::size_t>::max()) {
   const double L = s.diagonal();
   const voronoi::SiteSet sites(s);
   const voronoi::NearestQuery query(sites, voronoi::analyze_defects(s, sites).sign_method);
@@ -470,32 +492,38 @@ void check_scene(const Scene& s, const std::string& path, double tolerance) {
     const auto dist = check_distance(res.mesh, d, f * L, L);
     EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
     EXPECT_LE(dist.max_sample_error, 4 * tolerance) << what;
+    const std::size_t over = turned_over(res.mesh, query);
+    EXPECT_LE(over, max_turned_over) << what;
     std::printf(
-        "%s: %zu triangles, %llu fallback cells, max sample error %.3g L (tolerance %.3g)\n",
+        "%s: %zu triangles, %llu fallback cells, max sample error %.3g L (tolerance %.3g), "
+        "%zu faces turned over\n",
         what.c_str(), static_cast<std::size_t>(res.mesh.n_faces()),
-        static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error,
-        tolerance);
+        static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error, tolerance,
+        over);
   }
 }
 
-void check_demo(const std::string& path, double tolerance) {
+void check_demo(const std::string& path, double tolerance,
+                std::size_t max_turned_over = std::numeric_limits<std::size_t>::max()) {
   const auto rr = voronoi::read_scene(std::vector<std::string>{path});
   ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
-  check_scene(rr.scene, path, tolerance);
+  check_scene(rr.scene, path, tolerance, max_turned_over);
 }
 
 TEST(Offset, DemoMeshStar) {
   const auto paths = vorotet_test::demo_meshes({"star"});
   if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
-  check_demo(paths[0], 4e-3);
+  check_demo(paths[0], 4e-3, 0);  // no face turned over (5 at -1% and 2 at -5% before session 10)
 }
 
 // CAD meshes with creases meeting at many angles (part, dragknob): every offset valid, vertices
-// exact, samples within 4 tolerances. CI runs this in Release only (label `release`).
+// exact, samples within 4 tolerances, no face turned over (before folds were refined, session
+// 10: 1, 1, 8, 3 on part and 0, 0, 21, 1 on dragknob at +1%, +5%, -1%, -5%). CI runs this in
+// Release only (label `release`).
 TEST(OffsetRelease, PartAndDragknob) {
   const auto paths = vorotet_test::demo_meshes({"part", "dragknob"});
   if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
-  for (const auto& p : paths) check_demo(p, 1e-3);
+  for (const auto& p : paths) check_demo(p, 1e-3, 0);
 }
 
 TEST(OffsetSlow, DemoMeshes) {
