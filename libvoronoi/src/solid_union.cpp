@@ -120,6 +120,20 @@ SolidUnionResult solid_union(const Scene& scene) {
 
   std::vector<std::vector<std::uint32_t>> members(n);
   for (std::uint32_t i = 0; i < n; ++i) members[groups.find(i)].push_back(i);
+  // A shell that is no solid (a void, an open surface) near a group may be what separates
+  // its members (a ball in a hollow box's void lies inside the outer shell, yet not in the
+  // material): such groups stay as given, and the winding number decides there.
+  for (auto& g : members) {
+    bool blocked = false;
+    for (std::size_t i = 0; i < n && !blocked && g.size() >= 2; ++i) {
+      if (solid[i] || !near[i]) continue;
+      for (std::uint32_t m : g) blocked = blocked || CGAL::do_overlap(shells[i].box, shells[m].box);
+    }
+    if (blocked) g.clear();
+  }
+  if (std::none_of(members.begin(), members.end(), [](const auto& g) { return g.size() >= 2; })) {
+    return result;
+  }
   Scene out;
   out.files = scene.files;
   auto append_object = [&](Object o, auto&& add_triangles) {

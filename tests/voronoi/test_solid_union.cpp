@@ -89,6 +89,11 @@ TEST(SolidUnion, VoidsOpenSurfacesAndOtherShellsAreKept) {
   ASSERT_TRUE(r.error.ok()) << r.error.describe();
   EXPECT_EQ(r.merged_objects, 0u);
 
+  // A box floating in the hollow box's void: inside the outer shell, yet not in the material.
+  r = solid_union(combine({one, box(Vec3(0.4, 0.4, 0.4), Vec3(0.6, 0.6, 0.6))}));
+  ASSERT_TRUE(r.error.ok()) << r.error.describe();
+  EXPECT_EQ(r.merged_objects, 0u);
+
   Scene grid = vorotet_test::open_grid(3, 2.0);  // z = 0, crossing the box below
   const Scene crossed = combine({box(Vec3(0.5, 0.5, -0.5), Vec3(1.5, 1.5, 0.5)), grid});
   r = solid_union(crossed);

@@ -27,7 +27,9 @@ struct SolidUnionResult {
 /// vertices rounded to doubles). Every other shell stays in its object, in file order, after
 /// the unions. A union is named after its members' objects ("a+b"); its triangles' sources are
 /// the first member's file with face -1. On failure (CGAL refuses a union) error names the two
-/// objects. A void (an inward-facing shell) is no solid and stays.
+/// objects. A void (an inward-facing shell) is no solid and stays; a group with a shell that is
+/// no solid (a void, an open surface) near one of its members stays as given, since that shell
+/// may separate them (a ball inside a hollow part's void).
 /// Cost: O(n log n) for the overlap tests, plus the corefinement of the overlapping groups.
 SolidUnionResult solid_union(const Scene& scene);
 
