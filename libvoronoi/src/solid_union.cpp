@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <map>
@@ -90,13 +91,19 @@ SolidUnionResult solid_union(const Scene& scene) {
   const std::vector<Shell> shells = shells_of(scene);
   const std::size_t n = shells.size();
   if (n < 2) return result;
-  // Only shells whose boxes meet another's can overlap it: the others cost nothing more.
+  // Only shells whose boxes meet another's can overlap it: the others cost nothing more
+  // (CGAL's box sweep, so a soup of many small shells stays O(n log n)).
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+  std::vector<Box> boxes;
+  boxes.reserve(n);
+  for (std::uint32_t i = 0; i < n; ++i) boxes.emplace_back(shells[i].box, i);
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+    pairs.push_back(std::minmax(a.info(), b.info()));
+  });
+  std::sort(pairs.begin(), pairs.end());  // the sweep's order is not ours to rely on
   std::vector<char> near(n, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      if (CGAL::do_overlap(shells[i].box, shells[j].box)) near[i] = near[j] = 1;
-    }
-  }
+  for (const auto& [i, j] : pairs) near[i] = near[j] = 1;
   std::vector<Mesh> meshes(n);
   std::vector<char> solid(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -105,15 +112,13 @@ SolidUnionResult solid_union(const Scene& scene) {
   // Groups of overlapping solids (surfaces crossing, or one inside the other).
   UnionFind groups(n);
   bool any = false;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n && solid[i]; ++j) {
-      if (!solid[j] || !CGAL::do_overlap(shells[i].box, shells[j].box)) continue;
-      if (PMP::do_intersect(meshes[i], meshes[j],
-                            CGAL::parameters::do_overlap_test_of_bounded_sides(true),
-                            CGAL::parameters::do_overlap_test_of_bounded_sides(true))) {
-        groups.unite(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
-        any = true;
-      }
+  for (const auto& [i, j] : pairs) {
+    if (!solid[i] || !solid[j]) continue;
+    if (PMP::do_intersect(meshes[i], meshes[j],
+                          CGAL::parameters::do_overlap_test_of_bounded_sides(true),
+                          CGAL::parameters::do_overlap_test_of_bounded_sides(true))) {
+      groups.unite(i, j);
+      any = true;
     }
   }
   if (!any) return result;
@@ -123,13 +128,8 @@ SolidUnionResult solid_union(const Scene& scene) {
   // A shell that is no solid (a void, an open surface) near a group may be what separates
   // its members (a ball in a hollow box's void lies inside the outer shell, yet not in the
   // material): such groups stay as given, and the winding number decides there.
-  for (auto& g : members) {
-    bool blocked = false;
-    for (std::size_t i = 0; i < n && !blocked && g.size() >= 2; ++i) {
-      if (solid[i] || !near[i]) continue;
-      for (std::uint32_t m : g) blocked = blocked || CGAL::do_overlap(shells[i].box, shells[m].box);
-    }
-    if (blocked) g.clear();
+  for (const auto& [i, j] : pairs) {
+    if (solid[i] != solid[j]) members[groups.find(solid[i] ? i : j)].clear();
   }
   if (std::none_of(members.begin(), members.end(), [](const auto& g) { return g.size() >= 2; })) {
     return result;
