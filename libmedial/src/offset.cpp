@@ -169,7 +169,9 @@ class Context {
   int side(const Corner& c) const { return side(c.position, c.site, c.closest, c.sq_distance); }
   /// The same, where points of known side may answer first: when the balls around x and a
   /// point v, radii their distances to the input, cover the segment (|x - v| < d(x) + d(v)),
-  /// the segment misses the input and a closed input's winding number is constant along it.
+  /// the segment misses the input, and the winding number of a closed, consistently oriented
+  /// input (an integer off the surface) is constant along it; for other inputs, whose winding
+  /// number may cross 1/2 off the surface, x gets the side of the nearby corner.
   /// Only with the winding number (a pseudonormal costs less than this test); `known` are the
   /// cell's own corners, so the answer is a function of the cell and x.
   int side(const Vec3& x, SiteId site, const Vec3& closest, double sq,
@@ -1578,7 +1580,7 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
     }
     // A triangle turned over against the exact offset normal at its centroid (a fold the
     // leaf's triangulation could not avoid, in crease and fallback cells): refined while the
-    // leaf is larger than the tolerance, smaller folds are within it (docs/offset.md).
+    // leaf's longest edge exceeds 0.1 tolerances, smaller folds stay (docs/offset.md).
     if (lm.folds && D > 0.1 * tol_abs) return true;
     // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
     // of the tolerance (the simplification may use `simplify_share` more).
