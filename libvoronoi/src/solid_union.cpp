@@ -3,7 +3,6 @@
 #include "voronoi/solid_union.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -13,7 +12,6 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
 
 #include "voronoi/union_find.h"
 
@@ -148,10 +146,11 @@ SolidUnionResult solid_union(const Scene& scene) {
   for (std::uint32_t root = 0; root < n; ++root) {
     const auto& g = members[root];
     if (g.size() < 2) continue;
-    Mesh u = meshes[g[0]];
+    // Corefinement refines its inputs: the members' meshes are not needed afterwards.
+    Mesh u = std::move(meshes[g[0]]);
     std::string name = scene.objects[shells[g[0]].object].name;
     for (std::size_t k = 1; k < g.size(); ++k) {
-      Mesh next = meshes[g[k]];
+      Mesh next = std::move(meshes[g[k]]);
       Mesh joined;
       const std::string& other = scene.objects[shells[g[k]].object].name;
       if (!PMP::corefine_and_compute_union(u, next, joined)) {
@@ -190,15 +189,18 @@ SolidUnionResult solid_union(const Scene& scene) {
     result.merged_objects += static_cast<std::uint32_t>(g.size());
     ++result.groups;
   }
-  // Every object's remaining shells, as that object.
-  for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+  // Every object's remaining shells, as that object (shells_of lists them object by object).
+  for (std::size_t first = 0; first < n;) {
+    const std::uint32_t o = shells[first].object;
     const Object& src = scene.objects[o];
     std::vector<std::uint32_t> kept;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (shells[i].object == o && !merged[i]) {
+    std::size_t i = first;
+    for (; i < n && shells[i].object == o; ++i) {
+      if (!merged[i]) {
         kept.insert(kept.end(), shells[i].triangles.begin(), shells[i].triangles.end());
       }
     }
+    first = i;
     if (kept.empty()) continue;
     std::sort(kept.begin(), kept.end());  // the file's order
     append_object(src, [&] {
