@@ -1532,7 +1532,7 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
     if (touching && tube) return true;
     // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
     std::array<Vert, 4> known;
-    for (int k = 0; k < 4 && touching; ++k) {
+    for (int k = 0; k < 4 && touching && cache_sides; ++k) {  // read with winding numbers only
       known[k].x = v.corners[k]->position;
       known[k].side = sides[k];
       known[k].f = sides[k] * std::sqrt(v.corners[k]->sq_distance) - cx.r;
