@@ -34,27 +34,39 @@ using vorotet_test::check_volume;
 
 /// Signed distance to a scene by brute force: every triangle, and the brute-force winding
 /// number for the side (no part of the engine).
+/// Distance to the input triangles by brute force, signed (negative inside) by the brute-force
+/// winding number, or for a convex solid by its faces' planes (outside iff in front of one: the
+/// same sign at a fraction of the cost), or unsigned.
+enum class Sign { kNone, kWindingNumber, kConvex };
 class BruteSignedDistance {
  public:
-  BruteSignedDistance(const Scene& scene, bool is_signed)
-      : scene_(scene), sites_(scene), signed_(is_signed) {}
+  BruteSignedDistance(const Scene& scene, Sign sign) : scene_(scene), sites_(scene), sign_(sign) {}
   double operator()(const Vector3d& p) const {
     double best = std::numeric_limits<double>::infinity();
+    bool in_front = false;
     for (const auto& t : scene_.triangles) {
-      best =
-          std::min(best, voronoi::closest_on_triangle(p, scene_.vertices[t[0]],
-                                                      scene_.vertices[t[1]], scene_.vertices[t[2]])
-                             .sq_distance);
+      const Vec3& a = scene_.vertices[t[0]];
+      const Vec3& b = scene_.vertices[t[1]];
+      const Vec3& c = scene_.vertices[t[2]];
+      best = std::min(best, voronoi::closest_on_triangle(p, a, b, c).sq_distance);
+      in_front = in_front || (b - a).cross(c - a).dot(p - a) > 0.0;
     }
     const double d = std::sqrt(best);
-    if (!signed_) return d;
+    switch (sign_) {
+      case Sign::kNone:
+        return d;
+      case Sign::kConvex:
+        return in_front ? d : -d;
+      case Sign::kWindingNumber:
+        break;
+    }
     return voronoi::winding_number_brute_force(sites_, p) >= 0.5 ? -d : d;
   }
 
  private:
   const Scene& scene_;
   voronoi::SiteSet sites_;
-  bool signed_;
+  Sign sign_;
 };
 
 /// Signed distance to the box [lo, hi] (analytic).
@@ -161,7 +173,7 @@ TEST(Offset, PointIsASphere) {
   ASSERT_TRUE(res.error.ok()) << res.error.describe();
   EXPECT_TRUE(res.stats.tube);
   expect_valid_solid(res, "tube of a tiny triangle");
-  const BruteSignedDistance d(tri, false);
+  const BruteSignedDistance d(tri, Sign::kNone);
   const auto dist = check_distance(res.mesh, std::cref(d), r, 2 * r);
   EXPECT_LE(dist.max_vertex_error, 1e-9);
 }
@@ -175,7 +187,7 @@ TEST(Offset, SphereOffsetsToALargerSphere) {
   expect_valid_solid(res, "sphere outward");
   // Against the input triangles (exact) and against the sphere R0 + r (within the input's own
   // chord error, at most 1 - cos(pi / 8) of R0).
-  const BruteSignedDistance d(s, true);
+  const BruteSignedDistance d(s, Sign::kConvex);  // the uv sphere is convex
   vorotet_test::DistanceOptions coarse;
   coarse.grid = 2;  // corners, edge midpoints and the grid points: the brute force is the cost
   const auto exact = check_distance(res.mesh, std::cref(d), r, L, coarse);
@@ -205,7 +217,7 @@ TEST(Offset, LBracketOutwardHasACreaseAlongTheConcaveEdge) {
   medial::OffsetOptions opt;
   const medial::OffsetResult res = medial::offset(s, r, opt);
   expect_valid_solid(res, "l_bracket outward");
-  const BruteSignedDistance d(s, true);
+  const BruteSignedDistance d(s, Sign::kWindingNumber);
   const auto dist = check_distance(res.mesh, std::cref(d), r, L);
   EXPECT_LE(dist.max_vertex_error, 1e-9);
   EXPECT_LE(dist.max_sample_error, opt.tolerance);
@@ -240,7 +252,7 @@ TEST(Offset, LBracketInward) {
   const double L = s.diagonal(), r = -0.2;
   const medial::OffsetResult res = medial::offset(s, r);
   expect_valid_solid(res, "l_bracket inward");
-  const BruteSignedDistance d(s, true);
+  const BruteSignedDistance d(s, Sign::kWindingNumber);
   const auto dist = check_distance(res.mesh, std::cref(d), r, L);
   EXPECT_LE(dist.max_vertex_error, 1e-9);
   EXPECT_LE(dist.max_sample_error, 1e-3) << "at " << dist.worst_sample.transpose();
@@ -252,7 +264,7 @@ TEST(Offset, OpenSurfaceGetsATube) {
   const medial::OffsetResult res = medial::offset(grid, r);
   expect_valid_solid(res, "tube around an open grid");
   EXPECT_TRUE(res.stats.tube);
-  const BruteSignedDistance d(grid, false);
+  const BruteSignedDistance d(grid, Sign::kNone);
   const auto dist = check_distance(res.mesh, std::cref(d), r, L);
   EXPECT_LE(dist.max_vertex_error, 1e-9);
   EXPECT_LE(dist.max_sample_error, 1e-3);
@@ -376,7 +388,7 @@ TEST(Offset, OverlappingSolidsAsGivenTakeTheirSidesFromTheWindingNumber) {
   opt.tolerance = 2e-3;
   opt.merge_overlapping = false;
   const double L = two.diagonal();
-  const BruteSignedDistance brute(two, true);
+  const BruteSignedDistance brute(two, Sign::kWindingNumber);
   for (const double r : {0.1, -0.1}) {
     const medial::OffsetResult res = medial::offset(two, r, opt);
     expect_valid_solid(res, r > 0 ? "overlapping boxes outward" : "overlapping boxes inward");
