@@ -8,10 +8,15 @@
 //            512, band |r|/h + 2 voxels on the offset's side, OpenVDB's default 3 on the other),
 //            then volumeToMesh at isovalue r, adaptivity 0, quads split into two triangles.
 //            1 thread. L/512 is skipped when the L/256 run, scaled by 8 (the band's voxel count
-//            grows ~8x per halving of h), predicts more than 120 s or 2 GiB. Then once more at
+//            grows ~8x per halving of h), predicts more than 120 s or 6 GiB. Then once more at
 //            the voxel size of ours' max face error (the issue's "at equal max face-sample
-//            error"): L/N' with N' = N err_N / err_ours rounded to a multiple of 8, N the finest
-//            run (OpenVDB's error is about proportional to h), within the same limits.
+//            error"): L/N' with N' = N err_N / err_ours rounded up to a multiple of 8, N the
+//            finest run (OpenVDB's error is about proportional to h), within the same limits
+//            (6 GiB); again from that run while its error is more than 5% above ours' (3 runs
+//            at most).
+// Sweep: ours at tolerances 5e-4 and 2.5e-4 L (--sweep-tolerances) on fandisk and armadillo
+// (--sweep-meshes) at r = +1%, each against OpenVDB at its face error (matched as above, from the
+// default tolerance's matched run): how both scale with the accuracy asked for.
 //   cgal     CGAL::alpha_wrap_3 with alpha = r/5 and offset = r, outward only (an approximate
 //            offset: its vertices lie near distance r but it is not built to be one). Its runs
 //            are cut after --cgal-cap seconds (150) and reported as a timeout.
@@ -86,7 +91,7 @@ using vorotet_bench::Stopwatch;
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kRepeatWindow = 30.0;    // seconds: no further run past this since the first
 constexpr double kVdbMaxSeconds = 120.0;  // skip OpenVDB L/512 past these predictions
-constexpr double kVdbMaxBytes = 2.0 * 1024 * kMiB;
+constexpr double kVdbMaxBytes = 6.0 * 1024 * kMiB;
 constexpr double kMtMaxSeconds = 20.0;  // all-threads runs only after 1-thread runs this fast
 constexpr int kChildKill = 1800;  // seconds: `timeout` for any child (a hang, not a measurement)
 
@@ -97,6 +102,10 @@ struct Options {
   std::vector<std::string> meshes;
   std::vector<double> distances;  // relative to L, signed
   std::vector<int> voxels;        // N of h = L/N for OpenVDB
+  // Tolerance sweep: ours at these tolerances on these meshes at r = +1%, each against OpenVDB
+  // at its face error.
+  std::vector<double> sweep_tolerances;
+  std::vector<std::string> sweep_meshes;
   bool no_publish = false;
   std::string doc;
   // Shared with children.
@@ -106,8 +115,9 @@ struct Options {
   // Child.
   std::string one;  // method of this child
   std::string mesh;
-  double distance = 0.0;  // relative to L
-  int n = 0;              // OpenVDB: h = L / n
+  double distance = 0.0;    // relative to L
+  double tolerance = 1e-3;  // ours: OffsetOptions::tolerance
+  int n = 0;                // OpenVDB: h = L / n
   int threads = 1;
   bool no_eval = false;
 };
@@ -168,10 +178,11 @@ struct Measure {
 };
 
 /// Ours: medial::offset. On failure, `error` holds the library's message and the soup is empty.
-Soup run_ours(const Scene& scene, double r, int threads, Measure& m, medial::OffsetStats& stats,
-              std::string& error) {
+Soup run_ours(const Scene& scene, double r, double tolerance, int threads, Measure& m,
+              medial::OffsetStats& stats, std::string& error) {
   medial::OffsetOptions opt;
   opt.threads = threads;
+  opt.tolerance = tolerance;
   const Stopwatch w;
   const medial::OffsetResult res = medial::offset(scene, r, opt);
   m = {w.seconds(), vorotet_bench::peak_rss_bytes()};
@@ -401,7 +412,7 @@ int run_child(const Options& o) {
       soup = Soup{};  // the previous run's output must not count towards this run's peak
       Measure m;
       if (o.one == "ours") {
-        soup = run_ours(scene, r, o.threads, m, stats, error);
+        soup = run_ours(scene, r, o.tolerance, o.threads, m, stats, error);
       } else if (o.one == "openvdb") {
         soup = run_openvdb(scene, r, L / o.n, m, active_voxels);
       } else if (o.one == "cgal") {
@@ -462,14 +473,16 @@ struct Result {
 };
 
 Result run_config(const Options& o, const std::string& method, const std::string& mesh,
-                  double distance, int n, int threads, bool eval) {
+                  double distance, int n, int threads, bool eval, double tolerance = 1e-3) {
   std::ostringstream cmd;
   cmd << "timeout " << kChildKill << " " << shell_quote(vorotet_bench::self_exe("bench_offset"))
       << " --one " << method << " --mesh " << shell_quote(mesh) << " --distance "
       << num(distance, 17) << " --n " << n << " --threads " << threads << " --repeats " << o.repeats
       << " --cgal-cap " << o.cgal_cap << " --max-faces " << o.max_faces << " --data "
-      << shell_quote(o.data_dir) << (eval ? "" : " --no-eval");
+      << shell_quote(o.data_dir) << " --tolerance " << num(tolerance, 17)
+      << (eval ? "" : " --no-eval");
   std::cerr << "  " << mesh << " r=" << num(100 * distance, 3) << "% " << method
+            << (method == "ours" && tolerance != 1e-3 ? " tol=" + num(tolerance, 3) : "")
             << (method == "openvdb" ? " L/" + std::to_string(n) : "") << " threads=" << threads
             << " ... " << std::flush;
   Stopwatch w;
@@ -490,14 +503,34 @@ Result run_config(const Options& o, const std::string& method, const std::string
   return res;
 }
 
-/// One case: a mesh at one signed relative distance.
+std::string join_numbers(const std::vector<double>& v) {
+  std::string out;
+  for (double x : v) out += (out.empty() ? "" : ", ") + num(x, 3);
+  return out;
+}
+std::string join_words(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+std::string percent(double rel) { return (rel > 0 ? "+" : "") + num(100 * rel, 3) + "%"; }
+
+/// One case: a mesh at one signed relative distance, ours at one tolerance.
 struct Case {
   std::string mesh;
-  double distance = 0.0;  // relative to L
+  double distance = 0.0;    // relative to L
+  double tolerance = 1e-3;  // of ours
   Result ours, ours_mt, cgal;
   std::map<int, Result> vdb, vdb_mt;  // by N
   int matched = 0;                    // the N run to match ours' max face error (0: none)
+  std::vector<int> attempts;          // earlier runs towards it, whose error was above ours'
 };
+
+/// "+1%", or "+1%, tol 0.0005" for ours at a tolerance other than the default.
+std::string case_label(const Case& c) {
+  return percent(c.distance) + (c.tolerance != 1e-3 ? ", tol " + num(c.tolerance, 3) : "");
+}
 
 std::string cell(const Result& r, const std::string& key, int digits = 3) {
   if (!r.state.empty()) return r.state.rfind("skipped", 0) == 0 ? "skipped" : r.state;
@@ -510,8 +543,6 @@ std::string mib(const Result& r) {
   const double b = get_number(r.rec, "peak_rss");
   return r.state.empty() && !std::isnan(b) ? num(b / kMiB, 4) : cell(r, "peak_rss");
 }
-
-std::string percent(double rel) { return (rel > 0 ? "+" : "") + num(100 * rel, 3) + "%"; }
 
 std::string report(const Options& o, const std::vector<Case>& cases, const std::string& command,
                    const std::vector<std::string>& mesh_info, const std::string& load_start,
@@ -538,8 +569,10 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "set, voxel size h = L/N, band |r|/h + 2 voxels on the offset's side and 3 on the "
         "other, double index-space vertices) + `volumeToMesh(grid, ..., isovalue r, adaptivity "
         "0)`, quads split into 2 triangles; N = 128, 256, 512 and the N' that matches ours' max "
-        "face error (N' = N err_N / err_ours for the finest N run, a multiple of 8: OpenVDB's "
-        "error is about proportional to h; marked \"ours' face err\"). CGAL: `alpha_wrap_3(points, "
+        "face error (N' = N err_N / err_ours from the finest N run, rounded up to a multiple of 8: "
+        "OpenVDB's error is about proportional to h; taken again from that run while its error "
+        "is more than 5% above ours', at most 3 runs; marked \"ours' face err\"). CGAL: "
+        "`alpha_wrap_3(points, "
         "faces, alpha = r/5, "
         "offset = r)` on the input triangles, outward only (an approximation of the offset, the "
         "peer the issue names), cut after "
@@ -560,7 +593,16 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "medial::offset returned an error (message in the notes). \"empty output\": no "
         "triangles (an inward offset deeper than half the part's thickness is empty). \""
      << T << "t s\" shows \"not run\" when the 1-thread run took more than " << kMtMaxSeconds
-     << " s.\n\n";
+     << " s.\n";
+  if (!o.sweep_tolerances.empty() && !o.sweep_meshes.empty() && o.sweep_meshes[0] != "none") {
+    md << "- Tolerance sweep (rows \"tol ...\"): ours at the tolerances "
+       << join_numbers(o.sweep_tolerances) << " L on " << join_words(o.sweep_meshes)
+       << " at r = +1%, each against OpenVDB at its face error (matched as above, starting from "
+          "the default tolerance's matched run). Ours' grid cells grow about as 1/tolerance "
+          "(curvature sets the cell size h ~ sqrt(tolerance)), OpenVDB's band voxels as "
+          "1/tolerance^3 (h ~ tolerance, the band |r|/h voxels thick).\n";
+  }
+  md << "\n";
   md << "Meshes:\n\n| mesh | triangles | L | source |\n|---|---:|---:|---|\n";
   for (const auto& line : mesh_info) md << line << "\n";
   md << "\n";
@@ -578,7 +620,7 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
       if (get_number(r.rec, "flipped", 0) > 0) {
         note += (note.empty() ? "" : "; ") + cell(r, "flipped", 9) + " faces > 90°";
       }
-      md << "| " << c.mesh << " | " << percent(c.distance) << " | " << method << " | "
+      md << "| " << c.mesh << " | " << case_label(c) << " | " << method << " | "
          << cell(r, "seconds") << " | " << cell(mt, "seconds") << " | " << cell(r, "triangles", 9)
          << " | " << cell(r, "eval_faces", 9) << " | " << cell(r, "vertex_err", 2) << " | "
          << cell(r, "face_err", 2) << " | " << cell(r, "normal_max", 3) << " | "
@@ -606,12 +648,15 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         vnote = cell(r, "active_voxels", 9) + " active voxels";
       }
       if (n == c.matched) vnote += "; voxel size matched to ours' face error";
+      if (std::find(c.attempts.begin(), c.attempts.end(), n) != c.attempts.end()) {
+        vnote += "; a step of the match to ours' face error";
+      }
       row("OpenVDB L/" + std::to_string(n), r, c.vdb_mt.count(n) ? c.vdb_mt.at(n) : Result{},
           vnote);
     }
     Result sequential;  // alpha_wrap_3 runs on one thread
     sequential.state = "—";
-    if (c.distance > 0) row("CGAL alpha wrap", c.cgal, sequential, "");
+    if (c.distance > 0 && c.tolerance == 1e-3) row("CGAL alpha wrap", c.cgal, sequential, "");
   }
   md << "\n";
 
@@ -638,8 +683,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
     for (const auto& [n, r] : c.vdb) {
       if (!r.state.empty()) continue;
       if (!ours_missing.empty()) {
-        md << "| " << c.mesh << " | " << percent(c.distance) << " | L/" << n << " | "
-           << ours_missing << " | — | — | — | — |\n";
+        md << "| " << c.mesh << " | " << case_label(c) << " | L/" << n << " | " << ours_missing
+           << " | — | — | — | — |\n";
         continue;
       }
       const Record empty;
@@ -653,7 +698,7 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
       } else if (!std::isnan(ve) && va == 0) {
         vertex_ratio = "∞ (ours 0)";
       }
-      md << "| " << c.mesh << " | " << percent(c.distance) << " | L/" << n
+      md << "| " << c.mesh << " | " << case_label(c) << " | L/" << n
          << (n == c.matched ? " (ours' face err)" : "") << " | "
          << ratio(get_number(r.rec, "seconds"), get_number(a, "seconds")) << " | "
          << ratio(get_number(vmt, "seconds"), get_number(amt, "seconds")) << " | "
@@ -705,61 +750,112 @@ int run_parent(const Options& o, const std::string& command) {
     mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
                         num(scene.diagonal(), 4) + " | " + source + " |");
     std::cerr << m << ":\n";
+    // OpenVDB at L/n predicted from its run r at L/from, scaled by (n/from)^3 (the band's voxel
+    // count); "" when within the limits, else why it is skipped.
+    auto too_costly = [&](const Result& r, int from, int n) -> std::string {
+      const double f = std::pow(double(n) / from, 3);
+      const double s = f * get_number(r.rec, "seconds");
+      const double b = f * (get_number(r.rec, "peak_rss") - get_number(r.rec, "rss_before"));
+      if (s <= kVdbMaxSeconds && b <= kVdbMaxBytes) return "";
+      return "L/" + std::to_string(from) + " predicts " + num(s, 3) + " s, " +
+             num(b / (1024 * kMiB), 3) + " GiB";
+    };
+    auto run_vdb = [&](Case& c, int n) {
+      c.vdb[n] = run_config(o, "openvdb", m, c.distance, n, 1, true);
+      c.vdb_mt[n] = all_threads(
+          c.vdb[n], [&] { return run_config(o, "openvdb", m, c.distance, n, T, false); });
+    };
+    // At equal max face error (the issue's terms), from OpenVDB's run r at L/from: its error is
+    // about proportional to its voxel size, so L/N' with N' = from err_from / err_ours (rounded
+    // up to a multiple of 8) matches ours. Not quite (armadillo -1%: L/664 from L/512 came out
+    // at 1.7x ours' error), so while the last run's error is more than 5% off ours' the step is
+    // taken again from it (3 runs at most). The match is the coarsest run within 5% above ours'
+    // error or below it (else the finest run): OpenVDB at its fastest without being less
+    // accurate than ours.
+    auto match = [&](Case& c, int from, Result r) {
+      const double ours_err = get_number(c.ours.rec, "face_err");
+      if (o.quick || !c.ours.state.empty() || !(ours_err > 0) || !r.state.empty()) return;
+      std::vector<int> made;                         // N of the runs made here
+      const int own = c.vdb.count(from) ? from : 0;  // `from` when it is c's own run
+      for (int k = 0; k < 3; ++k) {
+        const double err = get_number(r.rec, "face_err");
+        if (!(err > 0) || (std::abs(err / ours_err - 1.0) <= 0.05 && (own || !made.empty()))) {
+          break;
+        }
+        const int n = 8 * static_cast<int>(std::ceil(from * err / ours_err / 8.0));
+        if (n == own || std::find(made.begin(), made.end(), n) != made.end()) break;
+        if (const std::string why = too_costly(r, from, n); !why.empty()) {
+          notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
+                          m + " at r = " + case_label(c) + ": " + why);
+          break;
+        }
+        run_vdb(c, n);
+        if (!c.vdb.at(n).state.empty()) break;
+        made.push_back(n);
+        from = n;
+        r = c.vdb.at(n);
+      }
+      auto err_of = [&](int n) { return get_number(c.vdb.at(n).rec, "face_err"); };
+      std::vector<int> runs = made;
+      if (own) runs.push_back(own);
+      std::sort(runs.begin(), runs.end());
+      for (int n : runs) {
+        if (c.matched == 0 && err_of(n) <= 1.05 * ours_err) c.matched = n;
+      }
+      if (c.matched == 0 && !runs.empty()) c.matched = runs.back();
+      for (int n : made) {
+        if (n != c.matched) c.attempts.push_back(n);
+      }
+    };
     for (double d : o.distances) {
       Case c;
       c.mesh = m;
       c.distance = d;
       c.ours = run_config(o, "ours", m, d, 0, 1, true);
       c.ours_mt = all_threads(c.ours, [&] { return run_config(o, "ours", m, d, 0, T, false); });
-      // OpenVDB at L/n predicted from its run at L/from, scaled by (n/from)^3 (the band's voxel
-      // count); "" when within the limits, else why it is skipped.
-      auto too_costly = [&](int from, int n) -> std::string {
-        const Result& r = c.vdb.at(from);
-        const double f = std::pow(double(n) / from, 3);
-        const double s = f * get_number(r.rec, "seconds");
-        const double b = f * (get_number(r.rec, "peak_rss") - get_number(r.rec, "rss_before"));
-        if (s <= kVdbMaxSeconds && b <= kVdbMaxBytes) return "";
-        return "L/" + std::to_string(from) + " predicts " + num(s, 3) + " s, " +
-               num(b / (1024 * kMiB), 3) + " GiB";
-      };
       for (int n : o.voxels) {
         // L/n with n > 256 only when the L/256 run predicts it within the limits.
         const auto coarse = c.vdb.find(256);
         if (n > 256 && coarse != c.vdb.end() && coarse->second.state.empty()) {
-          if (const std::string why = too_costly(256, n); !why.empty()) {
+          if (const std::string why = too_costly(coarse->second, 256, n); !why.empty()) {
             c.vdb[n].state = "skipped: " + why;
             notes.push_back("OpenVDB L/" + std::to_string(n) + " skipped for " + m +
                             " at r = " + percent(d) + ": " + c.vdb[n].state.substr(9));
             continue;
           }
         }
-        c.vdb[n] = run_config(o, "openvdb", m, d, n, 1, true);
-        c.vdb_mt[n] =
-            all_threads(c.vdb[n], [&] { return run_config(o, "openvdb", m, d, n, T, false); });
+        run_vdb(c, n);
       }
-      // At equal max face error (the issue's terms): OpenVDB's error is about proportional to
-      // its voxel size, so L/N' with N' = N err_N / err_ours (N its finest run) matches ours.
-      const double ours_err = get_number(c.ours.rec, "face_err");
-      int fine = 0;
+      int fine = 0;  // the finest evaluated run
       for (const auto& [n, r] : c.vdb) {
         if (r.state.empty() && !std::isnan(get_number(r.rec, "face_err"))) fine = n;
       }
-      if (!o.quick && c.ours.state.empty() && ours_err > 0 && fine > 0) {
-        const double fine_err = get_number(c.vdb.at(fine).rec, "face_err");
-        const int n = 8 * static_cast<int>(std::lround(fine * fine_err / ours_err / 8.0));
-        const std::string why = n > fine ? too_costly(fine, n) : "";
-        if (n > fine && why.empty()) {
-          c.matched = n;
-          c.vdb[n] = run_config(o, "openvdb", m, d, n, 1, true);
-          c.vdb_mt[n] =
-              all_threads(c.vdb[n], [&] { return run_config(o, "openvdb", m, d, n, T, false); });
-        } else if (n > fine) {
-          notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
-                          m + " at r = " + percent(d) + ": " + why);
-        }
-      }
+      if (fine > 0) match(c, fine, c.vdb.at(fine));
       if (d > 0) c.cgal = run_config(o, "cgal", m, d, 0, 1, true);
       cases.push_back(std::move(c));
+    }
+    // The sweep: ours at finer tolerances at r = +1%, OpenVDB matched from the finest run of
+    // the default tolerance's case (its matched run when there is one).
+    const auto main_case = std::find_if(cases.begin(), cases.end(), [&](const Case& c) {
+      return c.mesh == m && c.distance == 0.01 && c.tolerance == 1e-3;
+    });
+    const bool swept =
+        std::find(o.sweep_meshes.begin(), o.sweep_meshes.end(), m) != o.sweep_meshes.end();
+    if (swept && main_case != cases.end() && !main_case->vdb.empty()) {
+      int from = main_case->matched;
+      if (from == 0) from = main_case->vdb.rbegin()->first;
+      const Result reference = main_case->vdb.at(from);
+      for (double tol : o.sweep_tolerances) {
+        Case c;
+        c.mesh = m;
+        c.distance = 0.01;
+        c.tolerance = tol;
+        c.ours = run_config(o, "ours", m, c.distance, 0, 1, true, tol);
+        c.ours_mt = all_threads(
+            c.ours, [&] { return run_config(o, "ours", m, c.distance, 0, T, false, tol); });
+        match(c, from, reference);
+        cases.push_back(std::move(c));
+      }
     }
   }
   if (o.quick) notes.push_back("--quick: a smoke run (r = +5% only, OpenVDB L/128 only).");
@@ -783,6 +879,12 @@ int main(int argc, char** argv) {
                  "meshes: CGAL demo names in --data, mesh paths, or bracket / flange")
       ->delimiter(',');
   app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
+  app.add_option("--sweep-tolerances", o.sweep_tolerances,
+                 "tolerances of ours' sweep at r = +1% (default 5e-4, 2.5e-4)")
+      ->delimiter(',');
+  app.add_option("--sweep-meshes", o.sweep_meshes,
+                 "meshes of the sweep (default fandisk, armadillo; 'none' for no sweep)")
+      ->delimiter(',');
   app.add_flag("--no-publish", o.no_publish, "print the report only (no docs/BENCHMARKS.md)");
   app.add_option("--cgal-cap", o.cgal_cap, "seconds after which an alpha wrap run is cut")
       ->check(CLI::Range(1.0, 86400.0));
@@ -793,6 +895,8 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", o.mesh, "internal: mesh of --one");
   app.add_option("--distance", o.distance, "internal: signed distance of --one, relative to L");
   app.add_option("--n", o.n, "internal: OpenVDB voxel size L/n");
+  app.add_option("--tolerance", o.tolerance, "internal: tolerance of ours (relative to L)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--threads", o.threads, "internal: threads of --one")->check(CLI::Range(1, 256));
   app.add_flag("--no-eval", o.no_eval, "internal: time only, no accuracy evaluation");
   CLI11_PARSE(app, argc, argv);
@@ -804,9 +908,12 @@ int main(int argc, char** argv) {
     o.distances = {0.05};
     o.voxels = {128};
     o.no_publish = true;
+    o.sweep_meshes = {"none"};
   }
   if (o.meshes.empty()) o.meshes = {"fandisk", "armadillo", "bracket", "flange"};
   if (o.distances.empty()) o.distances = {0.01, -0.01, 0.05, -0.05};
   if (o.voxels.empty()) o.voxels = {128, 256, 512};
+  if (o.sweep_tolerances.empty()) o.sweep_tolerances = {5e-4, 2.5e-4};
+  if (o.sweep_meshes.empty()) o.sweep_meshes = {"fandisk", "armadillo"};
   return run_parent(o, vorotet_bench::command_line(argc, argv));
 }
