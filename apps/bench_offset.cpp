@@ -10,13 +10,12 @@
 //            1 thread. L/512 is skipped when the L/256 run, scaled by 8 (the band's voxel count
 //            grows ~8x per halving of h), predicts more than 120 s or 6 GiB. Then once more at
 //            the voxel size of ours' max face error (the issue's "at equal max face-sample
-//            error"): L/N' with N' = N err_N / err_ours rounded up to a multiple of 8, N the
-//            finest run (OpenVDB's error is about proportional to h), within the same limits
-//            (6 GiB); again from that run while its error is more than 5% above ours' (3 runs
-//            at most).
-// Sweep: ours at tolerances 5e-4 and 2.5e-4 L (--sweep-tolerances) on fandisk and armadillo
-// (--sweep-meshes) at r = +1%, each against OpenVDB at its face error (matched as above, from the
-// default tolerance's matched run): how both scale with the accuracy asked for.
+//            error"): L/N' with N' = median(N err_N) / err_ours over the runs at N >= 256,
+//            rounded up to a multiple of 8 (OpenVDB's error is about proportional to h, its max
+//            noisy in N), within the same limits.
+//            Sweep: ours at tolerances 5e-4 and 2.5e-4 L (--sweep-tolerances) on fandisk and
+//            armadillo (--sweep-meshes) at r = +1%, each against OpenVDB at its face error
+//            (N' from the default tolerance's runs): how both scale with the accuracy asked for.
 //   cgal     CGAL::alpha_wrap_3 with alpha = r/5 and offset = r, outward only (an approximate
 //            offset: its vertices lie near distance r but it is not built to be one). Its runs
 //            are cut after --cgal-cap seconds (150) and reported as a timeout.
@@ -524,7 +523,6 @@ struct Case {
   Result ours, ours_mt, cgal;
   std::map<int, Result> vdb, vdb_mt;  // by N
   int matched = 0;                    // the N run to match ours' max face error (0: none)
-  std::vector<int> attempts;          // earlier runs towards it, whose error was above ours'
 };
 
 /// "+1%", or "+1%, tol 0.0005" for ours at a tolerance other than the default.
@@ -569,9 +567,9 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "set, voxel size h = L/N, band |r|/h + 2 voxels on the offset's side and 3 on the "
         "other, double index-space vertices) + `volumeToMesh(grid, ..., isovalue r, adaptivity "
         "0)`, quads split into 2 triangles; N = 128, 256, 512 and the N' that matches ours' max "
-        "face error (N' = N err_N / err_ours from the finest N run, rounded up to a multiple of 8: "
-        "OpenVDB's error is about proportional to h; taken again from that run while its error "
-        "is more than 5% above ours', at most 3 runs; marked \"ours' face err\"). CGAL: "
+        "face error (N' = median(N err_N) / err_ours over the runs at N >= 256, rounded up to a "
+        "multiple of 8: OpenVDB's error is about proportional to h, but its max over faces is "
+        "noisy in N, so no single run predicts N' well; marked \"ours' face err\"). CGAL: "
         "`alpha_wrap_3(points, "
         "faces, alpha = r/5, "
         "offset = r)` on the input triangles, outward only (an approximation of the offset, the "
@@ -597,8 +595,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
   if (!o.sweep_tolerances.empty() && !o.sweep_meshes.empty() && o.sweep_meshes[0] != "none") {
     md << "- Tolerance sweep (rows \"tol ...\"): ours at the tolerances "
        << join_numbers(o.sweep_tolerances) << " L on " << join_words(o.sweep_meshes)
-       << " at r = +1%, each against OpenVDB at its face error (matched as above, starting from "
-          "the default tolerance's matched run). Ours' grid cells grow about as 1/tolerance "
+       << " at r = +1%, each against OpenVDB at its face error (N' as above, from the default "
+          "tolerance's runs). Ours' grid cells grow about as 1/tolerance "
           "(curvature sets the cell size h ~ sqrt(tolerance)), OpenVDB's band voxels as "
           "1/tolerance^3 (h ~ tolerance, the band |r|/h voxels thick).\n";
   }
@@ -648,9 +646,6 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         vnote = cell(r, "active_voxels", 9) + " active voxels";
       }
       if (n == c.matched) vnote += "; voxel size matched to ours' face error";
-      if (std::find(c.attempts.begin(), c.attempts.end(), n) != c.attempts.end()) {
-        vnote += "; a step of the match to ours' face error";
-      }
       row("OpenVDB L/" + std::to_string(n), r, c.vdb_mt.count(n) ? c.vdb_mt.at(n) : Result{},
           vnote);
     }
@@ -765,47 +760,39 @@ int run_parent(const Options& o, const std::string& command) {
       c.vdb_mt[n] = all_threads(
           c.vdb[n], [&] { return run_config(o, "openvdb", m, c.distance, n, T, false); });
     };
-    // At equal max face error (the issue's terms), from OpenVDB's run r at L/from: its error is
-    // about proportional to its voxel size, so L/N' with N' = from err_from / err_ours (rounded
-    // up to a multiple of 8) matches ours. Not quite (armadillo -1%: L/664 from L/512 came out
-    // at 1.7x ours' error), so while the last run's error is more than 5% off ours' the step is
-    // taken again from it (3 runs at most). The match is the coarsest run within 5% above ours'
-    // error or below it (else the finest run): OpenVDB at its fastest without being less
-    // accurate than ours.
-    auto match = [&](Case& c, int from, Result r) {
+    // At equal max face error (the issue's terms). OpenVDB's error is about proportional to its
+    // voxel size h = L/N, but its max over faces is noisy in N (a few spots, where the sampling
+    // phase matters: fandisk -1% had 1.1e-3 L at L/592 and L/688, 4.9e-4 L at L/952), so one run
+    // predicts another poorly. N' comes from all evaluated runs at N >= 256 (`runs`: the case's
+    // own, or the default tolerance's for the sweep): the median of N err_N, over err_ours,
+    // rounded up to a multiple of 8. One run there, within the limits; its error is reported.
+    auto match = [&](Case& c, const std::map<int, Result>& runs) {
       const double ours_err = get_number(c.ours.rec, "face_err");
-      if (o.quick || !c.ours.state.empty() || !(ours_err > 0) || !r.state.empty()) return;
-      std::vector<int> made;                         // N of the runs made here
-      const int own = c.vdb.count(from) ? from : 0;  // `from` when it is c's own run
-      for (int k = 0; k < 3; ++k) {
+      if (o.quick || !c.ours.state.empty() || !(ours_err > 0)) return;
+      std::vector<double> k;
+      int finest = 0;
+      for (const auto& [n, r] : runs) {
         const double err = get_number(r.rec, "face_err");
-        if (!(err > 0) || (std::abs(err / ours_err - 1.0) <= 0.05 && (own || !made.empty()))) {
-          break;
-        }
-        const int n = 8 * static_cast<int>(std::ceil(from * err / ours_err / 8.0));
-        if (n == own || std::find(made.begin(), made.end(), n) != made.end()) break;
-        if (const std::string why = too_costly(r, from, n); !why.empty()) {
-          notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
-                          m + " at r = " + case_label(c) + ": " + why);
-          break;
-        }
-        run_vdb(c, n);
-        if (!c.vdb.at(n).state.empty()) break;
-        made.push_back(n);
-        from = n;
-        r = c.vdb.at(n);
+        if (n < 256 || !r.state.empty() || !(err > 0)) continue;
+        k.push_back(n * err);
+        finest = n;
       }
-      auto err_of = [&](int n) { return get_number(c.vdb.at(n).rec, "face_err"); };
-      std::vector<int> runs = made;
-      if (own) runs.push_back(own);
-      std::sort(runs.begin(), runs.end());
-      for (int n : runs) {
-        if (c.matched == 0 && err_of(n) <= 1.05 * ours_err) c.matched = n;
+      if (k.empty()) return;
+      std::sort(k.begin(), k.end());
+      const double median =
+          k.size() % 2 ? k[k.size() / 2] : 0.5 * (k[k.size() / 2 - 1] + k[k.size() / 2]);
+      const int n = 8 * static_cast<int>(std::ceil(median / ours_err / 8.0));
+      if (c.vdb.count(n)) {
+        c.matched = n;
+        return;
       }
-      if (c.matched == 0 && !runs.empty()) c.matched = runs.back();
-      for (int n : made) {
-        if (n != c.matched) c.attempts.push_back(n);
+      if (const std::string why = too_costly(runs.at(finest), finest, n); !why.empty()) {
+        notes.push_back("OpenVDB at ours' face error (L/" + std::to_string(n) + ") skipped for " +
+                        m + " at r = " + case_label(c) + ": " + why);
+        return;
       }
+      c.matched = n;
+      run_vdb(c, n);
     };
     for (double d : o.distances) {
       Case c;
@@ -826,25 +813,19 @@ int run_parent(const Options& o, const std::string& command) {
         }
         run_vdb(c, n);
       }
-      int fine = 0;  // the finest evaluated run
-      for (const auto& [n, r] : c.vdb) {
-        if (r.state.empty() && !std::isnan(get_number(r.rec, "face_err"))) fine = n;
-      }
-      if (fine > 0) match(c, fine, c.vdb.at(fine));
+      match(c, c.vdb);
       if (d > 0) c.cgal = run_config(o, "cgal", m, d, 0, 1, true);
       cases.push_back(std::move(c));
     }
-    // The sweep: ours at finer tolerances at r = +1%, OpenVDB matched from the finest run of
-    // the default tolerance's case (its matched run when there is one).
+    // The sweep: ours at finer tolerances at r = +1%, OpenVDB matched from the runs of the
+    // default tolerance's case.
     const auto main_case = std::find_if(cases.begin(), cases.end(), [&](const Case& c) {
       return c.mesh == m && c.distance == 0.01 && c.tolerance == 1e-3;
     });
     const bool swept =
         std::find(o.sweep_meshes.begin(), o.sweep_meshes.end(), m) != o.sweep_meshes.end();
-    if (swept && main_case != cases.end() && !main_case->vdb.empty()) {
-      int from = main_case->matched;
-      if (from == 0) from = main_case->vdb.rbegin()->first;
-      const Result reference = main_case->vdb.at(from);
+    if (swept && main_case != cases.end()) {
+      const std::map<int, Result> reference = main_case->vdb;
       for (double tol : o.sweep_tolerances) {
         Case c;
         c.mesh = m;
@@ -853,7 +834,7 @@ int run_parent(const Options& o, const std::string& command) {
         c.ours = run_config(o, "ours", m, c.distance, 0, 1, true, tol);
         c.ours_mt = all_threads(
             c.ours, [&] { return run_config(o, "ours", m, c.distance, 0, T, false, tol); });
-        match(c, from, reference);
+        match(c, reference);
         cases.push_back(std::move(c));
       }
     }
