@@ -598,7 +598,7 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
        << " at r = +1%, each against OpenVDB at its face error (N' as above, from the default "
           "tolerance's runs). Ours' grid cells grow about as 1/tolerance "
           "(curvature sets the cell size h ~ sqrt(tolerance)), OpenVDB's band voxels as "
-          "1/tolerance^3 (h ~ tolerance, the band |r|/h voxels thick).\n";
+          "N^2 to N^3 with N ~ 1/tolerance (the band is |r|/h voxels thick).\n";
   }
   md << "\n";
   md << "Meshes:\n\n| mesh | triangles | L | source |\n|---|---:|---:|---|\n";
