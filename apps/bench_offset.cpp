@@ -778,10 +778,7 @@ int run_parent(const Options& o, const std::string& command) {
         finest = n;
       }
       if (k.empty()) return;
-      std::sort(k.begin(), k.end());
-      const double median =
-          k.size() % 2 ? k[k.size() / 2] : 0.5 * (k[k.size() / 2 - 1] + k[k.size() / 2]);
-      const int n = 8 * static_cast<int>(std::ceil(median / ours_err / 8.0));
+      const int n = 8 * static_cast<int>(std::ceil(median(k) / ours_err / 8.0));
       if (c.vdb.count(n)) {
         c.matched = n;
         return;

@@ -32,11 +32,9 @@ using vorotet_test::check_self_intersections;
 using vorotet_test::check_topology;
 using vorotet_test::check_volume;
 
-/// Signed distance to a scene by brute force: every triangle, and the brute-force winding
-/// number for the side (no part of the engine).
-/// Distance to the input triangles by brute force, signed (negative inside) by the brute-force
-/// winding number, or for a convex solid by its faces' planes (outside iff in front of one: the
-/// same sign at a fraction of the cost), or unsigned.
+/// Distance to the input triangles by brute force (no part of the engine), signed (negative
+/// inside) by the brute-force winding number, or for a convex solid by its faces' planes
+/// (outside iff in front of one: the same sign at a fraction of the cost), or unsigned.
 enum class Sign { kNone, kWindingNumber, kConvex };
 class BruteSignedDistance {
  public:
@@ -49,7 +47,7 @@ class BruteSignedDistance {
       const Vec3& b = scene_.vertices[t[1]];
       const Vec3& c = scene_.vertices[t[2]];
       best = std::min(best, voronoi::closest_on_triangle(p, a, b, c).sq_distance);
-      in_front = in_front || (b - a).cross(c - a).dot(p - a) > 0.0;
+      if (sign_ == Sign::kConvex && !in_front) in_front = (b - a).cross(c - a).dot(p - a) > 0.0;
     }
     const double d = std::sqrt(best);
     switch (sign_) {
