@@ -293,8 +293,9 @@ class Leaf {
   /// polygon point. The first without faults is taken, else the one with fewest: a triangle in a
   /// tet face (a fin in the face's plane, which the leaf across the face may build too: a fold
   /// or an edge with three faces; it happens when a face carries a crease chain A -> M -> B),
-  /// then, in crease or fallback cells, a triangle whose normal is more than 90 degrees from the
-  /// exact offset normal at its centroid (a fold), then an inexact centre.
+  /// then a fold: in crease or fallback cells a triangle whose normal is more than 90 degrees
+  /// from the exact offset normal at its centroid, elsewhere from the one at a corner
+  /// (turned_at_corners), then an inexact centre.
   void triangulate(std::vector<std::array<int, 3>>& out) {
     const int n = static_cast<int>(items_.size());
     std::vector<int> creases;
@@ -311,8 +312,11 @@ class Leaf {
         if (t[0] < n && t[1] < n && t[2] < n && (faces_[t[0]] & faces_[t[1]] & faces_[t[2]]) != 0) {
           ++flat;
         }
-        if (!check_normals) continue;
         const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
+        if (!check_normals) {
+          folds += turned_at_corners(t, (q - p).cross(r - p));
+          continue;
+        }
         const Vec3 m = (p + q + r) / 3.0;
         const SiteCandidate near = nearest(m);
         const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq, v_) : s_[0];
@@ -373,6 +377,21 @@ class Leaf {
     if (best_faults > 0) fallback_ = true;
     folds_ = (best_faults % 1000000) / 2 > 0;
     out.insert(out.end(), best.begin(), best.end());
+  }
+
+  /// In a leaf without creases, fallbacks or input (one side), whether the triangle over polygon
+  /// points t (normal n) is turned over against the exact offset normal at one of its corners,
+  /// s (x - closest point of x's site): cheaper than a nearest query at its centroid, and enough
+  /// where the offset is smooth (flange +1%: a quad on a cylinder with a corner almost on its
+  /// diagonal, fanned across it, gave a triangle 112 deg from the normal at its centroid).
+  bool turned_at_corners(const std::array<int, 3>& t, const Vec3& n) const {
+    for (int i : t) {
+      if (i >= static_cast<int>(items_.size())) continue;  // the centre (not yet an item)
+      const Item& it = items_[i];
+      if (it.site == voronoi::kNoSite) continue;
+      if (n.dot(s_[0] * (it.x - cx_.sites.closest_point(it.site, it.x))) <= 0.0) return true;
+    }
+    return false;
   }
 
   /// When the crease points come in pairs of the same two sites (parallel creases through the
@@ -1044,8 +1063,15 @@ class Simplifier {
   using Normals = std::array<Point, 2>;
   using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<TriMesh>;
   Simplifier(TriMesh& mesh, double deviation, double min_cos,
-             OpenMesh::VPropHandleT<std::uint64_t> feature, OpenMesh::VPropHandleT<Normals> normal)
-      : mesh_(mesh), deviation_(deviation), min_cos_(min_cos), feature_(feature), normal_(normal) {
+             OpenMesh::VPropHandleT<std::uint64_t> feature, OpenMesh::VPropHandleT<Normals> normal,
+             const SiteSet& sites, double outward)
+      : mesh_(mesh),
+        deviation_(deviation),
+        min_cos_(min_cos),
+        feature_(feature),
+        normal_(normal),
+        sites_(sites),
+        outward_(outward) {
     mesh_.add_property(points_);
   }
   ~Simplifier() { mesh_.remove_property(points_); }
@@ -1167,6 +1193,7 @@ class Simplifier {
       for (const Normals& nv : t.n) {
         if (!follows(t.normal, nv)) return kIllegal;
       }
+      if (!side_follows(t)) return kIllegal;
       t.fh = fh;
       faces_.push_back(t);
     }
@@ -1335,12 +1362,46 @@ class Simplifier {
     return n[0].sqrnorm() == 0.0 || OpenMesh::dot(face_normal, n[0]) >= min_cos_ ||
            OpenMesh::dot(face_normal, n[1]) >= min_cos_;
   }
+  /// A new face with at most one smooth corner (the others sharp crease points or junctions)
+  /// lies along a crease: a crease point's two normals allow every turn about the crease, so
+  /// they do not tell the face's side (bracket -1%: faces of three crease points, or two and a
+  /// smooth point, at 90 deg to the exact normal at their centroids, within the deviation). The
+  /// side is where its centroid is: the nearest of the corners' crease sites there, whose exact
+  /// normal the face must follow. True for every other face.
+  bool side_follows(const NewFace& t) const {
+    SiteId candidates[6];
+    int n = 0, smooth = 0;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t f = mesh_.property(feature_, Mesh::VertexHandle(t.v[k]));
+      if (f == 0) ++smooth;
+      if (f == 0 || f == kLocked) continue;
+      candidates[n++] = static_cast<SiteId>(f >> 32);
+      candidates[n++] = static_cast<SiteId>(f & 0xFFFFFFFFu);
+    }
+    if (smooth > 1) return true;
+    if (n == 0) return smooth > 0;  // junctions only: no side known
+    const Vec3 c = (vec(t.q[0]) + vec(t.q[1]) + vec(t.q[2])) / 3.0;
+    SiteId best = candidates[0];
+    double best_sq = sites_.squared_distance(best, c);
+    for (int k = 1; k < n; ++k) {
+      const double sq = sites_.squared_distance(candidates[k], c);
+      if (sq < best_sq || (sq == best_sq && candidates[k] < best)) {
+        best = candidates[k];
+        best_sq = sq;
+      }
+    }
+    if (!(best_sq > 0.0)) return false;
+    const Vec3 g = outward_ * (c - sites_.closest_point(best, c)).normalized();
+    return OpenMesh::dot(t.normal, Point(g.x(), g.y(), g.z())) >= min_cos_;
+  }
 
   Mesh& mesh_;
   const double deviation_;
   const double min_cos_;
   OpenMesh::VPropHandleT<std::uint64_t> feature_;
   OpenMesh::VPropHandleT<Normals> normal_;
+  const SiteSet& sites_;
+  const double outward_;  ///< -1 when the offset solid's outside is towards the input
   OpenMesh::FPropHandleT<std::vector<Sample>> points_;
   std::vector<NewFace> faces_;
   std::vector<Nearby> around_;
@@ -1352,7 +1413,8 @@ class Simplifier {
 /// vertices within `deviation` of the result, sharp creases kept (Simplifier).
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
-              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal) {
+              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SiteSet& sites,
+              double outward) {
   if (mesh.n_faces() == 0) return;
   mesh.request_vertex_status();
   mesh.request_edge_status();
@@ -1361,7 +1423,7 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
   for (auto vh : mesh.vertices()) {
     if (mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
-  Simplifier(mesh, deviation, min_cos, feature, normal).run();
+  Simplifier(mesh, deviation, min_cos, feature, normal, sites, outward).run();
   mesh.garbage_collection();
   mesh.release_face_status();
   mesh.release_halfedge_status();
@@ -1744,7 +1806,7 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
     const double share = std::max(0.0, options.simplify_share);
     simplify(mesh, std::max(share * tol_abs, 1e-12 * L),
              share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0,
-             feature, normal);
+             feature, normal, sites, outward);
   }
   mesh.remove_property(feature);
   mesh.remove_property(normal);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <string>
+#include <tuple>
 
 #include "../../apps/bench_parts.h"
 #include "common/fixtures.h"
@@ -536,16 +538,39 @@ TEST(OffsetRelease, PartAndDragknob) {
   for (const auto& p : paths) check_demo(p, 1e-3, 0);
 }
 
+// No face turned over on any of these offsets (session 11: pipe -1% 1, armadillo +1% 1, -1% 3,
+// bracket -1% 3, flange +1% 1, -1% 1).
 TEST(OffsetSlow, DemoMeshes) {
   for (const auto& p : vorotet_test::demo_meshes({"pipe", "fandisk", "armadillo"})) {
-    check_demo(p, 1e-3);
+    check_demo(p, 1e-3, 0);
   }
 }
 
 // The benchmark's generated CAD-like parts (apps/bench_parts.h): many holes and fillets.
 TEST(OffsetSlow, BenchmarkParts) {
-  check_scene(vorotet_bench::make_bracket(), "bracket", 1e-3);
-  check_scene(vorotet_bench::make_flange(), "flange", 1e-3);
+  check_scene(vorotet_bench::make_bracket(), "bracket", 1e-3, 0);
+  check_scene(vorotet_bench::make_flange(), "flange", 1e-3, 0);
+}
+
+// The two ways a face turned over on the benchmark parts, each at the offset that showed it:
+// bracket -1%, where the simplification made faces along a crease (two or three crease points)
+// on the wrong side of it, and flange +1%, where a leaf on one edge's cylinder fanned its quad
+// across a corner that lay almost on the diagonal. Both valid, exact, and none turned over.
+TEST(OffsetRelease, NoFaceTurnedOverOnBenchmarkParts) {
+  for (const auto& [scene, name, f] : {std::tuple{vorotet_bench::make_bracket(), "bracket", -0.01},
+                                       std::tuple{vorotet_bench::make_flange(), "flange", 0.01}}) {
+    const double L = scene.diagonal();
+    const voronoi::SiteSet sites(scene);
+    const voronoi::NearestQuery query(sites, voronoi::analyze_defects(scene, sites).sign_method);
+    const medial::OffsetResult res = medial::offset(scene, f * L);
+    const std::string what = std::string(name) + " at " + std::to_string(f) + " L";
+    expect_valid_solid(res, what);
+    const auto dist = check_distance(
+        res.mesh, [&](const Vector3d& p) { return query.nearest(p).signed_distance; }, f * L, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
+    EXPECT_LE(dist.max_sample_error, 4e-3) << what;
+    EXPECT_EQ(turned_over(res.mesh, query), 0u) << what;
+  }
 }
 
 TEST(Offset, BadArguments) {
