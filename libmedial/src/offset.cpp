@@ -1385,7 +1385,8 @@ class Simplifier {
     double best_sq = sites_.squared_distance(best, c);
     for (int k = 1; k < n; ++k) {
       const double sq = sites_.squared_distance(candidates[k], c);
-      if (sq < best_sq || (sq == best_sq && candidates[k] < best)) {
+      if (voronoi::label_less(sq, sites_.kind(candidates[k]), candidates[k], best_sq,
+                              sites_.kind(best), best)) {
         best = candidates[k];
         best_sq = sq;
       }

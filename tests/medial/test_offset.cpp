@@ -471,48 +471,61 @@ std::size_t turned_over(const medial::TriMesh& mesh, const voronoi::NearestQuery
   return count;
 }
 
-/// `max_turned_over`: faces allowed to turn over (turned_over), per offset.
-void check_scene(const Scene& s, const std::string& path, double tolerance,
-                 std::size_t max_turned_over = std::numeric_limits<std::size_t>::max()) {
+/// The offset of `s` at f L checked against the exact distance (`query`): a valid solid, vertices
+/// exact, samples within 4 tolerances, at most `max_turned_over` faces turned over (turned_over).
+/// An empty inward offset passes when no lattice point is deeper than |r|. Returns its triangles.
+std::size_t check_offset(const Scene& s, const voronoi::NearestQuery& query,
+                         const std::string& path, double f, double tolerance,
+                         std::size_t max_turned_over) {
   const double L = s.diagonal();
-  const voronoi::SiteSet sites(s);
-  const voronoi::NearestQuery query(sites, voronoi::analyze_defects(s, sites).sign_method);
   auto d = [&](const Vector3d& p) { return query.nearest(p).signed_distance; };
-  for (double f : {0.01, 0.05, -0.01, -0.05}) {
-    medial::OffsetOptions opt;
-    opt.tolerance = tolerance;
-    const medial::OffsetResult res = medial::offset(s, f * L, opt);
-    const std::string what = path + " at " + std::to_string(f) + " L";
-    if (res.error.ok() && res.mesh.n_faces() == 0 && f < 0.0) {
-      // An empty inward offset: the part is thinner than 2|r| everywhere. No point of a 40^3
-      // lattice over the bbox may be deeper than |r|.
-      const Eigen::AlignedBox3d box = s.bbox();
-      double deepest = 0.0;
-      for (int i = 0; i <= 40; ++i) {
-        for (int j = 0; j <= 40; ++j) {
-          for (int k = 0; k <= 40; ++k) {
-            const Vector3d t = Vector3d(i, j, k) / 40.0;
-            deepest = std::min(deepest, d(box.min() + t.cwiseProduct(box.sizes())));
-          }
+  medial::OffsetOptions opt;
+  opt.tolerance = tolerance;
+  const medial::OffsetResult res = medial::offset(s, f * L, opt);
+  const std::string what = path + " at " + std::to_string(f) + " L";
+  if (res.error.ok() && res.mesh.n_faces() == 0 && f < 0.0) {
+    // An empty inward offset: the part is thinner than 2|r| everywhere. No point of a 40^3
+    // lattice over the bbox may be deeper than |r|.
+    const Eigen::AlignedBox3d box = s.bbox();
+    double deepest = 0.0;
+    for (int i = 0; i <= 40; ++i) {
+      for (int j = 0; j <= 40; ++j) {
+        for (int k = 0; k <= 40; ++k) {
+          const Vector3d t = Vector3d(i, j, k) / 40.0;
+          deepest = std::min(deepest, d(box.min() + t.cwiseProduct(box.sizes())));
         }
       }
-      EXPECT_GT(deepest, f * L) << what << ": empty, but a point is deeper than |r|";
-      std::printf("%s: empty (deepest lattice point %.3g L)\n", what.c_str(), deepest / L);
-      continue;
     }
-    expect_valid_solid(res, what);
-    const auto dist = check_distance(res.mesh, d, f * L, L);
-    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
-    EXPECT_LE(dist.max_sample_error, 4 * tolerance) << what;
-    const std::size_t over = turned_over(res.mesh, query);
-    EXPECT_LE(over, max_turned_over) << what;
-    std::printf(
-        "%s: %zu triangles, %llu fallback cells, max sample error %.3g L (tolerance %.3g), "
-        "%zu faces turned over\n",
-        what.c_str(), static_cast<std::size_t>(res.mesh.n_faces()),
-        static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error, tolerance,
-        over);
+    EXPECT_GT(deepest, f * L) << what << ": empty, but a point is deeper than |r|";
+    std::printf("%s: empty (deepest lattice point %.3g L)\n", what.c_str(), deepest / L);
+    return 0;
   }
+  expect_valid_solid(res, what);
+  const auto dist = check_distance(res.mesh, d, f * L, L);
+  EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
+  EXPECT_LE(dist.max_sample_error, 4 * tolerance) << what;
+  const std::size_t over = turned_over(res.mesh, query);
+  EXPECT_LE(over, max_turned_over) << what;
+  std::printf(
+      "%s: %zu triangles, %llu fallback cells, max sample error %.3g L (tolerance %.3g), "
+      "%zu faces turned over\n",
+      what.c_str(), static_cast<std::size_t>(res.mesh.n_faces()),
+      static_cast<unsigned long long>(res.stats.fallback_cells), dist.max_sample_error, tolerance,
+      over);
+  return res.mesh.n_faces();
+}
+
+voronoi::NearestQuery exact_query(const voronoi::SiteSet& sites, const Scene& s) {
+  return voronoi::NearestQuery(sites, voronoi::analyze_defects(s, sites).sign_method);
+}
+
+/// check_offset at +-1% and +-5% of L.
+void check_scene(const Scene& s, const std::string& path, double tolerance,
+                 std::size_t max_turned_over = std::numeric_limits<std::size_t>::max()) {
+  const voronoi::SiteSet sites(s);
+  const voronoi::NearestQuery query = exact_query(sites, s);
+  for (double f : {0.01, 0.05, -0.01, -0.05})
+    check_offset(s, query, path, f, tolerance, max_turned_over);
 }
 
 void check_demo(const std::string& path, double tolerance,
@@ -559,17 +572,8 @@ TEST(OffsetSlow, BenchmarkParts) {
 TEST(OffsetRelease, NoFaceTurnedOverOnBenchmarkParts) {
   for (const auto& [scene, name, f] : {std::tuple{vorotet_bench::make_bracket(), "bracket", -0.01},
                                        std::tuple{vorotet_bench::make_flange(), "flange", 0.01}}) {
-    const double L = scene.diagonal();
     const voronoi::SiteSet sites(scene);
-    const voronoi::NearestQuery query(sites, voronoi::analyze_defects(scene, sites).sign_method);
-    const medial::OffsetResult res = medial::offset(scene, f * L);
-    const std::string what = std::string(name) + " at " + std::to_string(f) + " L";
-    expect_valid_solid(res, what);
-    const auto dist = check_distance(
-        res.mesh, [&](const Vector3d& p) { return query.nearest(p).signed_distance; }, f * L, L);
-    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
-    EXPECT_LE(dist.max_sample_error, 4e-3) << what;
-    EXPECT_EQ(turned_over(res.mesh, query), 0u) << what;
+    EXPECT_GT(check_offset(scene, exact_query(sites, scene), name, f, 1e-3, 0), 0u) << name;
   }
 }
 
