@@ -8,6 +8,7 @@
 #include "voronoi/defects.h"
 #include "voronoi/distance_field.h"
 #include "voronoi/nrrd.h"
+#include "voronoi/orient.h"
 
 namespace vorotet_cli {
 namespace {
@@ -40,7 +41,10 @@ void run(const DistanceArgs& a, Global& g) {
   }
   auto rr = load_scene(a.input, g);
   if (!rr) return;
-  const voronoi::Scene& scene = rr->scene;
+  // Signs: a closed solid whose faces are not all oriented alike is oriented first (the same
+  // sites and ids; only the corner order of flipped triangles changes).
+  const voronoi::OrientResult oriented = voronoi::orient_solids(rr->scene);
+  const voronoi::Scene& scene = oriented.flipped_triangles > 0 ? oriented.scene : rr->scene;
   const voronoi::SiteSet sites(scene);
   voronoi::DistanceFieldOptions opt;
   opt.grid = voronoi::grid_for(scene, a.resolution, a.spacing, a.margin);

@@ -6,6 +6,7 @@
 #include "cli.h"
 #include "scene_loading.h"
 #include "voronoi/defects.h"
+#include "voronoi/orient.h"
 #include "voronoi/nearest.h"
 #include "voronoi/output.h"
 #include "voronoi/points_io.h"
@@ -41,7 +42,10 @@ void run(const NearestArgs& a, Global& g) {
     return;
   }
   const double t_read = seconds_since(t0);
-  const voronoi::Scene& scene = rr->scene;
+  // Signs: a closed solid whose faces are not all oriented alike is oriented first (the same
+  // sites and ids; only the corner order of flipped triangles changes).
+  const voronoi::OrientResult oriented = voronoi::orient_solids(rr->scene);
+  const voronoi::Scene& scene = oriented.flipped_triangles > 0 ? oriented.scene : rr->scene;
   const voronoi::SiteSet sites(scene);
   const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites);
   const auto t1 = std::chrono::steady_clock::now();

@@ -140,11 +140,12 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   if (!g.quiet) {
     std::fprintf(
         stderr,
-        "vorotet %s: %s at %.6g (%.3g%% of L)%s%s: %llu triangles, %llu vertices "
+        "vorotet %s: %s at %.6g (%.3g%% of L)%s%s%s: %llu triangles, %llu vertices "
         "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
         name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
         s.tube ? ", open input: tube" : "",
         s.merged_objects > 0 ? ", overlapping solids merged into their union" : "",
+        s.reoriented_objects > 0 ? ", inconsistently oriented solids oriented first" : "",
         static_cast<unsigned long long>(s.triangles), static_cast<unsigned long long>(s.vertices),
         static_cast<unsigned long long>(s.crease_cells),
         static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(), since(t_start));
@@ -162,6 +163,8 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
       .value("max_depth", a.max_depth)
       .value("tube", s.tube)
       .value("merged_objects", s.merged_objects)
+      .value("reoriented_objects", s.reoriented_objects)
+      .value("flipped_triangles", s.flipped_triangles)
       .value("input_triangles", scene.triangles.size())
       .value("cells", s.cells)
       .value("leaves", s.leaves)
@@ -172,6 +175,7 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
       .value("rejected_triangles", s.rejected)
       .value("vertices", s.vertices)
       .value("triangles_before_simplify", s.triangles_before_simplify)
+      .value("simplify_retries", s.simplify_retries)
       .value("triangles", s.triangles);
   j.begin_object("seconds")
       .value("grid", s.seconds_grid)

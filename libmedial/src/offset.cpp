@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "voronoi/defects.h"
+#include "voronoi/orient.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/root_finding.h"
 #include "voronoi/solid_union.h"
@@ -138,7 +139,7 @@ double elapsed(std::chrono::steady_clock::time_point t0) {
 class Context {
  public:
   Context(const SiteSet& sites, const voronoi::PairFilter& creases, double r, bool tube,
-          voronoi::SignMethod method, const voronoi::WindingNumber* wn, double L)
+          voronoi::SignMethod method, const voronoi::WindingNumber* wn, bool wn_integer, double L)
       : sites(sites),
         creases(creases),
         r(r),
@@ -146,6 +147,7 @@ class Context {
         tube(tube),
         method(method),
         wn(wn),
+        wn_integer(wn_integer),
         tol(1e-11 * L),
         snap(1e-10 * L) {}
 
@@ -155,6 +157,9 @@ class Context {
   const bool tube;
   const voronoi::SignMethod method;
   const voronoi::WindingNumber* wn;
+  /// The winding number is an integer off the surface (closed, consistently oriented input),
+  /// so it is constant along any segment that misses the surface.
+  const bool wn_integer;
   const double tol;   ///< residual of an accepted solve
   const double snap;  ///< a crease point this close to a root is that root
 
@@ -170,13 +175,13 @@ class Context {
   /// The same, where points of known side may answer first: when the balls around x and a
   /// point v, radii their distances to the input, cover the segment (|x - v| < d(x) + d(v)),
   /// the segment misses the input, and the winding number of a closed, consistently oriented
-  /// input (an integer off the surface) is constant along it; for other inputs, whose winding
-  /// number may cross 1/2 off the surface, x gets the side of the nearby corner.
-  /// Only with the winding number (a pseudonormal costs less than this test); `known` are the
-  /// cell's own corners, so the answer is a function of the cell and x.
+  /// input (an integer off the surface) is constant along it, so the answer is the exact one.
+  /// Other inputs' winding numbers may cross 1/2 off the surface: there the nearby corner's side
+  /// could differ from x's and differ between the cells that share x, so x is always asked.
+  /// Only with the winding number (a pseudonormal costs less than this test).
   int side(const Vec3& x, SiteId site, const Vec3& closest, double sq,
            std::span<const Vert> known) const {
-    if (wn != nullptr && !tube && sq > 0.0) {
+    if (wn != nullptr && wn_integer && !tube && sq > 0.0) {
       const double d = std::sqrt(sq);
       for (const Vert& v : known) {
         if ((x - v.x).norm() + tol < d + v.side * (v.f + r)) return v.side;
@@ -1415,14 +1420,15 @@ class Simplifier {
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
               OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SiteSet& sites,
-              double outward) {
+              double outward, const std::vector<char>& frozen) {
   if (mesh.n_faces() == 0) return;
   mesh.request_vertex_status();
   mesh.request_edge_status();
   mesh.request_halfedge_status();
   mesh.request_face_status();
   for (auto vh : mesh.vertices()) {
-    if (mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
+    const bool keep = vh.idx() < static_cast<int>(frozen.size()) && frozen[vh.idx()];
+    if (keep || mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
   Simplifier(mesh, deviation, min_cos, feature, normal, sites, outward).run();
   mesh.garbage_collection();
@@ -1430,6 +1436,52 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
   mesh.release_halfedge_status();
   mesh.release_edge_status();
   mesh.release_vertex_status();
+}
+
+/// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
+/// keeping up to `max_pairs` intersecting triangle pairs (face indices).
+voronoi::MeshCheck check_mesh(const TriMesh& mesh, std::size_t max_pairs) {
+  std::vector<Vec3> V;
+  std::vector<voronoi::Tri> T;
+  V.reserve(mesh.n_vertices());
+  T.reserve(mesh.n_faces());
+  for (auto v : mesh.vertices()) {
+    const auto& p = mesh.point(v);
+    V.emplace_back(p[0], p[1], p[2]);
+  }
+  for (auto f : mesh.faces()) {
+    voronoi::Tri t{};
+    int k = 0;
+    for (auto fv : mesh.fv_range(f)) t[k++] = static_cast<std::uint32_t>(fv.idx());
+    T.push_back(t);
+  }
+  return voronoi::check_closed_mesh(V, T, max_pairs);
+}
+
+/// Marks the vertices of `mesh` inside any of `boxes`: a sweep along x over boxes sorted by
+/// their lower x.
+void mark_inside(const TriMesh& mesh, std::vector<Eigen::AlignedBox3d> boxes,
+                 std::vector<char>& marked) {
+  std::sort(boxes.begin(), boxes.end(),
+            [](const auto& a, const auto& b) { return a.min().x() < b.min().x(); });
+  std::vector<std::pair<double, int>> order;  // vertices by x
+  order.reserve(mesh.n_vertices());
+  for (auto v : mesh.vertices()) order.push_back({mesh.point(v)[0], v.idx()});
+  std::sort(order.begin(), order.end());
+  marked.resize(mesh.n_vertices(), 0);
+  std::vector<const Eigen::AlignedBox3d*> active;
+  std::size_t next = 0;
+  for (const auto& [x, i] : order) {
+    while (next < boxes.size() && boxes[next].min().x() <= x) active.push_back(&boxes[next++]);
+    std::erase_if(active, [x](const Eigen::AlignedBox3d* b) { return b->max().x() < x; });
+    const auto& p = mesh.point(TriMesh::VertexHandle(i));
+    for (const Eigen::AlignedBox3d* b : active) {
+      if (b->contains(Vec3(p[0], p[1], p[2]))) {
+        marked[i] = 1;
+        break;
+      }
+    }
+  }
 }
 
 /// Several objects are one union: where closed solids overlap, their surfaces inside each
@@ -1460,12 +1512,18 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
     return fail("resolution must be >= 1 and max_depth in [0, 60]");
   }
   if (input.triangles.empty()) return fail("the scene has no triangles");
-  const voronoi::SolidUnionResult merged = merge_overlapping(input, options);
+  // Closed solids whose faces are not all oriented alike are oriented first: their winding
+  // numbers are no inside indicator, and oriented they take the exact pseudonormal path.
+  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
+  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
+  result.stats.reoriented_objects = oriented.reoriented_objects;
+  result.stats.flipped_triangles = oriented.flipped_triangles;
+  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
   if (!merged.error.ok()) {
     result.error = merged.error;
     return result;
   }
-  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : input;
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
   result.stats.merged_objects = merged.merged_objects;
   const double L = scene.diagonal();
   const SiteSet sites(scene);
@@ -1483,7 +1541,8 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   }
   const voronoi::PairFilter creases(sites, voronoi::VoronoiFilter::kNonIncident, nullptr,
                                     options.facet_angle_tolerance);
-  const Context cx(sites, creases, distance, tube, defects.sign_method, wn.get(), L);
+  const bool wn_integer = defects.scene.closed() && defects.scene.consistently_oriented();
+  const Context cx(sites, creases, distance, tube, defects.sign_method, wn.get(), wn_integer, L);
   result.stats.tube = tube;
 
   // Refinement: only cells the iso-surface |d| = R may cross (the bounds below) and on the
@@ -1802,15 +1861,59 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   result.stats.seconds_extract = elapsed(t1);
   result.stats.triangles_before_simplify = mesh.n_faces();
   const auto t2 = std::chrono::steady_clock::now();
-  if (options.simplify) {
-    // Flat regions only: removed vertices within 1e-12 L (round-off) of the result.
-    const double share = std::max(0.0, options.simplify_share);
-    simplify(mesh, std::max(share * tol_abs, 1e-12 * L),
-             share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0,
-             feature, normal, sites, outward);
+  // The simplification may move a face through a part of the offset that is closer than its
+  // deviation (an inward offset near half a wall's thickness: two sheets a fraction of the
+  // tolerance apart). The result is checked exactly; where faces intersect, their
+  // neighbourhood is kept as the grid made it and the simplification runs again (docs/offset.md,
+  // "Validity").
+  const double share = std::max(0.0, options.simplify_share);
+  const double deviation = std::max(share * tol_abs, 1e-12 * L);
+  const double min_cos =
+      share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0;
+  constexpr std::size_t kAllPairs = std::size_t(1) << 22;
+  voronoi::MeshCheck check;
+  if (options.simplify && mesh.n_faces() > 0) {
+    const TriMesh grid_mesh = mesh;
+    std::vector<char> frozen;
+    simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
+    check = check_mesh(mesh, kAllPairs);
+    std::vector<Eigen::AlignedBox3d> around;  // of every intersecting pair seen so far
+    double margin = 2.0 * deviation;
+    for (int round = 0; round < 4 && check.self_intersecting_pairs > 0; ++round) {
+      ++result.stats.simplify_retries;
+      for (const auto& [a, b] : check.intersecting_triangles) {
+        Eigen::AlignedBox3d box;
+        for (int f : {int(a), int(b)}) {
+          for (auto fv : mesh.fv_range(TriMesh::FaceHandle(f))) {
+            const auto& p = mesh.point(fv);
+            box.extend(Vec3(p[0], p[1], p[2]));
+          }
+        }
+        box.min() -= Vec3::Constant(margin);
+        box.max() += Vec3::Constant(margin);
+        around.push_back(box);
+      }
+      mesh = grid_mesh;
+      frozen.assign(mesh.n_vertices(), 0);
+      mark_inside(mesh, around, frozen);
+      // The last round keeps the grid's mesh as it is.
+      if (round < 3) simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
+      check = check_mesh(mesh, kAllPairs);
+      margin *= 2.0;
+    }
+  } else {
+    check = check_mesh(mesh, kAllPairs);
   }
   mesh.remove_property(feature);
   mesh.remove_property(normal);
+  if (!check.valid()) {
+    result.error.status = Status::kInternal;
+    result.error.message = "the offset mesh would not be valid (" + check.describe() +
+                           "); nothing is returned. Please report the input; a smaller "
+                           "--tolerance may avoid it";
+    result.mesh = TriMesh();
+    return result;
+  }
   result.stats.cells = grid.cells().size();
   result.stats.leaves = leaves.size();
   result.stats.vertices = mesh.n_vertices();
@@ -1827,17 +1930,21 @@ OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOp
     inner.error.message = "the shell thickness must be a finite number > 0";
     return inner;
   }
-  // The outer surface is the union's too; the inward offset gets the union, merged once.
-  const voronoi::SolidUnionResult merged = merge_overlapping(input, options);
+  // The outer surface is the oriented union's too; the inward offset gets it, made once.
+  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
+  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
+  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
   if (!merged.error.ok()) {
     inner.error = merged.error;
     return inner;
   }
   OffsetOptions as_merged = options;
   as_merged.merge_overlapping = false;
-  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : input;
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
   inner = offset(scene, -thickness, as_merged);
   inner.stats.merged_objects = merged.merged_objects;
+  inner.stats.reoriented_objects = oriented.reoriented_objects;
+  inner.stats.flipped_triangles = oriented.flipped_triangles;
   if (!inner.error.ok()) return inner;
   if (inner.stats.tube) {  // offset() refuses this already; kept for clarity
     inner.error.status = Status::kInvalidArgument;

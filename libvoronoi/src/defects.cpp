@@ -1,11 +1,13 @@
 #include "voronoi/defects.h"
 
 #include <algorithm>
+#include <tuple>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
+#include "detail/exact.h"
 #include "voronoi/union_find.h"
 
 namespace voronoi {
@@ -13,7 +15,6 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
-
 
 // Do two faces meet anywhere but in the features they share? Exact.
 bool faces_intersect(const std::array<std::uint32_t, 3>& f, const std::array<std::uint32_t, 3>& g,
@@ -52,64 +53,40 @@ bool faces_intersect(const std::array<std::uint32_t, 3>& f, const std::array<std
   return true;  // the same vertex set: not possible for distinct face sites
 }
 
-// One pass over edges and vertices. Every vertex, edge and face has one owner object (the
-// reader welds per object), so per-object counts partition the scene's counts.
-void count_topology(const SiteSet& sites, Topology& scene, std::vector<Topology>& objects) {
-  auto bump = [&](SiteId s, std::uint64_t Topology::*field) {
-    ++(scene.*field);
-    if (sites.owner(s) < objects.size()) ++(objects[sites.owner(s)].*field);
-  };
-  for (SiteId e = sites.first_edge(); e < sites.first_face(); ++e) {
-    const auto& ev = sites.site(e).v;
-    std::uint32_t count = 0, forward = 0;
-    for (SiteId f : sites.edge_faces(e)) {
-      ++count;
-      const auto& v = sites.site(f).v;
-      for (int i = 0; i < 3; ++i) forward += v[i] == ev[0] && v[(i + 1) % 3] == ev[1];
+// Exactly intersecting pairs among `faces` (vertex triples into X; none repeats an index),
+// as indices into `faces`, sorted.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> intersecting_pairs(std::span<const Tri> faces,
+                                                                        const std::vector<P3>& X) {
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+  std::vector<Box> boxes;
+  boxes.reserve(faces.size());
+  for (std::uint32_t f = 0; f < faces.size(); ++f) {
+    const Tri& v = faces[f];
+    boxes.emplace_back(X[v[0]].bbox() + X[v[1]].bbox() + X[v[2]].bbox(), f);
+  }
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
+    if (faces_intersect(faces[a.info()], faces[b.info()], X)) {
+      pairs.push_back(std::minmax(a.info(), b.info()));
     }
-    if (count == 1) bump(e, &Topology::boundary_edges);
-    if (count >= 3) bump(e, &Topology::non_manifold_edges);
-    if (count == 2 && forward != 1) bump(e, &Topology::inconsistent_edges);
-  }
-  // Components: faces joined through shared edges.
-  UnionFind uf(sites.num_faces());
-  for (SiteId e = sites.first_edge(); e < sites.first_face(); ++e) {
-    const auto ef = sites.edge_faces(e);
-    for (std::size_t i = 1; i < ef.size(); ++i) {
-      uf.unite(ef[0] - sites.first_face(), ef[i] - sites.first_face());
-    }
-  }
-  for (SiteId f = sites.first_face(); f < sites.size(); ++f) {
-    if (uf.find(f - sites.first_face()) == f - sites.first_face()) bump(f, &Topology::components);
-  }
-  // Non-manifold vertices: the link (the opposite edges of the incident faces) must be connected.
-  std::vector<std::uint32_t> link;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> link_edges;
-  for (SiteId v = 0; v < sites.num_vertices(); ++v) {
-    link.clear();
-    link_edges.clear();
-    for (SiteId f : sites.vertex_faces(v)) {
-      std::uint32_t other[2], k = 0;
-      for (std::uint32_t w : sites.site(f).v) {
-        if (w != v && k < 2) other[k++] = w;
-      }
-      link.push_back(other[0]);
-      link.push_back(other[1]);
-      link_edges.push_back({other[0], other[1]});
-    }
-    if (link_edges.size() < 2) continue;
-    std::sort(link.begin(), link.end());
-    link.erase(std::unique(link.begin(), link.end()), link.end());
-    UnionFind luf(link.size());
-    auto idx = [&](std::uint32_t w) {
-      return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) -
-                                        link.begin());
-    };
-    for (const auto& [a, b] : link_edges) luf.unite(idx(a), idx(b));
-    std::size_t roots = 0;
-    for (std::uint32_t i = 0; i < link.size(); ++i) roots += luf.find(i) == i;
-    if (roots > 1) bump(v, &Topology::non_manifold_vertices);
-  }
+  });
+  std::sort(pairs.begin(), pairs.end());  // the box sweep's order is not ours to rely on
+  return pairs;
+}
+
+std::vector<P3> points_of(std::span<const Vec3> vertices) {
+  std::vector<P3> X;
+  X.reserve(vertices.size());
+  for (const Vec3& v : vertices) X.emplace_back(v.x(), v.y(), v.z());
+  return X;
+}
+
+void add(Topology& into, const Topology& t) {
+  into.boundary_edges += t.boundary_edges;
+  into.non_manifold_edges += t.non_manifold_edges;
+  into.non_manifold_vertices += t.non_manifold_vertices;
+  into.inconsistent_edges += t.inconsistent_edges;
+  into.components += t.components;
 }
 
 }  // namespace
@@ -133,30 +110,32 @@ DefectReport analyze_defects(const Scene& scene, const SiteSet& sites,
     seen_face[f - sites.first_face()] = 1;
   }
 
+  // Every vertex, edge and face has one owner object (the reader welds per object), so the
+  // objects' counts add up to the scene's.
+  std::vector<std::vector<Tri>> faces(scene.objects.size());
+  for (SiteId f = sites.first_face(); f < sites.size(); ++f) {
+    const SiteId o = sites.owner(f);
+    if (o < faces.size()) faces[o].push_back(sites.site(f).v);
+  }
   r.objects.resize(scene.objects.size());
-  count_topology(sites, r.scene, r.objects);
+  for (std::size_t o = 0; o < faces.size(); ++o) {
+    r.objects[o] = mesh_topology(faces[o]);
+    add(r.scene, r.objects[o]);
+  }
 
   if (options.check_self_intersections) {
     r.self_intersections_checked = true;
-    std::vector<P3> X;
-    X.reserve(scene.vertices.size());
-    for (const Vec3& v : scene.vertices) X.emplace_back(v.x(), v.y(), v.z());
-    using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, SiteId>;
-    std::vector<Box> boxes;
-    boxes.reserve(sites.num_faces());
+    std::vector<Tri> all;
+    std::vector<std::uint32_t> triangle;  // the scene triangle of each face site
+    all.reserve(sites.num_faces());
     for (SiteId f = sites.first_face(); f < sites.size(); ++f) {
-      const auto& v = sites.site(f).v;
-      const auto bb = X[v[0]].bbox() + X[v[1]].bbox() + X[v[2]].bbox();
-      boxes.emplace_back(bb, f);
+      all.push_back(sites.site(f).v);
+      triangle.push_back(sites.site(f).triangle);
     }
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box& a, const Box& b) {
-      if (faces_intersect(sites.site(a.info()).v, sites.site(b.info()).v, X)) {
-        const std::uint32_t ta = sites.site(a.info()).triangle, tb = sites.site(b.info()).triangle;
-        pairs.push_back({std::min(ta, tb), std::max(ta, tb)});
-      }
-    });
-    std::sort(pairs.begin(), pairs.end());  // the box sweep's order is not ours to rely on
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs =
+        intersecting_pairs(all, points_of(scene.vertices));
+    for (auto& [a, b] : pairs) std::tie(a, b) = std::minmax(triangle[a], triangle[b]);
+    std::sort(pairs.begin(), pairs.end());
     r.self_intersecting_pairs = pairs.size();
     if (pairs.size() > options.max_reported_pairs) pairs.resize(options.max_reported_pairs);
     r.intersecting_triangles = std::move(pairs);
@@ -167,6 +146,135 @@ DefectReport analyze_defects(const Scene& scene, const SiteSet& sites,
                sites.num_faces() > 0;
   r.sign_method = sound ? SignMethod::kPseudonormal : SignMethod::kWindingNumber;
   return r;
+}
+
+}  // namespace voronoi
+
+namespace voronoi {
+
+Topology mesh_topology(std::span<const Tri> triangles) {
+  Topology t;
+  const auto n = static_cast<std::uint32_t>(triangles.size());
+  // Edges: (low vertex, high vertex, face), sorted; a face traverses its edge forward when it
+  // goes from low to high.
+  struct Half {
+    std::uint32_t lo, hi, face;
+    bool forward;
+  };
+  std::vector<Half> halves;
+  halves.reserve(3 * std::size_t(n));
+  for (std::uint32_t f = 0; f < n; ++f) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = triangles[f][k], b = triangles[f][(k + 1) % 3];
+      halves.push_back({std::min(a, b), std::max(a, b), f, a < b});
+    }
+  }
+  std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) {
+    return std::tie(x.lo, x.hi, x.face) < std::tie(y.lo, y.hi, y.face);
+  });
+  UnionFind components(n);
+  for (std::size_t i = 0; i < halves.size();) {
+    std::size_t j = i;
+    std::uint32_t forward = 0;
+    for (; j < halves.size() && halves[j].lo == halves[i].lo && halves[j].hi == halves[i].hi; ++j) {
+      forward += halves[j].forward;
+      components.unite(halves[i].face, halves[j].face);
+    }
+    const std::size_t count = j - i;
+    if (count == 1) ++t.boundary_edges;
+    if (count >= 3) ++t.non_manifold_edges;
+    if (count == 2 && forward != 1) ++t.inconsistent_edges;
+    i = j;
+  }
+  for (std::uint32_t f = 0; f < n; ++f) t.components += components.find(f) == f;
+  // Non-manifold vertices: the link (the opposite edges of the incident faces) must be connected.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> incident;  // (vertex, face)
+  incident.reserve(3 * std::size_t(n));
+  for (std::uint32_t f = 0; f < n; ++f) {
+    for (std::uint32_t v : triangles[f]) incident.push_back({v, f});
+  }
+  std::sort(incident.begin(), incident.end());
+  std::vector<std::uint32_t> link;
+  for (std::size_t i = 0; i < incident.size();) {
+    std::size_t j = i;
+    while (j < incident.size() && incident[j].first == incident[i].first) ++j;
+    const std::uint32_t v = incident[i].first;
+    if (j - i >= 2) {
+      link.clear();
+      for (std::size_t k = i; k < j; ++k) {
+        for (std::uint32_t w : triangles[incident[k].second]) {
+          if (w != v) link.push_back(w);
+        }
+      }
+      std::sort(link.begin(), link.end());
+      link.erase(std::unique(link.begin(), link.end()), link.end());
+      UnionFind luf(link.size());
+      auto idx = [&](std::uint32_t w) {
+        return static_cast<std::uint32_t>(std::lower_bound(link.begin(), link.end(), w) -
+                                          link.begin());
+      };
+      for (std::size_t k = i; k < j; ++k) {
+        std::uint32_t other[2], m = 0;
+        for (std::uint32_t w : triangles[incident[k].second]) {
+          if (w != v && m < 2) other[m++] = w;
+        }
+        if (m == 2) luf.unite(idx(other[0]), idx(other[1]));
+      }
+      std::size_t roots = 0;
+      for (std::uint32_t k = 0; k < link.size(); ++k) roots += luf.find(k) == k;
+      if (roots > 1) ++t.non_manifold_vertices;
+    }
+    i = j;
+  }
+  return t;
+}
+
+bool MeshCheck::valid() const {
+  return topology.closed() && topology.manifold() && topology.consistently_oriented() &&
+         repeated_corners == 0 && self_intersecting_pairs == 0;
+}
+
+std::string MeshCheck::describe() const {
+  std::string s;
+  auto item = [&](std::uint64_t count, const char* what) {
+    if (count == 0) return;
+    if (!s.empty()) s += ", ";
+    s += std::to_string(count) + " " + what;
+  };
+  item(topology.boundary_edges, "boundary edges");
+  item(topology.non_manifold_edges, "non-manifold edges");
+  item(topology.non_manifold_vertices, "non-manifold vertices");
+  item(topology.inconsistent_edges, "inconsistently oriented edges");
+  item(repeated_corners, "triangles with a repeated corner");
+  item(self_intersecting_pairs, "self-intersecting triangle pairs");
+  return s.empty() ? "valid" : s;
+}
+
+MeshCheck check_closed_mesh(std::span<const Vec3> vertices, std::span<const Tri> triangles,
+                            std::size_t max_reported_pairs) {
+  MeshCheck c;
+  std::vector<Tri> faces;  // without repeated corners; index map back to `triangles`
+  std::vector<std::uint32_t> index;
+  faces.reserve(triangles.size());
+  for (std::uint32_t t = 0; t < triangles.size(); ++t) {
+    const Tri& v = triangles[t];
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
+      ++c.repeated_corners;
+      continue;
+    }
+    if (detail::collinear(vertices[v[0]], vertices[v[1]], vertices[v[2]])) {
+      ++c.zero_area;  // its intersections are not tested: CGAL's need a proper triangle
+      continue;
+    }
+    faces.push_back(v);
+    index.push_back(t);
+  }
+  c.topology = mesh_topology(triangles);
+  auto pairs = intersecting_pairs(faces, points_of(vertices));
+  c.self_intersecting_pairs = pairs.size();
+  if (pairs.size() > max_reported_pairs) pairs.resize(max_reported_pairs);
+  for (auto& [a, b] : pairs) c.intersecting_triangles.push_back({index[a], index[b]});
+  return c;
 }
 
 }  // namespace voronoi

@@ -113,6 +113,39 @@ Scene uv_sphere(const Vec3& c, double r, int stacks, int slices) {
   return make_scene(std::move(V), std::move(T), "sphere");
 }
 
+Scene pipe_elbow(double bend, double outer, double inner, int along, int around) {
+  std::vector<Vec3> V;
+  std::vector<Tri> T;
+  for (double r : {outer, inner}) {
+    for (int i = 0; i <= along; ++i) {
+      const double a = 0.5 * std::numbers::pi * i / along;
+      const Vec3 radial(std::cos(a), std::sin(a), 0.0);
+      for (int j = 0; j < around; ++j) {
+        const double b = 2 * std::numbers::pi * j / around;
+        V.push_back(bend * radial + r * (std::cos(b) * radial + Vec3(0, 0, std::sin(b))));
+      }
+    }
+  }
+  auto id = [&](int wall, int i, int j) {
+    return static_cast<std::uint32_t>((wall * (along + 1) + i) * around + j % around);
+  };
+  for (int i = 0; i < along; ++i) {
+    for (int j = 0; j < around; ++j) {
+      T.push_back({id(0, i, j), id(0, i + 1, j), id(0, i + 1, j + 1)});  // outer wall, outward
+      T.push_back({id(0, i, j), id(0, i + 1, j + 1), id(0, i, j + 1)});
+      T.push_back({id(1, i, j), id(1, i + 1, j + 1), id(1, i + 1, j)});  // inner wall, inward
+      T.push_back({id(1, i, j), id(1, i, j + 1), id(1, i + 1, j + 1)});
+    }
+  }
+  for (int j = 0; j < around; ++j) {  // the two annular ends
+    T.push_back({id(0, 0, j), id(0, 0, j + 1), id(1, 0, j + 1)});
+    T.push_back({id(0, 0, j), id(1, 0, j + 1), id(1, 0, j)});
+    T.push_back({id(0, along, j), id(1, along, j + 1), id(0, along, j + 1)});
+    T.push_back({id(0, along, j), id(1, along, j), id(1, along, j + 1)});
+  }
+  return make_scene(std::move(V), std::move(T), "elbow");
+}
+
 Scene open_grid(int n, double size) {
   std::vector<Vec3> V;
   std::vector<Tri> T;

@@ -28,6 +28,10 @@ Scene subdivided_box(const Vec3& lo, const Vec3& hi, int n);
 Scene tetrahedron();
 /// UV sphere of radius r around c (closed, outward oriented).
 Scene uv_sphere(const Vec3& c, double r, int stacks, int slices);
+/// A pipe elbow: a quarter torus (centre-line radius `bend` in the plane z = 0, from +x to +y)
+/// between tubes of radii `outer` and `inner`, with annular ends; `along` segments along the
+/// bend, `around` around the tube. Closed, outward oriented, wall thickness outer - inner.
+Scene pipe_elbow(double bend, double outer, double inner, int along, int around);
 /// Open square patch of n x n quads in the plane z = 0 (a flat fan-free grid).
 Scene open_grid(int n, double size);
 

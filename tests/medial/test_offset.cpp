@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <set>
 #include <string>
 #include <tuple>
@@ -575,6 +577,155 @@ TEST(OffsetRelease, NoFaceTurnedOverOnBenchmarkParts) {
     const voronoi::SiteSet sites(scene);
     EXPECT_GT(check_offset(scene, exact_query(sites, scene), name, f, 1e-3, 0), 0u) << name;
   }
+}
+
+/// The scene with each edge-connected component oriented consistently (breadth-first over
+/// shared edges) and outward (positive signed volume): the tests' own answer, no engine code.
+/// For closed, manifold inputs without nested shells.
+Scene oriented_copy(const Scene& s) {
+  Scene out = s;
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::vector<std::uint32_t>> edges;
+  for (std::uint32_t t = 0; t < s.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      edges[std::minmax(s.triangles[t][k], s.triangles[t][(k + 1) % 3])].push_back(t);
+    }
+  }
+  auto goes = [](const voronoi::Tri& t, std::uint32_t a, std::uint32_t b) {
+    for (int k = 0; k < 3; ++k) {
+      if (t[k] == a && t[(k + 1) % 3] == b) return true;
+    }
+    return false;
+  };
+  std::vector<char> seen(s.triangles.size(), 0);
+  for (std::uint32_t start = 0; start < s.triangles.size(); ++start) {
+    if (seen[start]) continue;
+    std::vector<std::uint32_t> component{start};
+    seen[start] = 1;
+    for (std::size_t i = 0; i < component.size(); ++i) {
+      const voronoi::Tri t = out.triangles[component[i]];  // as oriented already
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+        for (std::uint32_t u : edges[std::minmax(a, b)]) {
+          if (seen[u]) continue;
+          seen[u] = 1;
+          if (goes(out.triangles[u], a, b)) std::swap(out.triangles[u][1], out.triangles[u][2]);
+          component.push_back(u);
+        }
+      }
+    }
+    double volume = 0.0;
+    for (std::uint32_t u : component) {
+      const auto& t = out.triangles[u];
+      volume += out.vertices[t[0]].dot(out.vertices[t[1]].cross(out.vertices[t[2]]));
+    }
+    if (volume < 0.0) {
+      for (std::uint32_t u : component) std::swap(out.triangles[u][1], out.triangles[u][2]);
+    }
+  }
+  return out;
+}
+
+/// Closed solids whose faces are not all oriented alike (CGAL's shuffled demo meshes; boeing)
+/// at +-2%: each offset is the offset of the consistently oriented copy (the same bytes), a
+/// valid solid with exact vertices against the copy's exact signed distance. Before the
+/// orientation they had holes (11k-53k boundary edges) or ran past a minute.
+void check_shuffled(const std::vector<std::string>& names) {
+  const auto paths = vorotet_test::demo_meshes(names);
+  if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
+  for (const auto& path : paths) {
+    const auto rr = voronoi::read_scene(std::vector<std::string>{path});
+    ASSERT_TRUE(rr.error.ok()) << rr.error.describe();
+    const Scene& shuffled = rr.scene;
+    const Scene copy = oriented_copy(shuffled);
+    const voronoi::SiteSet sites(copy), shuffled_sites(shuffled);
+    ASSERT_FALSE(voronoi::analyze_defects(shuffled, shuffled_sites).scene.consistently_oriented())
+        << path;
+    const voronoi::DefectReport defects = voronoi::analyze_defects(copy, sites);
+    ASSERT_EQ(defects.sign_method, voronoi::SignMethod::kPseudonormal) << path;
+    const voronoi::NearestQuery query(sites, defects.sign_method);
+    for (double f : {0.02, -0.02}) {
+      check_offset(shuffled, query, path, f, 1e-3, std::numeric_limits<std::size_t>::max());
+      const medial::OffsetResult a = medial::offset(shuffled, f * shuffled.diagonal());
+      const medial::OffsetResult b = medial::offset(copy, f * copy.diagonal());
+      EXPECT_GT(a.stats.flipped_triangles, 0u) << path;
+      EXPECT_EQ(b.stats.flipped_triangles, 0u) << path;
+      const auto sa = vorotet_test::to_soup(a.mesh), sb = vorotet_test::to_soup(b.mesh);
+      EXPECT_EQ(sa.faces, sb.faces) << path << " at " << f;
+      EXPECT_EQ(sa.vertices, sb.vertices) << path << " at " << f;
+    }
+  }
+}
+
+TEST(Offset, ShuffledDemoMeshesOffsetLikeTheirOrientedCopies) {
+  check_shuffled({"tet-shuffled", "cube-shuffled", "cube4-shuffled"});
+}
+
+TEST(OffsetRelease, ShuffledDemoMeshesOffsetLikeTheirOrientedCopies) {
+  check_shuffled({"oblong-shuffled", "blobby-shuffled", "boeing"});
+}
+
+/// A pipe elbow of wall w = 3 offset inward by -(w/2 - e): the true offset is a thin tube of
+/// wall 2e (empty at e = 0). The output is a valid solid (or empty), every vertex exact, and
+/// non-empty while 2e is more than the tolerance. With e below the simplification's deviation
+/// the simplified faces of one side crossed the other (103 pairs at e = 0.06, tolerance 4e-3 L,
+/// before the simplification was checked and redone around them).
+void check_elbow(const std::vector<double>& es, double tolerance) {
+  const Scene elbow = vorotet_test::pipe_elbow(30.0, 10.0, 7.0, 12, 16);
+  const double L = elbow.diagonal(), w = 3.0;
+  const voronoi::SiteSet sites(elbow);
+  const voronoi::NearestQuery query = exact_query(sites, elbow);
+  auto d = [&](const Vector3d& p) { return query.nearest(p).signed_distance; };
+  for (double e : es) {
+    medial::OffsetOptions opt;
+    opt.tolerance = tolerance;
+    const double r = -(0.5 * w - e);
+    const medial::OffsetResult res = medial::offset(elbow, r, opt);
+    const std::string what = "elbow at -(w/2 - " + std::to_string(e) + ")";
+    ASSERT_TRUE(res.error.ok()) << what << ": " << res.error.describe();
+    std::printf("%s: %zu triangles, simplified %u more times\n", what.c_str(),
+                static_cast<std::size_t>(res.mesh.n_faces()), res.stats.simplify_retries);
+    if (2 * e > tolerance * L) EXPECT_GT(res.mesh.n_faces(), 0u) << what;
+    if (res.mesh.n_faces() == 0) continue;
+    expect_valid_solid(res, what);
+    const auto dist = check_distance(res.mesh, d, r, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
+  }
+}
+
+TEST(Offset, ElbowAtHalfItsWall) { check_elbow({0.0, 0.1}, 4e-3); }
+
+TEST(OffsetRelease, ElbowNearHalfItsWall) { check_elbow({0.06}, 4e-3); }
+
+/// Every closed CGAL demo mesh at +-2%: valid, exact, within 4 tolerances (the survey of the
+/// offsets-validity issue; about 3 minutes).
+TEST(OffsetSlow, EveryClosedDemoMesh) {
+  namespace fs = std::filesystem;
+  const fs::path dir = VOROTET_DATA "/cgal";
+  if (!fs::exists(dir)) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";
+  std::vector<std::string> paths;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".off") paths.push_back(entry.path().string());
+  }
+  std::sort(paths.begin(), paths.end());
+  std::size_t closed = 0;
+  for (const auto& path : paths) {
+    const auto rr = voronoi::read_scene(std::vector<std::string>{path});
+    if (!rr.error.ok()) continue;
+    const voronoi::SiteSet given(rr.scene);
+    voronoi::DefectOptions fast;
+    fast.check_self_intersections = false;
+    const voronoi::Topology topo = voronoi::analyze_defects(rr.scene, given, fast).scene;
+    if (!topo.closed()) continue;
+    ++closed;
+    // The reference signs: as given, or the oriented copy of a shuffled mesh.
+    const Scene copy = topo.consistently_oriented() ? rr.scene : oriented_copy(rr.scene);
+    const voronoi::SiteSet sites(copy);
+    const voronoi::NearestQuery query = exact_query(sites, copy);
+    for (double f : {0.02, -0.02}) {
+      check_offset(rr.scene, query, path, f, 1e-3, std::numeric_limits<std::size_t>::max());
+    }
+  }
+  EXPECT_GE(closed, 80u);
 }
 
 TEST(Offset, BadArguments) {

@@ -3,6 +3,7 @@
 
 #include "common/fixtures.h"
 #include "voronoi/defects.h"
+#include "voronoi/orient.h"
 
 using namespace voronoi;
 using vorotet_test::make_scene;
@@ -45,7 +46,7 @@ TEST(Defects, FlippedFaceIsInconsistent) {
 
 TEST(Defects, DuplicateAndDegenerate) {
   Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
-  s.triangles.push_back(s.triangles[3]);                       // duplicate
+  s.triangles.push_back(s.triangles[3]);                                             // duplicate
   s.triangles.push_back({s.triangles[0][0], s.triangles[0][0], s.triangles[0][1]});  // degenerate
   s.triangle_object.resize(s.triangles.size(), 0);
   s.triangle_source.resize(s.triangles.size());
@@ -66,7 +67,8 @@ TEST(Defects, NonManifoldEdgeAndVertex) {
   Scene a = vorotet_test::tetrahedron();
   std::vector<Vec3> V = a.vertices;
   std::vector<Tri> T = a.triangles;
-  for (int i = 1; i < 4; ++i) V.push_back(Vec3(2, 2, 2) - (a.vertices[i] - a.vertices[0]) + Vec3::Zero());
+  for (int i = 1; i < 4; ++i)
+    V.push_back(Vec3(2, 2, 2) - (a.vertices[i] - a.vertices[0]) + Vec3::Zero());
   // Second tet shares vertex 0 (1,1,1): its other corners mirrored through it.
   for (Tri t : a.triangles) {
     Tri u;
@@ -100,4 +102,129 @@ TEST(Defects, CoplanarOverlapAcrossSharedEdgeIntersects) {
   // Same plane, opposite sides: a flat crease-free pair, no intersection.
   Scene t = make_scene({{0, 0, 0}, {1, 0, 0}, {0.2, 1, 0}, {0.8, -1, 0}}, {{0, 1, 2}, {1, 0, 3}});
   EXPECT_EQ(analyze(t).self_intersecting_pairs, 0u);
+}
+
+// ------------------------------------------------------------------------------------------------
+// orient_solids (voronoi/orient.h): the oriented scene against the mesh it was shuffled from.
+// ------------------------------------------------------------------------------------------------
+
+namespace {
+/// Flips every triangle whose bit in `mask` is set (a fixed pattern, not random).
+Scene flipped(Scene s, std::uint64_t mask) {
+  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+    if ((mask >> (t % 64)) & 1) std::swap(s.triangles[t][1], s.triangles[t][2]);
+  }
+  return s;
+}
+
+/// Outer box [0,3]^3 outward and an inner box [1,2]^3 facing inward: one hollow object.
+Scene hollow_box() {
+  Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  const Scene inner = flipped(vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2)), ~0ull);
+  std::vector<Vec3> V = outer.vertices;
+  std::vector<Tri> T = outer.triangles;
+  const auto base = static_cast<std::uint32_t>(V.size());
+  V.insert(V.end(), inner.vertices.begin(), inner.vertices.end());
+  for (Tri t : inner.triangles) T.push_back({t[0] + base, t[1] + base, t[2] + base});
+  return make_scene(std::move(V), std::move(T));
+}
+}  // namespace
+
+TEST(Orient, ShuffledBoxIsOrientedOutward) {
+  const Scene box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  const Scene shuffled = flipped(box, 0x9e3779b97f4a7c15ull);
+  ASSERT_FALSE(analyze(shuffled).scene.consistently_oriented());
+  const OrientResult r = orient_solids(shuffled);
+  EXPECT_EQ(r.reoriented_objects, 1u);
+  EXPECT_EQ(r.unorientable_objects, 0u);
+  EXPECT_EQ(r.scene.triangles, box.triangles);  // exactly the outward box
+  std::uint64_t differ = 0;
+  for (std::size_t t = 0; t < box.triangles.size(); ++t) {
+    differ += shuffled.triangles[t] != box.triangles[t];
+  }
+  EXPECT_EQ(r.flipped_triangles, differ);
+  EXPECT_EQ(analyze(r.scene).sign_method, SignMethod::kPseudonormal);
+}
+
+TEST(Orient, ShuffledHollowBoxKeepsItsVoid) {
+  const Scene hollow = hollow_box();
+  const OrientResult r = orient_solids(flipped(hollow, 0x5555aaaa0f0f3c3cull));
+  EXPECT_EQ(r.reoriented_objects, 1u);
+  EXPECT_EQ(r.scene.triangles, hollow.triangles);  // outer outward, inner inward
+  // One face of each shell turned (triangles 0 and 12).
+  Scene one = hollow;
+  for (std::size_t t : {0, 12}) std::swap(one.triangles[t][1], one.triangles[t][2]);
+  EXPECT_EQ(orient_solids(one).scene.triangles, hollow.triangles);
+}
+
+TEST(Orient, ConsistentAndOpenInputsStayAsGiven) {
+  // Consistent inputs, even an inward-facing box (a void), are what the user said.
+  const Scene inward = flipped(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)), ~0ull);
+  const OrientResult a = orient_solids(inward);
+  EXPECT_EQ(a.flipped_triangles, 0u);
+  EXPECT_TRUE(a.scene.triangles.empty());
+  // Open: nothing to orient towards.
+  const OrientResult b = orient_solids(flipped(vorotet_test::open_grid(3, 1.0), 0x5ull));
+  EXPECT_EQ(b.flipped_triangles, 0u);
+  EXPECT_EQ(b.reoriented_objects, 0u);
+}
+
+TEST(Orient, EachObjectOnItsOwn) {
+  // Two objects: a shuffled box, and an inward-facing box inside it (its own object: a
+  // consistent void that stays as given, not a shell nested in the first object).
+  const Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  const Scene inner = flipped(vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2)), ~0ull);
+  const Scene both = vorotet_test::combine({flipped(outer, 0x3ull), inner});
+  const OrientResult r = orient_solids(both);
+  EXPECT_EQ(r.reoriented_objects, 1u);
+  EXPECT_EQ(r.flipped_triangles, 2u);
+  EXPECT_EQ(r.scene.triangles, vorotet_test::combine({outer, inner}).triangles);
+}
+
+// ------------------------------------------------------------------------------------------------
+// check_closed_mesh against meshes broken on purpose.
+// ------------------------------------------------------------------------------------------------
+
+TEST(MeshCheck, BoxIsValidAndEachBreakIsNamed) {
+  const Scene box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  const MeshCheck ok = check_closed_mesh(box.vertices, box.triangles);
+  EXPECT_TRUE(ok.valid()) << ok.describe();
+  EXPECT_EQ(ok.describe(), "valid");
+  EXPECT_EQ(ok.topology.components, 1u);
+
+  std::vector<Tri> holed(box.triangles.begin() + 1, box.triangles.end());
+  const MeshCheck hole = check_closed_mesh(box.vertices, holed);
+  EXPECT_FALSE(hole.valid());
+  EXPECT_EQ(hole.topology.boundary_edges, 3u);
+  EXPECT_EQ(hole.describe(), "3 boundary edges");
+
+  const Scene turned = flipped(box, 0x1ull);
+  const MeshCheck inconsistent = check_closed_mesh(turned.vertices, turned.triangles);
+  EXPECT_EQ(inconsistent.topology.inconsistent_edges, 3u);
+  EXPECT_FALSE(inconsistent.valid());
+
+  // A vertex pushed through the opposite face: the faces around it cross that face.
+  std::vector<Vec3> pushed = box.vertices;
+  std::uint32_t corner = 0;
+  for (std::uint32_t v = 0; v < pushed.size(); ++v) {
+    if (pushed[v].isApprox(Vec3(0, 0, 0))) corner = v;
+  }
+  pushed[corner] = Vec3(1.5, 1.5, 1.5);
+  const MeshCheck crossed = check_closed_mesh(pushed, box.triangles);
+  EXPECT_TRUE(crossed.topology.closed());
+  EXPECT_GT(crossed.self_intersecting_pairs, 0u);
+  EXPECT_FALSE(crossed.valid());
+  EXPECT_FALSE(crossed.intersecting_triangles.empty());
+}
+
+TEST(MeshCheck, AgreesWithAnalyzeDefects) {
+  // Two interpenetrating boxes, as one triangle list: the same pairs as the scene's report.
+  const Scene two = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                           vorotet_test::box(Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2))});
+  const DefectReport d = analyze(two);
+  const MeshCheck c = check_closed_mesh(two.vertices, two.triangles, 1000);
+  EXPECT_EQ(c.self_intersecting_pairs, d.self_intersecting_pairs);
+  EXPECT_GT(c.self_intersecting_pairs, 0u);
+  EXPECT_EQ(c.topology.components, 2u);
+  EXPECT_TRUE(c.topology.closed());
 }

@@ -45,6 +45,10 @@ struct OffsetStats {
   bool tube = false;        ///< the input was not closed: |d| = |r| around it
   /// Overlapping solids replaced by their union's boundary (voronoi::solid_union), 0 if none.
   std::uint32_t merged_objects = 0;
+  /// Closed objects whose faces were not all oriented alike, oriented before anything else
+  /// (voronoi::orient_solids), and the triangles that flipped.
+  std::uint32_t reoriented_objects = 0;
+  std::uint64_t flipped_triangles = 0;
   std::uint64_t cells = 0;  ///< grid cells (interior and leaves)
   std::uint64_t leaves = 0;
   std::uint64_t surface_cells = 0;     ///< leaves the offset crosses
@@ -62,6 +66,9 @@ struct OffsetStats {
   double seconds_extract = 0.0;   ///< polygonizing the leaves and building the mesh
   double seconds_simplify = 0.0;  ///< the simplification (part of neither of the above)
   std::uint64_t triangles_before_simplify = 0;
+  /// Times the simplification ran again because its result self-intersected (its faces near
+  /// the intersections kept as the grid made them; the fourth time it merges nothing).
+  std::uint32_t simplify_retries = 0;
   double seconds_total = 0.0;
 };
 

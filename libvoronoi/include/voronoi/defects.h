@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -53,5 +55,32 @@ struct DefectReport {
 /// shared vertices and edges. Cost: O(n log n) plus the intersecting pairs.
 DefectReport analyze_defects(const Scene& scene, const SiteSet& sites,
                              const DefectOptions& options = {});
+
+/// Topology of a triangle list (indices into any vertex array; no repeated corner in a
+/// triangle): edges by their vertex pair, components through shared edges, vertices whose
+/// faces form two or more fans. Cost: O(n log n).
+Topology mesh_topology(std::span<const Tri> triangles);
+
+/// Whether a mesh is a closed, consistently oriented 2-manifold without self-intersections.
+struct MeshCheck {
+  Topology topology;
+  std::uint64_t repeated_corners = 0;  ///< triangles with two equal corner indices (invalid)
+  std::uint64_t zero_area = 0;         ///< exactly collinear corners (counted, not a failure; their
+                                       ///< intersections are not tested)
+  std::uint64_t self_intersecting_pairs = 0;  ///< triangle pairs meeting beyond shared features
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> intersecting_triangles;  ///< first few
+  /// Closed, manifold, consistently oriented, no repeated corner, no self-intersection.
+  bool valid() const;
+  /// "valid", or what fails with counts: "12 boundary edges, 3 self-intersecting triangle pairs".
+  std::string describe() const;
+};
+
+/// Checks `triangles` (indices into `vertices`) with exact predicates (CGAL Epick): the topology
+/// of mesh_topology, and every pair of triangles that meet anywhere but in the vertices and
+/// edges they share (two triangles that touch at a point without sharing a vertex there do
+/// intersect). Keeps the first `max_reported_pairs` intersecting pairs, sorted.
+/// Cost: O(n log n) plus the pairs whose boxes overlap.
+MeshCheck check_closed_mesh(std::span<const Vec3> vertices, std::span<const Tri> triangles,
+                            std::size_t max_reported_pairs = 16);
 
 }  // namespace voronoi
