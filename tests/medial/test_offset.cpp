@@ -450,6 +450,26 @@ TEST(Offset, SameBytesForAnyThreadCount) {
   for (std::size_t i = 0; i < a.vertices.size(); ++i) ASSERT_EQ(a.vertices[i], b.vertices[i]);
 }
 
+// The same on the winding-number path (overlapping boxes kept as given: self-intersecting),
+// where sides are cached per corner and inferred between nearby points.
+TEST(Offset, WindingNumberSidesSameBytesForAnyThreadCount) {
+  const Scene two =
+      vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                             vorotet_test::box(Vec3(0.6, 0.3, 0.2), Vec3(1.5, 0.8, 1.3))});
+  medial::OffsetOptions one, two_threads;
+  one.threads = 1;
+  two_threads.threads = 2;
+  one.tolerance = two_threads.tolerance = 4e-3;
+  one.merge_overlapping = two_threads.merge_overlapping = false;
+  for (double r : {0.1, -0.1}) {
+    const auto a = vorotet_test::to_soup(medial::offset(two, r, one).mesh);
+    const auto b = vorotet_test::to_soup(medial::offset(two, r, two_threads).mesh);
+    ASSERT_GT(a.faces.size(), 0u);
+    ASSERT_EQ(a.faces, b.faces) << r;
+    ASSERT_EQ(a.vertices, b.vertices) << r;
+  }
+}
+
 /// Offsets of CGAL demo meshes at 1% and 5% of L, outward and inward: valid solids, vertices at
 /// the exact distance (exact nearest query), faces within the tolerance except where a cell
 /// cut a crease (fallback cells; bounded by their size, a few tolerances).
