@@ -145,7 +145,7 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
         name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
         s.tube ? ", open input: tube" : "",
         s.merged_objects > 0 ? ", overlapping solids merged into their union" : "",
-        s.reoriented_objects > 0 ? ", inconsistently oriented solids oriented first" : "",
+        s.reoriented_objects > 0 ? ", solids oriented first (inconsistent or inside out)" : "",
         static_cast<unsigned long long>(s.triangles), static_cast<unsigned long long>(s.vertices),
         static_cast<unsigned long long>(s.crease_cells),
         static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(), since(t_start));

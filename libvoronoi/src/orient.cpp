@@ -83,12 +83,32 @@ bool orientation_of(const Scene& scene, const std::vector<std::uint32_t>& tris,
   return i == tris.size();
 }
 
+/// Whether another object's box holds object o's box (`boxes`: every object's, made on first
+/// use): then an inside-out o may be a void of it, given as its own object, and stays.
+bool inside_another(const Scene& scene, std::uint32_t o, std::vector<Eigen::AlignedBox3d>& boxes) {
+  if (boxes.empty()) {
+    boxes.resize(scene.objects.size());
+    for (std::uint32_t k = 0; k < scene.objects.size(); ++k) {
+      const Object& obj = scene.objects[k];
+      for (std::uint32_t t = obj.first_triangle; t < obj.first_triangle + obj.triangle_count; ++t) {
+        for (std::uint32_t v : scene.triangles[t]) boxes[k].extend(scene.vertices[v]);
+      }
+    }
+  }
+  for (std::uint32_t k = 0; k < scene.objects.size(); ++k) {
+    if (k != o && boxes[k].contains(boxes[o])) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 OrientResult orient_solids(const Scene& scene) {
   OrientResult result;
   std::vector<std::uint32_t> to_flip;
-  for (const Object& obj : scene.objects) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+    const Object& obj = scene.objects[o];
     std::vector<std::uint32_t> tris;
     std::vector<Tri> faces;
     for (std::uint32_t t = obj.first_triangle; t < obj.first_triangle + obj.triangle_count; ++t) {
@@ -97,7 +117,20 @@ OrientResult orient_solids(const Scene& scene) {
       faces.push_back(scene.triangles[t]);
     }
     const Topology topo = mesh_topology(faces);
-    if (!topo.closed() || topo.consistently_oriented() || tris.empty()) continue;
+    if (!topo.closed() || tris.empty()) continue;
+    if (topo.consistently_oriented()) {
+      // Inside out as a whole (an inverted solid, or a void with nothing around it): every
+      // triangle turns. A hollow part (outer shell out, inner in) has a positive volume.
+      double volume = 0.0;
+      for (const Tri& t : faces) {
+        volume += scene.vertices[t[0]].dot(scene.vertices[t[1]].cross(scene.vertices[t[2]]));
+      }
+      if (volume < 0.0 && !inside_another(scene, o, boxes)) {
+        ++result.reoriented_objects;
+        to_flip.insert(to_flip.end(), tris.begin(), tris.end());
+      }
+      continue;
+    }
     std::vector<char> flip;
     bool ok = false;
     try {

@@ -737,8 +737,14 @@ TEST(OffsetSlow, EveryClosedDemoMesh) {
     const voronoi::Topology topo = voronoi::analyze_defects(rr.scene, given, fast).scene;
     if (!topo.closed()) continue;
     ++closed;
-    // The reference signs: as given, or the oriented copy of a shuffled mesh.
-    const Scene copy = topo.consistently_oriented() ? rr.scene : oriented_copy(rr.scene);
+    // The reference signs: as given, or the oriented copy of a shuffled or inside-out mesh
+    // (CGAL's beam).
+    double volume = 0.0;
+    for (const auto& t : rr.scene.triangles) {
+      volume += rr.scene.vertices[t[0]].dot(rr.scene.vertices[t[1]].cross(rr.scene.vertices[t[2]]));
+    }
+    const bool as_given = topo.consistently_oriented() && volume > 0.0;
+    const Scene copy = as_given ? rr.scene : oriented_copy(rr.scene);
     const voronoi::SiteSet sites(copy);
     const voronoi::NearestQuery query = exact_query(sites, copy);
     for (double f : {0.02, -0.02}) {

@@ -157,12 +157,18 @@ TEST(Orient, ShuffledHollowBoxKeepsItsVoid) {
   EXPECT_EQ(orient_solids(one).scene.triangles, hollow.triangles);
 }
 
-TEST(Orient, ConsistentAndOpenInputsStayAsGiven) {
-  // Consistent inputs, even an inward-facing box (a void), are what the user said.
-  const Scene inward = flipped(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)), ~0ull);
-  const OrientResult a = orient_solids(inward);
-  EXPECT_EQ(a.flipped_triangles, 0u);
-  EXPECT_TRUE(a.scene.triangles.empty());
+TEST(Orient, InsideOutSolidsTurnAndConsistentOnesStay) {
+  // Consistent and outward, or hollow (outer out, inner in): as given.
+  EXPECT_EQ(orient_solids(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1))).flipped_triangles, 0u);
+  EXPECT_EQ(orient_solids(hollow_box()).flipped_triangles, 0u);
+  // Consistent but inside out (CGAL's beam.off is one): every face turns.
+  const Scene box = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const OrientResult a = orient_solids(flipped(box, ~0ull));
+  EXPECT_EQ(a.flipped_triangles, 12u);
+  EXPECT_EQ(a.scene.triangles, box.triangles);
+  // An inside-out hollow part: outer shell in, void out. Turned, it is the hollow part.
+  const OrientResult h = orient_solids(flipped(hollow_box(), ~0ull));
+  EXPECT_EQ(h.scene.triangles, hollow_box().triangles);
   // Open: nothing to orient towards.
   const OrientResult b = orient_solids(flipped(vorotet_test::open_grid(3, 1.0), 0x5ull));
   EXPECT_EQ(b.flipped_triangles, 0u);
@@ -170,15 +176,18 @@ TEST(Orient, ConsistentAndOpenInputsStayAsGiven) {
 }
 
 TEST(Orient, EachObjectOnItsOwn) {
-  // Two objects: a shuffled box, and an inward-facing box inside it (its own object: a
-  // consistent void that stays as given, not a shell nested in the first object).
+  // Two objects: a shuffled box, and a box inside it that is its own consistent, outward
+  // object (a solid to merge with the first, not a void of it): only the first changes.
   const Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
-  const Scene inner = flipped(vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2)), ~0ull);
+  const Scene inner = vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
   const Scene both = vorotet_test::combine({flipped(outer, 0x3ull), inner});
   const OrientResult r = orient_solids(both);
   EXPECT_EQ(r.reoriented_objects, 1u);
   EXPECT_EQ(r.flipped_triangles, 2u);
   EXPECT_EQ(r.scene.triangles, vorotet_test::combine({outer, inner}).triangles);
+  // An inside-out box as its own object inside another object's box: a void of that one, kept.
+  const Scene void_object = vorotet_test::combine({outer, flipped(inner, ~0ull)});
+  EXPECT_EQ(orient_solids(void_object).flipped_triangles, 0u);
 }
 
 // ------------------------------------------------------------------------------------------------
