@@ -22,6 +22,7 @@
 #include "voronoi/nearest.h"
 #include "voronoi/scene.h"
 #include "voronoi/sites.h"
+#include "voronoi/solid_union.h"
 #include "voronoi/winding_number.h"
 
 namespace {
@@ -744,7 +745,11 @@ TEST(OffsetSlow, EveryClosedDemoMesh) {
       volume += rr.scene.vertices[t[0]].dot(rr.scene.vertices[t[1]].cross(rr.scene.vertices[t[2]]));
     }
     const bool as_given = topo.consistently_oriented() && volume > 0.0;
-    const Scene copy = as_given ? rr.scene : oriented_copy(rr.scene);
+    Scene copy = as_given ? rr.scene : oriented_copy(rr.scene);
+    // Overlapping shells (CGAL's bones) are offset as their union: so is the reference.
+    voronoi::SolidUnionResult merged = voronoi::solid_union(copy);
+    ASSERT_TRUE(merged.error.ok()) << path << ": " << merged.error.describe();
+    if (merged.merged_objects > 0) copy = std::move(merged.scene);
     const voronoi::SiteSet sites(copy);
     const voronoi::NearestQuery query = exact_query(sites, copy);
     for (double f : {0.02, -0.02}) {
