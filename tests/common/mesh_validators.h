@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "medial/equidistant.h"  // medial::TriMesh
+#include "medial/mesh.h"  // medial::TriMesh
 #include "voronoi/scene.h"
 
 namespace vorotet_test {

@@ -705,7 +705,9 @@ void check_elbow(const std::vector<double>& es, double tolerance) {
     ASSERT_TRUE(res.error.ok()) << what << ": " << res.error.describe();
     std::printf("%s: %zu triangles, simplified %u more times\n", what.c_str(),
                 static_cast<std::size_t>(res.mesh.n_faces()), res.stats.simplify_retries);
-    if (2 * e > tolerance * L) EXPECT_GT(res.mesh.n_faces(), 0u) << what;
+    if (2 * e > tolerance * L) {
+      EXPECT_GT(res.mesh.n_faces(), 0u) << what;
+    }
     if (res.mesh.n_faces() == 0) continue;
     expect_valid_solid(res, what);
     const auto dist = check_distance(res.mesh, d, r, L);

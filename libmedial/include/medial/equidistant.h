@@ -6,20 +6,11 @@
 #include <cstdint>
 #include <string>
 
-#include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
-
+#include "medial/mesh.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/status.h"
 
 namespace medial {
-
-/// Half-edge triangle meshes with double-precision points and normals (OpenMesh's default
-/// traits store float32, which would round every exact vertex to ~6e-8 relative).
-struct MeshTraits : public OpenMesh::DefaultTraits {
-  typedef OpenMesh::Vec3d Point;
-  typedef OpenMesh::Vec3d Normal;
-};
-using TriMesh = OpenMesh::TriMesh_ArrayKernelT<MeshTraits>;
 
 struct EquidistantResult {
   voronoi::Error error;
@@ -37,12 +28,5 @@ struct EquidistantResult {
 EquidistantResult equidistant_mesh(const voronoi::VoronoiSurface& surface,
                                    const voronoi::SiteSet& sites, std::uint32_t object_a,
                                    std::uint32_t object_b);
-
-/// Writes `mesh` by the path's extension, atomically (a failed write leaves no file): .ply
-/// (binary, double coordinates, the persistent "distance", "exact" and "fallback" properties),
-/// .off and .obj (17 significant digits), .stl (binary float32 by the format, through OpenMesh).
-/// OpenMesh's own PLY/OFF/OBJ writers would round coordinates to float32.
-/// kIoError / kInvalidArgument on failure.
-voronoi::Error write_mesh(const std::string& path, const TriMesh& mesh);
 
 }  // namespace medial

@@ -10,7 +10,7 @@
 
 #include <cstdint>
 
-#include "medial/equidistant.h"
+#include "medial/mesh.h"
 #include "voronoi/scene.h"
 #include "voronoi/status.h"
 

@@ -1,0 +1,44 @@
+// The stages of an offset after the leaves: sliver flips, the simplification, and the exact
+// validity check (docs/offset.md). Internal to the offsets.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "medial/mesh.h"
+#include "voronoi/defects.h"
+#include "voronoi/sites.h"
+
+namespace medial::detail {
+
+/// Delaunay flips on nearly flat diamonds (slivers of marching tetrahedra); no vertex moves.
+void flip_slivers(TriMesh& mesh);
+
+/// What the simplification may not blur (vertex property `feature`): 0 for a smooth vertex, else
+/// the crease pair (A, B) a sharp crease point lies on (A < B, packed), or kLocked (a crease
+/// junction or a crease point whose pair is unknown).
+inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
+
+/// Half-edge collapses that keep every remaining vertex exact: each removed vertex stays within
+/// `deviation` of the result, faces within acos(min_cos) of the exact normals (`normal`: the
+/// offset solid's outward normals at each vertex, two at a crease point), sharp creases lose
+/// vertices only along themselves. Vertices whose entry in `frozen` is set are kept (an empty
+/// `frozen` keeps none). `outward` is -1 for an inward offset. Garbage-collects the mesh.
+void simplify(TriMesh& mesh, double deviation, double min_cos,
+              OpenMesh::VPropHandleT<std::uint64_t> feature,
+              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
+              const voronoi::SiteSet& sites, double outward, const std::vector<char>& frozen);
+
+/// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
+/// keeping up to `max_pairs` intersecting triangle pairs (face indices).
+voronoi::MeshCheck check_mesh(const TriMesh& mesh, std::size_t max_pairs);
+
+/// Marks (sets to 1) the entries of `marked` (resized to the vertex count) of the vertices of
+/// `mesh` inside any of `boxes`.
+void mark_inside(const TriMesh& mesh, std::vector<Eigen::AlignedBox3d> boxes,
+                 std::vector<char>& marked);
+
+}  // namespace medial::detail

@@ -1,0 +1,552 @@
+// Offsets on the labeled tetrahedral grid (docs/offset.md). One mechanism for every case: the
+// offset is the zero set of f = s d - r (s the side of the solid, +1 for a tube), polygonized
+// leaf by leaf like marching tetrahedra, with the polygon's boundary split on each tet face where
+// two non-incident sites take over (a crease) and the polygon triangulated around its crease
+// points. Every point is a function of its element (edge, face) alone, so neighbouring leaves
+// agree and the mesh is welded by element keys: watertight and the same for any thread count.
+#include "medial/offset.h"
+
+#include <tbb/parallel_for.h>
+#include <OpenMesh/Core/System/omstream.hh>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "offset/context.h"
+#include "offset/leaf.h"
+#include "offset/mesh_stages.h"
+#include "offset/pieces.h"
+#include "voronoi/defects.h"
+#include "voronoi/orient.h"
+#include "voronoi/solid_union.h"
+#include "voronoi/tet_grid.h"
+#include "voronoi/threads.h"
+#include "voronoi/winding_number.h"
+
+namespace medial {
+
+using namespace detail;
+
+namespace {
+
+double elapsed(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Several objects are one union: where closed solids overlap, their surfaces inside each
+/// other are no part of it, and distances must not see them (an inward offset would wrap
+/// them). The union's boundary replaces them, unless the options keep the input as given.
+voronoi::SolidUnionResult merge_overlapping(const voronoi::Scene& input,
+                                            const OffsetOptions& options) {
+  return options.merge_overlapping ? voronoi::solid_union(input) : voronoi::SolidUnionResult{};
+}
+
+}  // namespace
+
+OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  OffsetResult result;
+  auto fail = [&](const std::string& message) {
+    result.error.status = Status::kInvalidArgument;
+    result.error.message = message;
+    return std::move(result);
+  };
+  if (!std::isfinite(distance) || distance == 0.0) {
+    return fail("the offset distance must be a finite non-zero number");
+  }
+  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
+    return fail("the tolerance must be a finite number > 0 (relative to L)");
+  }
+  if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
+    return fail("resolution must be >= 1 and max_depth in [0, 60]");
+  }
+  if (input.triangles.empty()) return fail("the scene has no triangles");
+  // Closed solids whose faces are not all oriented alike are oriented first: their winding
+  // numbers are no inside indicator, and oriented they take the exact pseudonormal path.
+  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
+  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
+  result.stats.reoriented_objects = oriented.reoriented_objects;
+  result.stats.flipped_triangles = oriented.flipped_triangles;
+  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
+  if (!merged.error.ok()) {
+    result.error = merged.error;
+    return result;
+  }
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
+  result.stats.merged_objects = merged.merged_objects;
+  const double L = scene.diagonal();
+  const SiteSet sites(scene);
+  voronoi::DefectOptions dopt;
+  const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites, dopt);
+  const bool tube = !defects.scene.closed();
+  if (tube && distance < 0.0) {
+    return fail("an inward offset needs a closed solid; the input has " +
+                std::to_string(defects.scene.boundary_edges) + " boundary and " +
+                std::to_string(defects.scene.non_manifold_edges) + " non-manifold edges");
+  }
+  std::unique_ptr<voronoi::WindingNumber> wn;
+  if (!tube && defects.sign_method == voronoi::SignMethod::kWindingNumber) {
+    wn = std::make_unique<voronoi::WindingNumber>(sites);
+  }
+  const voronoi::PairFilter creases(sites, voronoi::VoronoiFilter::kNonIncident, nullptr,
+                                    options.facet_angle_tolerance);
+  const bool wn_integer = defects.scene.closed() && defects.scene.consistently_oriented();
+  const Context cx(sites, creases, distance, tube, defects.sign_method, wn.get(), wn_integer, L);
+  result.stats.tube = tube;
+
+  // Refinement: only cells the iso-surface |d| = R may cross (the bounds below) and on the
+  // offset's side, while their triangles are farther than `grid_share` tolerances from the
+  // offset or the offset enters them between their corners (docs/offset.md, Refinement).
+  const double R = cx.R;
+  const double tol_abs = options.tolerance * L;
+  voronoi::TetGridOptions g;
+  Eigen::AlignedBox3d box = scene.bbox();
+  const double pad = 0.05 * L + (distance > 0.0 ? R : 0.0);
+  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
+  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
+  // exactly on a crease (collinear crease points, zero-area triangles).
+  box.min() -=
+      pad * Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624, 1.0 + 0.1 * 0.7320508076);
+  box.max() += Vec3::Constant(pad);
+  g.domain = box;
+  g.base_cubes = options.resolution;
+  g.max_depth = options.max_depth;
+  g.threads = options.threads;
+  // The leaves' sets serve exact nearest queries only: filtering them once per halving of the
+  // cell size (not per bisection) gives the same nearest sites for fewer filters (fandisk and
+  // armadillo +1%: the same output byte for byte, grid time -10 to -20%).
+  g.label_every = 3;
+  // Bounds on d over a cell (diameter D). Lower: d is 1-Lipschitz. Upper: also, and for any
+  // site s, d <= d_s and d_s (distance to a convex set) is convex, so its maximum over the tet
+  // is at a corner: d <= max_i d_s(x_i), taken for the corners' nearest sites. Near the input
+  // this is what lets a cell larger than R that straddles one face go unrefined.
+  // When R < lower already (the cell is beyond the offset), the upper bound is not needed by
+  // any caller and is left at the Lipschitz one.
+  auto bounds = [&sites, R](const voronoi::CellView& v, double& lower, double& upper, double& D) {
+    D = 0.0;
+    for (int i = 0; i < 4; ++i) {
+      for (int j = i + 1; j < 4; ++j) {
+        D = std::max(D, (v.corners[i]->position - v.corners[j]->position).norm());
+      }
+    }
+    lower = -1.0;
+    upper = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 4; ++i) {
+      const double d = std::sqrt(v.corners[i]->sq_distance);
+      lower = std::max(lower, d - D);
+      upper = std::min(upper, d + D);
+    }
+    if (R < lower) return;
+    for (int i = 0; i < 4; ++i) {
+      const SiteId s = v.corners[i]->site;
+      if (s == voronoi::kNoSite) continue;
+      double sq = v.corners[i]->sq_distance;
+      for (int j = 0; j < 4 && sq < upper * upper; ++j) {
+        if (j != i) sq = std::max(sq, sites.squared_distance(s, v.corners[j]->position));
+      }
+      upper = std::min(upper, std::sqrt(sq));
+    }
+  };
+  const double grid_share = 0.4;  // of the tolerance, for the grid's triangles
+  Caches caches;                  // shared by the refinement and the extraction
+  // A cell that holds none of the offset, from its corners alone: the grid gives it no label
+  // set, the refinement and the extraction skip it.
+  auto holds_none = [&](const voronoi::CellView& v, double lower, double upper, double D,
+                        const std::array<int, 4>& sides) {
+    if (R < lower || R > upper) return true;
+    if (tube) return false;
+    if (lower <= 0.0) {
+      // The signed distance sd is 1-Lipschitz too, and the offset is sd = r: a cell that
+      // straddles the input with its corners inside deep enough (outward) or outside far
+      // enough (inward) holds none of it.
+      double s_lower = -std::numeric_limits<double>::infinity();
+      double s_upper = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < 4; ++i) {
+        const double sd = sides[i] * std::sqrt(v.corners[i]->sq_distance);
+        s_lower = std::max(s_lower, sd - D);
+        s_upper = std::min(s_upper, sd + D);
+      }
+      return distance < s_lower || distance > s_upper;
+    }
+    return sides[0] * distance < 0.0;  // the other side (a leaf that misses the input has one)
+  };
+  const bool cache_sides = wn != nullptr;
+  auto corner_side = [&](const voronoi::Corner& c) {
+    if (!cache_sides) return cx.side(c);
+    Key key;
+    key.kind = KeyKind::kCornerSide;
+    key.k[0] = c.key;
+    std::int8_t side;
+    if (!caches.sides.find(key, side)) {
+      side = static_cast<std::int8_t>(cx.side(c));
+      caches.sides.put(key, side);
+    }
+    return static_cast<int>(side);
+  };
+  auto corner_sides = [&](const voronoi::CellView& v) {
+    std::array<int, 4> sides;
+    for (int k = 0; k < 4; ++k) sides[k] = corner_side(*v.corners[k]);
+    return sides;
+  };
+  g.cull = [&](const voronoi::CellView& v) {
+    double lower, upper, D;
+    bounds(v, lower, upper, D);
+    if (R < lower || R > upper) return true;  // before the sides, which may cost more
+    return holds_none(v, lower, upper, D, corner_sides(v));
+  };
+  g.refine = [&](const voronoi::CellView& v) {
+    double lower, upper, D;
+    bounds(v, lower, upper, D);
+    const std::array<int, 4> sides = corner_sides(v);
+    if (holds_none(v, lower, upper, D, sides)) return false;  // a root cell
+    const bool touching = lower <= 0.0;                       // may touch the input surface
+    if (touching && tube) return true;
+    // f = s d - r at a point of the leaf, exactly (the leaf's set holds its nearest site).
+    std::array<Vert, 4> known;
+    for (int k = 0; k < 4 && touching && cache_sides; ++k) {  // read with winding numbers only
+      known[k].x = v.corners[k]->position;
+      known[k].side = sides[k];
+      known[k].f = sides[k] * std::sqrt(v.corners[k]->sq_distance) - cx.r;
+    }
+    auto f_at = [&](const Vec3& x, SiteId hint = voronoi::kNoSite) {
+      const SiteCandidate b = sites.nearest_among(v.labels, x, hint);
+      const int s = touching ? cx.side(x, b.site, b.point, b.sq, known) : sides[0];
+      return s * std::sqrt(b.sq) - cx.r;
+    };
+    LeafMesh lm;
+    polygonize_leaf(cx, v, 0, sides, caches, lm);
+    if (!lm.crossed) {
+      // The offset may still enter the leaf between its corners: refine when f changes sign
+      // at an edge midpoint or the centroid.
+      const bool neg = sides[0] * std::sqrt(v.corners[0]->sq_distance) - cx.r < 0.0;
+      // Whether f at x has the other sign than the corners': from bounds on d alone when they
+      // fix it (d <= d_s for the corners' sites s, d >= d_i - |x - x_i|; a leaf that does not
+      // touch the input has one side), else exactly. The same answer either way.
+      auto flips = [&](const Vec3& x, SiteId hint) {
+        if (!touching) {
+          double lo = 0.0, hi = std::numeric_limits<double>::infinity();
+          for (const voronoi::Corner* k : v.corners) {
+            lo = std::max(lo, std::sqrt(k->sq_distance) - (x - k->position).norm());
+            if (k->site != voronoi::kNoSite) {
+              hi = std::min(hi, std::sqrt(sites.squared_distance(k->site, x)));
+            }
+          }
+          const double f_lo = sides[0] > 0 ? lo - cx.r : -hi - cx.r;
+          const double f_hi = sides[0] > 0 ? hi - cx.r : -lo - cx.r;
+          if (f_hi < -cx.tol) return !neg;  // f < 0 at x
+          if (f_lo > cx.tol) return neg;    // f > 0 at x
+        }
+        return (f_at(x, hint) < 0.0) != neg;
+      };
+      Vec3 c = Vec3::Zero();
+      for (int i = 0; i < 4; ++i) {
+        c += 0.25 * v.corners[i]->position;
+        for (int j = i + 1; j < 4; ++j) {
+          if (flips(0.5 * (v.corners[i]->position + v.corners[j]->position), v.corners[i]->site)) {
+            return true;
+          }
+        }
+      }
+      return flips(c, v.corners[0]->site);
+    }
+    // A triangle turned over against the exact offset normal at its centroid (a fold the
+    // leaf's triangulation could not avoid, in crease and fallback cells): refined while the
+    // leaf's longest edge exceeds 0.1 tolerances, smaller folds stay (docs/offset.md).
+    if (lm.folds && D > 0.1 * tol_abs) return true;
+    // The pieces' error: f at each triangle's centroid and edge midpoints, within `grid_share`
+    // of the tolerance (the simplification may use `simplify_share` more).
+    // An edge two triangles share is sampled once (the answer is whether any sample is off).
+    std::vector<std::pair<int, int>> sampled;
+    for (const auto& t : lm.tris) {
+      const SiteId hint = lm.items[t[0]].site;
+      const Vec3& a = lm.items[t[0]].x;
+      const Vec3& b = lm.items[t[1]].x;
+      const Vec3& c = lm.items[t[2]].x;
+      if (std::abs(f_at((a + b + c) / 3.0, hint)) > grid_share * tol_abs) return true;
+      for (int k = 0; k < 3; ++k) {
+        const std::pair<int, int> e = std::minmax(t[k], t[(k + 1) % 3]);
+        if (std::find(sampled.begin(), sampled.end(), e) != sampled.end()) continue;
+        sampled.push_back(e);
+        const Vec3 m = 0.5 * (lm.items[e.first].x + lm.items[e.second].x);
+        if (std::abs(f_at(m, hint)) > grid_share * tol_abs) return true;
+      }
+    }
+    return false;
+  };
+  const voronoi::TetGrid grid(sites, g);
+  result.stats.seconds_grid = elapsed(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  // Sides of the corners of the leaves the offset may cross.
+  const auto leaves = grid.leaves();
+  std::vector<std::int8_t> side(grid.corners().size(), 0);
+  std::vector<std::uint8_t> wanted(grid.corners().size(), 0);
+  for (std::uint32_t l : leaves) {
+    double lower, upper, D;
+    const voronoi::CellView v = grid.view(l);
+    if (!v.cell.labeled) continue;  // culled
+    bounds(v, lower, upper, D);
+    if (R < lower || R > upper) continue;  // a root cell
+    for (std::uint32_t c : v.cell.corner) wanted[c] = 1;
+  }
+  voronoi::run_with_threads(options.threads, [&] {
+    tbb::parallel_for(std::size_t(0), side.size(), [&](std::size_t c) {
+      if (wanted[c]) side[c] = static_cast<std::int8_t>(corner_side(grid.corners()[c]));
+    });
+  });
+
+  constexpr std::size_t kBlock = 512;
+  const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
+  std::vector<BlockOutput> blocks(nblocks);
+  voronoi::run_with_threads(options.threads, [&] {
+    tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
+      BlockOutput& out = blocks[bi];
+      std::unordered_map<Key, std::uint32_t, KeyHash> local;
+      LeafMesh lm;
+      const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
+      for (std::size_t li = bi * kBlock; li < end; ++li) {
+        const std::uint32_t l = leaves[li];
+        const voronoi::CellView v = grid.view(l);
+        bool wanted_leaf = v.cell.labeled;
+        for (std::uint32_t c : v.cell.corner) wanted_leaf = wanted_leaf && wanted[c];
+        if (!wanted_leaf) continue;
+        std::array<int, 4> sides;
+        for (int k = 0; k < 4; ++k) sides[k] = side[v.cell.corner[k]];
+        lm.items.clear();
+        lm.tris.clear();
+        lm.crossed = lm.crease = lm.fallback = lm.folds = false;
+        polygonize_leaf(cx, v, l, sides, caches, lm);
+        if (!lm.crossed) continue;
+        ++out.surface;
+        out.crease += lm.crease;
+        out.fallback += lm.fallback;
+        const auto& items = lm.items;
+        for (const auto& t : lm.tris) {
+          const Key& a = items[t[0]].key;
+          const Key& b = items[t[1]].key;
+          const Key& c = items[t[2]].key;
+          if (a == b || b == c || a == c) continue;
+          std::array<std::uint32_t, 3> T;
+          for (int k = 0; k < 3; ++k) {
+            const Item& it = items[t[k]];
+            auto [pos, inserted] =
+                local.try_emplace(it.key, static_cast<std::uint32_t>(out.points.size()));
+            if (inserted) out.points.push_back(it);
+            T[k] = pos->second;
+          }
+          out.triangles.push_back(T);
+        }
+      }
+    });
+  });
+
+  // Weld blocks in leaf order by global keys.
+  OpenMesh::VPropHandleT<int> exact;
+  OpenMesh::VPropHandleT<std::uint64_t> feature;
+  TriMesh& mesh = result.mesh;
+  mesh.add_property(exact, "exact");
+  mesh.property(exact).set_persistent(true);
+  mesh.add_property(feature);
+  OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal;
+  mesh.add_property(normal);
+  // The offset solid's outward normals at a vertex (the gradients of the distance to its site,
+  // or to each site of its crease pair): away from the input, except for an inward offset.
+  const double outward = (distance < 0.0 && !tube) ? -1.0 : 1.0;
+  auto normals_of = [&](const Item& p) {
+    auto n = [&](SiteId s) {
+      const Vec3 u = outward * (p.x - sites.closest_point(s, p.x)).normalized();
+      return OpenMesh::Vec3d(u.x(), u.y(), u.z());
+    };
+    const OpenMesh::Vec3d zero(0.0, 0.0, 0.0);
+    if (p.crease) {
+      if (p.label[0] == voronoi::kNoSite || p.label[1] == voronoi::kNoSite) {
+        return std::array<OpenMesh::Vec3d, 2>{zero, zero};
+      }
+      return std::array<OpenMesh::Vec3d, 2>{n(p.label[0]), n(p.label[1])};
+    }
+    if (p.site == voronoi::kNoSite) return std::array<OpenMesh::Vec3d, 2>{zero, zero};
+    return std::array<OpenMesh::Vec3d, 2>{n(p.site), n(p.site)};
+  };
+  const double feature_cos = std::cos(options.feature_angle * std::acos(-1.0) / 180.0);
+  // A crease point is sharp when the normals of its two sides (the gradients of d_A and d_B)
+  // differ by more than the feature angle.
+  auto feature_of = [&](const Item& p) -> std::uint64_t {
+    if (!p.crease) return 0;
+    const SiteId A = std::min(p.label[0], p.label[1]), B = std::max(p.label[0], p.label[1]);
+    if (B == voronoi::kNoSite) return kLocked;
+    const Vec3 nA = (p.x - sites.closest_point(A, p.x)).normalized();
+    const Vec3 nB = (p.x - sites.closest_point(B, p.x)).normalized();
+    if (nA.dot(nB) >= feature_cos) return 0;
+    return std::uint64_t(A) << 32 | B;
+  };
+  std::unordered_map<Key, TriMesh::VertexHandle, KeyHash> global;
+  std::vector<TriMesh::VertexHandle> remap;
+  omerr().disable();  // refused faces are counted, not printed one by one
+  for (const BlockOutput& b : blocks) {
+    remap.resize(b.points.size());
+    for (std::size_t i = 0; i < b.points.size(); ++i) {
+      const Item& p = b.points[i];
+      auto [it, inserted] = global.try_emplace(p.key);
+      if (inserted) {
+        it->second = mesh.add_vertex(TriMesh::Point(p.x.x(), p.x.y(), p.x.z()));
+        mesh.property(exact, it->second) = p.exact ? 1 : 0;
+        mesh.property(feature, it->second) = feature_of(p);
+        mesh.property(normal, it->second) = normals_of(p);
+        result.stats.inexact_vertices += !p.exact;
+      }
+      remap[i] = it->second;
+    }
+    for (const auto& t : b.triangles) {
+      if (!mesh.add_face(remap[t[0]], remap[t[1]], remap[t[2]]).is_valid()) {
+        ++result.stats.rejected;
+      }
+    }
+    result.stats.surface_cells += b.surface;
+    result.stats.crease_cells += b.crease;
+    result.stats.fallback_cells += b.fallback;
+  }
+  omerr().enable();
+  flip_slivers(mesh);
+  result.stats.seconds_extract = elapsed(t1);
+  result.stats.triangles_before_simplify = mesh.n_faces();
+  const auto t2 = std::chrono::steady_clock::now();
+  // The simplification may move a face through a part of the offset that is closer than its
+  // deviation (an inward offset near half a wall's thickness: two sheets a fraction of the
+  // tolerance apart). The result is checked exactly; where faces intersect, their
+  // neighbourhood is kept as the grid made it and the simplification runs again (docs/offset.md,
+  // "Validity").
+  const double share = std::max(0.0, options.simplify_share);
+  const double deviation = std::max(share * tol_abs, 1e-12 * L);
+  const double min_cos =
+      share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0;
+  constexpr std::size_t kAllPairs = std::size_t(1) << 22;
+  voronoi::MeshCheck check;
+  if (options.simplify && mesh.n_faces() > 0) {
+    const TriMesh grid_mesh = mesh;
+    std::vector<char> frozen;
+    simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
+    check = check_mesh(mesh, kAllPairs);
+    std::vector<Eigen::AlignedBox3d> around;  // of every intersecting pair seen so far
+    double margin = 2.0 * deviation;
+    for (int round = 0; round < 4 && check.self_intersecting_pairs > 0; ++round) {
+      ++result.stats.simplify_retries;
+      for (const auto& [a, b] : check.intersecting_triangles) {
+        Eigen::AlignedBox3d box;
+        for (int f : {int(a), int(b)}) {
+          for (auto fv : mesh.fv_range(TriMesh::FaceHandle(f))) {
+            const auto& p = mesh.point(fv);
+            box.extend(Vec3(p[0], p[1], p[2]));
+          }
+        }
+        box.min() -= Vec3::Constant(margin);
+        box.max() += Vec3::Constant(margin);
+        around.push_back(box);
+      }
+      mesh = grid_mesh;
+      frozen.assign(mesh.n_vertices(), 0);
+      mark_inside(mesh, around, frozen);
+      // The last round keeps the grid's mesh as it is.
+      if (round < 3) simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
+      check = check_mesh(mesh, kAllPairs);
+      margin *= 2.0;
+    }
+  } else {
+    check = check_mesh(mesh, kAllPairs);
+  }
+  mesh.remove_property(feature);
+  mesh.remove_property(normal);
+  if (!check.valid()) {
+    result.error.status = Status::kInternal;
+    result.error.message = "the offset mesh would not be valid (" + check.describe() +
+                           "); nothing is returned. Please report the input; a smaller "
+                           "--tolerance may avoid it";
+    result.mesh = TriMesh();
+    return result;
+  }
+  result.stats.cells = grid.cells().size();
+  result.stats.leaves = leaves.size();
+  result.stats.vertices = mesh.n_vertices();
+  result.stats.triangles = mesh.n_faces();
+  result.stats.seconds_simplify = elapsed(t2);
+  result.stats.seconds_total = elapsed(t0);
+  return result;
+}
+
+OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
+  OffsetResult inner;
+  if (!(thickness > 0.0) || !std::isfinite(thickness)) {
+    inner.error.status = Status::kInvalidArgument;
+    inner.error.message = "the shell thickness must be a finite number > 0";
+    return inner;
+  }
+  // The outer surface is the oriented union's too; the inward offset gets it, made once.
+  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
+  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
+  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
+  if (!merged.error.ok()) {
+    inner.error = merged.error;
+    return inner;
+  }
+  OffsetOptions as_merged = options;
+  as_merged.merge_overlapping = false;
+  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
+  inner = offset(scene, -thickness, as_merged);
+  inner.stats.merged_objects = merged.merged_objects;
+  inner.stats.reoriented_objects = oriented.reoriented_objects;
+  inner.stats.flipped_triangles = oriented.flipped_triangles;
+  if (!inner.error.ok()) return inner;
+  if (inner.stats.tube) {  // offset() refuses this already; kept for clarity
+    inner.error.status = Status::kInvalidArgument;
+    inner.error.message = "a shell needs a closed solid";
+    return inner;
+  }
+  // The part's own surface, then the inner offset reversed (normals into the cavity).
+  OffsetResult r;
+  r.stats = inner.stats;
+  r.stats.rejected = 0;  // counts the part's triangles below; the offset's stay in `inner`
+  OpenMesh::VPropHandleT<int> exact;
+  r.mesh.add_property(exact, "exact");
+  r.mesh.property(exact).set_persistent(true);
+  std::vector<TriMesh::VertexHandle> vh(scene.vertices.size());
+  for (std::size_t i = 0; i < scene.vertices.size(); ++i) {
+    const Vec3& p = scene.vertices[i];
+    vh[i] = r.mesh.add_vertex(TriMesh::Point(p.x(), p.y(), p.z()));
+    r.mesh.property(exact, vh[i]) = 1;
+  }
+  for (const voronoi::Tri& t : scene.triangles) {
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    if (!r.mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) ++r.stats.rejected;
+  }
+  OpenMesh::VPropHandleT<int> inner_exact;
+  inner.mesh.get_property_handle(inner_exact, "exact");
+  std::vector<TriMesh::VertexHandle> ih(inner.mesh.n_vertices());
+  for (auto v : inner.mesh.vertices()) {
+    ih[v.idx()] = r.mesh.add_vertex(inner.mesh.point(v));
+    r.mesh.property(exact, ih[v.idx()]) = inner.mesh.property(inner_exact, v);
+  }
+  for (auto f : inner.mesh.faces()) {
+    std::array<int, 3> v;
+    int k = 0;
+    for (auto fv : inner.mesh.fv_range(f)) v[k++] = fv.idx();
+    if (!r.mesh.add_face(ih[v[0]], ih[v[2]], ih[v[1]]).is_valid()) ++r.stats.rejected;
+  }
+  r.stats.vertices = r.mesh.n_vertices();
+  r.stats.triangles = r.mesh.n_faces();
+  const std::uint64_t part_rejected = r.stats.rejected;
+  r.stats.rejected += inner.stats.rejected;
+  if (part_rejected > 0) {
+    r.error.status = Status::kInvalidArgument;
+    r.error.message = std::to_string(part_rejected) +
+                      " triangles of the part are not 2-manifold: the shell cannot be one mesh";
+  }
+  return r;
+}
+
+}  // namespace medial
