@@ -26,7 +26,7 @@
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
-#include "voronoi/union_find.h"
+#include "voronoi/detail/union_find.h"
 
 namespace medial {
 

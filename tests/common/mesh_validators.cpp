@@ -18,7 +18,7 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
-#include "voronoi/union_find.h"
+#include "voronoi/detail/union_find.h"
 
 namespace vorotet_test {
 

@@ -10,7 +10,7 @@
 #include <tuple>
 #include <vector>
 
-#include "voronoi/root_finding.h"
+#include "voronoi/detail/root_finding.h"
 
 namespace medial::detail {
 
@@ -358,30 +358,11 @@ class Leaf {
       }
       return F.cwiseAbs().maxCoeff();
     };
-    VecK F;
-    MatK J;
-    double res = eval(u, F, &J);
-    for (int it = 0; it < 30 && res > 1e-3 * cx_.tol; ++it) {
-      Eigen::FullPivLU<MatK> lu(J);
-      if (!lu.isInvertible()) break;
-      const VecK step = lu.solve(-F);
-      if (!step.allFinite()) break;
-      double lambda = 1.0;
-      bool moved = false;
-      for (int k = 0; k < 10; ++k, lambda *= 0.5) {
-        const VecK un = u + lambda * step;
-        VecK Fn;
-        if (eval(un, Fn, nullptr) < res) {
-          u = un;
-          moved = true;
-          break;
-        }
-      }
-      if (!moved) break;
-      if (u.minCoeff() < -1.0 || u.sum() > 2.0) break;  // far outside the element
-      res = eval(u, F, &J);
-    }
-    return res <= cx_.tol;
+    voronoi::NewtonLimits limits;
+    limits.iterations = 30;
+    limits.halvings = 10;
+    limits.target = 1e-3 * cx_.tol;
+    return voronoi::damped_newton<K>(eval, u, limits) <= cx_.tol;
   }
 
   /// x lies on the offset: its exact distance to the input (through the leaf's sound label

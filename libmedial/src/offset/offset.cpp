@@ -27,7 +27,7 @@
 #include "voronoi/orient.h"
 #include "voronoi/solid_union.h"
 #include "voronoi/tet_grid.h"
-#include "voronoi/threads.h"
+#include "voronoi/detail/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace medial {

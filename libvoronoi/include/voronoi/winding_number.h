@@ -13,7 +13,7 @@
 // evaluated by its expansion, a near leaf face by face with the exact solid angle
 // (voronoi::solid_angle); nearer inner nodes are opened.
 //
-// Accuracy (derivation at the top of src/winding_number.cpp). The expansion of order k of a node
+// Accuracy (derivation at the top of src/query/winding_number.cpp). The expansion of order k of a node
 // with total (unsigned) face area A, radius r and centre at distance rho > r from p errs by at most
 //   A / (4 pi rho^2) * sum_{l >= k + 2} sqrt(l (l + 1)) (r / rho)^(l - 1)
 // (the Taylor series of 1 / |x| is a sum of zonal harmonics, bounded with Sonine's inequality

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "voronoi/polygonize.h"
-#include "voronoi/union_find.h"
+#include "voronoi/detail/union_find.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {

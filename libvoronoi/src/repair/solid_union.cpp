@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <map>
 
-#include "voronoi/union_find.h"
+#include "voronoi/detail/union_find.h"
 
 namespace voronoi {
 namespace {

@@ -1,4 +1,4 @@
-#include "voronoi/threads.h"
+#include "voronoi/detail/threads.h"
 
 #include <tbb/task_arena.h>
 

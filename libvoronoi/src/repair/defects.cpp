@@ -8,7 +8,7 @@
 #include <CGAL/intersections.h>
 
 #include "detail/exact.h"
-#include "voronoi/union_find.h"
+#include "voronoi/detail/union_find.h"
 
 namespace voronoi {
 namespace {

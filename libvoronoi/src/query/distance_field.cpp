@@ -16,7 +16,7 @@
 
 #include "voronoi/labeler.h"
 #include "voronoi/nearest.h"
-#include "voronoi/threads.h"
+#include "voronoi/detail/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {

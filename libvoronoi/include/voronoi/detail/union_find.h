@@ -1,5 +1,6 @@
 // Disjoint sets over 0..n-1 with path halving. The root of a set is its smallest member, so
 // numberings derived from roots are deterministic (independent of the order of unions).
+// Internal (voronoi/detail/): shared by libvoronoi and libmedial, not part of the API.
 #pragma once
 
 #include <algorithm>

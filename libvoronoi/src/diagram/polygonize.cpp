@@ -12,9 +12,9 @@
 #include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
-#include "voronoi/root_finding.h"
-#include "voronoi/threads.h"
-#include "voronoi/union_find.h"
+#include "voronoi/detail/root_finding.h"
+#include "voronoi/detail/threads.h"
+#include "voronoi/detail/union_find.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -188,37 +188,14 @@ class Solver {
       }
       return F.cwiseAbs().maxCoeff();
     };
-    VecK F;
-    MatK J;
-    double r = eval(u, F, &J);
-    for (int it = 0; it < 16 && r > 1e-3 * tol_; ++it) {
-      Eigen::FullPivLU<MatK> lu(J);
-      if (!lu.isInvertible()) break;
-      const VecK step = lu.solve(-F);
-      if (!step.allFinite()) break;
-      double lambda = 1.0;
-      bool moved = false;
-      for (int k = 0; k < 8; ++k, lambda *= 0.5) {
-        const VecK un = u + lambda * step;
-        VecK Fn;
-        const double rn = eval(un, Fn, nullptr);
-        if (rn < r) {
-          u = un;
-          moved = true;
-          break;
-        }
-      }
-      if (!moved) break;
-      // Far outside the element (barycentric coordinates below -1): the solution, if any, is
-      // not this element's; the caller would reject it anyway.
-      if (u.minCoeff() < -1.0 || u.sum() > 2.0) break;
-      const double previous = r;
-      r = eval(u, F, &J);
-      // Near a regular solution Newton gains digits every step; a solve that still creeps after
-      // a few steps is at a singular or missing solution (the cell then is not canonical).
-      if (it >= 4 && r > 0.25 * previous) break;
-    }
-    return r <= tol_;
+    // Near a regular solution Newton gains digits every step; a solve that still creeps after
+    // a few steps is at a singular or missing solution (the cell then is not canonical).
+    voronoi::NewtonLimits limits;
+    limits.iterations = 16;
+    limits.halvings = 8;
+    limits.target = 1e-3 * tol_;
+    limits.stall_after = 4;
+    return voronoi::damped_newton<K>(eval, u, limits) <= tol_;
   }
 
   const SiteSet& sites() const { return sites_; }

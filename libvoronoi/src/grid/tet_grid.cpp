@@ -8,7 +8,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
-#include "voronoi/threads.h"
+#include "voronoi/detail/threads.h"
 
 namespace voronoi {
 

@@ -1,4 +1,5 @@
 // Thread limits of the parallel stages: one way to honour an options' `threads`.
+// Internal (voronoi/detail/): shared by libvoronoi and libmedial, not part of the API.
 #pragma once
 
 #include <functional>
