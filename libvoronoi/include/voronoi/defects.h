@@ -76,7 +76,7 @@ struct MeshCheck {
 };
 
 /// Checks `triangles` (indices into `vertices`) with exact predicates (CGAL Epick): the topology
-/// of mesh_topology, and every pair of triangles that meet anywhere but in the vertices and
+/// of mesh_topology (over the triangles without a repeated corner), and every pair of triangles that meet anywhere but in the vertices and
 /// edges they share (two triangles that touch at a point without sharing a vertex there do
 /// intersect). Keeps the first `max_reported_pairs` intersecting pairs, sorted.
 /// Cost: O(n log n) plus the pairs whose boxes overlap.

@@ -253,8 +253,10 @@ std::string MeshCheck::describe() const {
 MeshCheck check_closed_mesh(std::span<const Vec3> vertices, std::span<const Tri> triangles,
                             std::size_t max_reported_pairs) {
   MeshCheck c;
-  std::vector<Tri> faces;  // without repeated corners; index map back to `triangles`
+  std::vector<Tri> proper;  // without repeated corners: mesh_topology's precondition
+  std::vector<Tri> faces;   // proper and of positive area; `index` maps back to `triangles`
   std::vector<std::uint32_t> index;
+  proper.reserve(triangles.size());
   faces.reserve(triangles.size());
   for (std::uint32_t t = 0; t < triangles.size(); ++t) {
     const Tri& v = triangles[t];
@@ -262,6 +264,7 @@ MeshCheck check_closed_mesh(std::span<const Vec3> vertices, std::span<const Tri>
       ++c.repeated_corners;
       continue;
     }
+    proper.push_back(v);
     if (detail::collinear(vertices[v[0]], vertices[v[1]], vertices[v[2]])) {
       ++c.zero_area;  // its intersections are not tested: CGAL's need a proper triangle
       continue;
@@ -269,7 +272,7 @@ MeshCheck check_closed_mesh(std::span<const Vec3> vertices, std::span<const Tri>
     faces.push_back(v);
     index.push_back(t);
   }
-  c.topology = mesh_topology(triangles);
+  c.topology = mesh_topology(proper);
   auto pairs = intersecting_pairs(faces, points_of(vertices));
   c.self_intersecting_pairs = pairs.size();
   if (pairs.size() > max_reported_pairs) pairs.resize(max_reported_pairs);
