@@ -33,12 +33,17 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
               const voronoi::SiteSet& sites, double outward, const std::vector<char>& frozen);
 
 /// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
-/// keeping up to `max_pairs` intersecting triangle pairs (face indices).
-voronoi::MeshCheck check_mesh(const TriMesh& mesh, std::size_t max_pairs);
+/// keeping every intersecting triangle pair (face indices; up to 2^22).
+voronoi::MeshCheck check_mesh(const TriMesh& mesh);
 
-/// Marks (sets to 1) the entries of `marked` (resized to the vertex count) of the vertices of
-/// `mesh` inside any of `boxes`.
-void mark_inside(const TriMesh& mesh, std::vector<Eigen::AlignedBox3d> boxes,
-                 std::vector<char>& marked);
+/// simplify(), checked: where the result self-intersects, the simplification runs again from the
+/// given mesh with the vertices around the intersecting pairs frozen (boxes grown by twice the
+/// deviation, doubling each round; `retries` counts the rounds), and after three rounds the
+/// given mesh is kept as it is. Returns the check of the mesh it leaves.
+voronoi::MeshCheck simplify_checked(TriMesh& mesh, double deviation, double min_cos,
+                                    OpenMesh::VPropHandleT<std::uint64_t> feature,
+                                    OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
+                                    const voronoi::SiteSet& sites, double outward,
+                                    std::uint32_t& retries);
 
 }  // namespace medial::detail

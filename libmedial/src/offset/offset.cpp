@@ -24,10 +24,10 @@
 #include "offset/mesh_stages.h"
 #include "offset/pieces.h"
 #include "voronoi/defects.h"
+#include "voronoi/detail/threads.h"
 #include "voronoi/orient.h"
 #include "voronoi/solid_union.h"
 #include "voronoi/tet_grid.h"
-#include "voronoi/detail/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace medial {
@@ -40,47 +40,68 @@ double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// Several objects are one union: where closed solids overlap, their surfaces inside each
-/// other are no part of it, and distances must not see them (an inward offset would wrap
-/// them). The union's boundary replaces them, unless the options keep the input as given.
-voronoi::SolidUnionResult merge_overlapping(const voronoi::Scene& input,
-                                            const OffsetOptions& options) {
-  return options.merge_overlapping ? voronoi::solid_union(input) : voronoi::SolidUnionResult{};
+/// What offsets and shells check before any work: "" when the options and the scene are fit.
+std::string unfit(const voronoi::Scene& input, const OffsetOptions& options) {
+  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
+    return "the tolerance must be a finite number > 0 (relative to L)";
+  }
+  if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
+    return "resolution must be >= 1 and max_depth in [0, 60]";
+  }
+  if (input.triangles.empty()) return "the scene has no triangles";
+  return "";
 }
 
-}  // namespace
+/// The input as offsets read it, made once for an offset or a shell. Closed solids whose faces
+/// are not all oriented alike (or that are inside out) are oriented first: their winding numbers
+/// are no inside indicator, and oriented they take the exact pseudonormal path. Then several
+/// objects are one union: where closed solids overlap, their surfaces inside each other are no
+/// part of it, and distances must not see them (an inward offset would wrap them), so the
+/// union's boundary replaces them, unless the options keep the input as given.
+struct Prepared {
+  voronoi::OrientResult oriented;
+  voronoi::SolidUnionResult merged;
+  /// The scene to offset: the union, else the oriented input, else `input` itself.
+  const voronoi::Scene& scene(const voronoi::Scene& input) const {
+    if (merged.merged_objects > 0) return merged.scene;
+    return oriented.flipped_triangles > 0 ? oriented.scene : input;
+  }
+};
 
-OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+Prepared prepare(const voronoi::Scene& input, const OffsetOptions& options) {
+  Prepared p;
+  p.oriented = voronoi::orient_solids(input);
+  if (options.merge_overlapping) {
+    p.merged = voronoi::solid_union(p.oriented.flipped_triangles > 0 ? p.oriented.scene : input);
+  }
+  return p;
+}
+
+OffsetResult invalid_argument(const std::string& message) {
+  OffsetResult r;
+  r.error.status = Status::kInvalidArgument;
+  r.error.message = message;
+  return r;
+}
+
+/// The offset at `distance` of `input` as `p` prepared it (p.scene(input)); timed from t0.
+OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, double distance,
+                             const OffsetOptions& options,
+                             std::chrono::steady_clock::time_point t0) {
   OffsetResult result;
+  if (!p.merged.error.ok()) {
+    result.error = p.merged.error;
+    return result;
+  }
+  result.stats.reoriented_objects = p.oriented.reoriented_objects;
+  result.stats.flipped_triangles = p.oriented.flipped_triangles;
+  result.stats.merged_objects = p.merged.merged_objects;
+  const voronoi::Scene& scene = p.scene(input);
   auto fail = [&](const std::string& message) {
     result.error.status = Status::kInvalidArgument;
     result.error.message = message;
     return std::move(result);
   };
-  if (!std::isfinite(distance) || distance == 0.0) {
-    return fail("the offset distance must be a finite non-zero number");
-  }
-  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
-    return fail("the tolerance must be a finite number > 0 (relative to L)");
-  }
-  if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
-    return fail("resolution must be >= 1 and max_depth in [0, 60]");
-  }
-  if (input.triangles.empty()) return fail("the scene has no triangles");
-  // Closed solids whose faces are not all oriented alike are oriented first: their winding
-  // numbers are no inside indicator, and oriented they take the exact pseudonormal path.
-  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
-  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
-  result.stats.reoriented_objects = oriented.reoriented_objects;
-  result.stats.flipped_triangles = oriented.flipped_triangles;
-  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
-  if (!merged.error.ok()) {
-    result.error = merged.error;
-    return result;
-  }
-  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
-  result.stats.merged_objects = merged.merged_objects;
   const double L = scene.diagonal();
   const SiteSet sites(scene);
   voronoi::DefectOptions dopt;
@@ -417,49 +438,15 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   result.stats.seconds_extract = elapsed(t1);
   result.stats.triangles_before_simplify = mesh.n_faces();
   const auto t2 = std::chrono::steady_clock::now();
-  // The simplification may move a face through a part of the offset that is closer than its
-  // deviation (an inward offset near half a wall's thickness: two sheets a fraction of the
-  // tolerance apart). The result is checked exactly; where faces intersect, their
-  // neighbourhood is kept as the grid made it and the simplification runs again (docs/offset.md,
-  // "Validity").
   const double share = std::max(0.0, options.simplify_share);
   const double deviation = std::max(share * tol_abs, 1e-12 * L);
   const double min_cos =
       share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0;
-  constexpr std::size_t kAllPairs = std::size_t(1) << 22;
-  voronoi::MeshCheck check;
-  if (options.simplify && mesh.n_faces() > 0) {
-    const TriMesh grid_mesh = mesh;
-    std::vector<char> frozen;
-    simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
-    check = check_mesh(mesh, kAllPairs);
-    std::vector<Eigen::AlignedBox3d> around;  // of every intersecting pair seen so far
-    double margin = 2.0 * deviation;
-    for (int round = 0; round < 4 && check.self_intersecting_pairs > 0; ++round) {
-      ++result.stats.simplify_retries;
-      for (const auto& [a, b] : check.intersecting_triangles) {
-        Eigen::AlignedBox3d box;
-        for (int f : {int(a), int(b)}) {
-          for (auto fv : mesh.fv_range(TriMesh::FaceHandle(f))) {
-            const auto& p = mesh.point(fv);
-            box.extend(Vec3(p[0], p[1], p[2]));
-          }
-        }
-        box.min() -= Vec3::Constant(margin);
-        box.max() += Vec3::Constant(margin);
-        around.push_back(box);
-      }
-      mesh = grid_mesh;
-      frozen.assign(mesh.n_vertices(), 0);
-      mark_inside(mesh, around, frozen);
-      // The last round keeps the grid's mesh as it is.
-      if (round < 3) simplify(mesh, deviation, min_cos, feature, normal, sites, outward, frozen);
-      check = check_mesh(mesh, kAllPairs);
-      margin *= 2.0;
-    }
-  } else {
-    check = check_mesh(mesh, kAllPairs);
-  }
+  const voronoi::MeshCheck check =
+      options.simplify && mesh.n_faces() > 0
+          ? simplify_checked(mesh, deviation, min_cos, feature, normal, sites, outward,
+                             result.stats.simplify_retries)
+          : check_mesh(mesh);
   mesh.remove_property(feature);
   mesh.remove_property(normal);
   if (!check.valid()) {
@@ -479,30 +466,29 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   return result;
 }
 
+}  // namespace
+
+OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (!std::isfinite(distance) || distance == 0.0) {
+    return invalid_argument("the offset distance must be a finite non-zero number");
+  }
+  if (const std::string bad = unfit(input, options); !bad.empty()) return invalid_argument(bad);
+  return offset_prepared(input, prepare(input, options), distance, options, t0);
+}
+
 OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
-  OffsetResult inner;
+  const auto t0 = std::chrono::steady_clock::now();
   if (!(thickness > 0.0) || !std::isfinite(thickness)) {
-    inner.error.status = Status::kInvalidArgument;
-    inner.error.message = "the shell thickness must be a finite number > 0";
-    return inner;
+    return invalid_argument("the shell thickness must be a finite number > 0");
   }
-  // The outer surface is the oriented union's too; the inward offset gets it, made once.
-  const voronoi::OrientResult oriented = voronoi::orient_solids(input);
-  const voronoi::Scene& given = oriented.flipped_triangles > 0 ? oriented.scene : input;
-  const voronoi::SolidUnionResult merged = merge_overlapping(given, options);
-  if (!merged.error.ok()) {
-    inner.error = merged.error;
-    return inner;
-  }
-  OffsetOptions as_merged = options;
-  as_merged.merge_overlapping = false;
-  const voronoi::Scene& scene = merged.merged_objects > 0 ? merged.scene : given;
-  inner = offset(scene, -thickness, as_merged);
-  inner.stats.merged_objects = merged.merged_objects;
-  inner.stats.reoriented_objects = oriented.reoriented_objects;
-  inner.stats.flipped_triangles = oriented.flipped_triangles;
+  if (const std::string bad = unfit(input, options); !bad.empty()) return invalid_argument(bad);
+  // The outer surface is the prepared scene's too: the part oriented and merged, made once.
+  const Prepared p = prepare(input, options);
+  const voronoi::Scene& scene = p.scene(input);
+  OffsetResult inner = offset_prepared(input, p, -thickness, options, t0);
   if (!inner.error.ok()) return inner;
-  if (inner.stats.tube) {  // offset() refuses this already; kept for clarity
+  if (inner.stats.tube) {  // offset_prepared() refuses this already; kept for clarity
     inner.error.status = Status::kInvalidArgument;
     inner.error.message = "a shell needs a closed solid";
     return inner;
