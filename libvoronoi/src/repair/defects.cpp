@@ -50,7 +50,7 @@ bool faces_intersect(const std::array<std::uint32_t, 3>& f, const std::array<std
     const P3& s = X[g[3 - gi[0] - gi[1]]];
     return CGAL::coplanar(p, q, r, s) && CGAL::coplanar_orientation(p, q, r, s) == CGAL::POSITIVE;
   }
-  return true;  // the same vertex set: not possible for distinct face sites
+  return true;  // the same vertex set: distinct face sites never do; in a mesh, a duplicate
 }
 
 // Exactly intersecting pairs among `faces` (vertex triples into X; none repeats an index),
