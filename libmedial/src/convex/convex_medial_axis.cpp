@@ -1,8 +1,7 @@
-// The exact medial axis of a convex polytope (docs/convex-medial-axis.md). This is the only
-// translation unit that includes CGAL's dD headers (they cost ~20 s of compile time each).
+// The exact medial axis of a convex polytope (docs/convex-medial-axis.md): the polytope
+// (convex/polytope.h) and its exact facet planes (convex/planes.h) lifted to a 4D dual hull.
+// This is the only translation unit that includes CGAL's dD headers (~20 s of compile time).
 #include "medial/convex_medial_axis.h"
-
-#include <gmpxx.h>
 
 #include <algorithm>
 #include <chrono>
@@ -18,7 +17,6 @@
 #include <boost/iterator/transform_iterator.hpp>
 
 #include <CGAL/Epeck_d.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Interval_nt.h>
 #include <CGAL/Spatial_sort_traits_adapter_d.h>
 #include <CGAL/Triangulation.h>
@@ -26,24 +24,30 @@
 #include <CGAL/property_map.h>
 #include <CGAL/spatial_sort.h>
 
+#include "convex/planes.h"
+#include "convex/polytope.h"
 #include "voronoi/detail/union_find.h"
 
 namespace medial {
 
 namespace {
 
-using voronoi::UnionFind;
-
+using convex::build_planes;
+using convex::build_polytope;
+using convex::FacetPlanes;
+using convex::Hyperplane;
+using convex::intersect4;
+using convex::kNone;
+using convex::passes_through;
+using convex::Polytope;
+using convex::Q;
+using convex::scene_error;
+using convex::Z;
 using voronoi::Error;
 using voronoi::Scene;
 using voronoi::Status;
+using voronoi::UnionFind;
 using voronoi::Vec3;
-
-using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point3 = Epick::Point_3;
-
-using Q = mpq_class;
-using Z = mpz_class;
 
 // ---------------------------------------------------------------------------------------------
 // The dual hull: CGAL's dD Triangulation of the dual points z_i = c_i / d_i (see below), whose
@@ -180,444 +184,8 @@ static_assert(std::is_same_v<CGAL::internal::Exact_field_selector<double>::Type,
               "convex_medial_axis builds K4::FT from mpq_class: CGAL must be configured with "
               "CGAL_USE_GMPXX");
 
-constexpr std::uint32_t kNone = 0xffffffffu;
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// ---------------------------------------------------------------------------------------------
-// Errors naming the input.
-
-std::string scene_files(const Scene& scene) {
-  std::string out;
-  for (const std::string& f : scene.files) out += (out.empty() ? "" : ", ") + f;
-  return out;
-}
-
-Error scene_error(const Scene& scene, Status status, std::string message) {
-  Error e;
-  e.status = status;
-  e.file = scene_files(scene);
-  e.message = std::move(message);
-  return e;
-}
-
-// An error located at scene triangle t: file, line and face index of its source.
-Error triangle_error(const Scene& scene, Status status, std::uint32_t t, std::string message) {
-  Error e = scene_error(scene, status, std::move(message));
-  if (t < scene.triangle_source.size()) {
-    const voronoi::TriangleSource& src = scene.triangle_source[t];
-    if (src.file < scene.files.size()) e.file = scene.files[src.file];
-    e.line = src.line;
-    e.element = src.face;
-    e.element_kind = "face";
-  } else {
-    e.element = t;
-    e.element_kind = "triangle";
-  }
-  return e;
-}
-
-// ---------------------------------------------------------------------------------------------
-// The polytope: validation, exact facet merging, exact convexity test.
-
-struct Polytope {
-  std::vector<std::uint32_t> triangle_facet;
-  std::vector<std::uint32_t> facet_triangle;  // one representative triangle per facet
-  std::uint32_t inside_vertex = kNone;        // a vertex strictly below facet 0's plane
-};
-
-std::uint64_t edge_key(std::uint32_t u, std::uint32_t v) {
-  return (static_cast<std::uint64_t>(u) << 32) | v;
-}
-
-Error build_polytope(const Scene& scene, Polytope& poly) {
-  const std::size_t nt = scene.triangles.size();
-  const std::size_t nv = scene.vertices.size();
-  if (nt == 0) return scene_error(scene, Status::kNoTriangles, "the input has no triangles");
-  if (nt >= kNone / 4 || nv >= kNone) {
-    return scene_error(scene, Status::kInvalidArgument, "too many triangles");
-  }
-  std::vector<Point3> pts(nv);
-  std::vector<char> used(nv, 0);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const voronoi::Tri& tri = scene.triangles[t];
-    for (std::uint32_t v : tri) {
-      if (v >= nv) {
-        return triangle_error(
-            scene, Status::kBadIndex, t,
-            "vertex index " + std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")");
-      }
-      used[v] = 1;
-    }
-  }
-  for (std::uint32_t v = 0; v < nv; ++v) {
-    if (!scene.vertices[v].allFinite()) {
-      Error e = scene_error(scene, Status::kNonFiniteCoordinate, "non-finite coordinate");
-      e.element = v;
-      e.element_kind = "vertex";
-      return e;
-    }
-    pts[v] = Point3(scene.vertices[v].x(), scene.vertices[v].y(), scene.vertices[v].z());
-  }
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const voronoi::Tri& tri = scene.triangles[t];
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
-        CGAL::collinear(pts[tri[0]], pts[tri[1]], pts[tri[2]])) {
-      return triangle_error(scene, Status::kNotConvex, t,
-                            "degenerate triangle (zero area): not the boundary of a convex "
-                            "polytope");
-    }
-  }
-
-  // Closed, consistently oriented, edge-manifold: every directed edge once, its reverse once.
-  std::unordered_map<std::uint64_t, std::uint32_t> directed;
-  directed.reserve(3 * nt);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const voronoi::Tri& tri = scene.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t u = tri[k], v = tri[(k + 1) % 3];
-      auto [it, inserted] = directed.emplace(edge_key(u, v), t);
-      if (!inserted) {
-        return triangle_error(scene, Status::kNotConvex, t,
-                              "edge (" + std::to_string(u) + ", " + std::to_string(v) +
-                                  ") is used twice in the same direction (also by " +
-                                  scene.describe_triangle(it->second) +
-                                  "): the surface is non-manifold or inconsistently oriented");
-      }
-    }
-  }
-  std::vector<std::array<std::uint32_t, 3>> neighbor(nt);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const voronoi::Tri& tri = scene.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t u = tri[k], v = tri[(k + 1) % 3];
-      auto it = directed.find(edge_key(v, u));
-      if (it == directed.end()) {
-        return triangle_error(scene, Status::kNotConvex, t,
-                              "edge (" + std::to_string(u) + ", " + std::to_string(v) +
-                                  ") has no opposite triangle: the surface is not closed (or not "
-                                  "consistently oriented)");
-      }
-      neighbor[t][k] = it->second;
-    }
-  }
-
-  // One component.
-  {
-    std::vector<char> seen(nt, 0);
-    std::vector<std::uint32_t> stack{0};
-    seen[0] = 1;
-    std::size_t reached = 1;
-    while (!stack.empty()) {
-      const std::uint32_t t = stack.back();
-      stack.pop_back();
-      for (std::uint32_t n : neighbor[t]) {
-        if (!seen[n]) {
-          seen[n] = 1;
-          ++reached;
-          stack.push_back(n);
-        }
-      }
-    }
-    if (reached != nt) {
-      for (std::uint32_t t = 0; t < nt; ++t) {
-        if (!seen[t]) {
-          return triangle_error(scene, Status::kNotConvex, t,
-                                "the surface has more than one edge-connected component (this "
-                                "face is not connected to the first one)");
-        }
-      }
-    }
-  }
-
-  // Exact facet merging: edge-adjacent, exactly coplanar, not folded onto each other.
-  UnionFind uf(nt);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const voronoi::Tri& tri = scene.triangles[t];
-    for (int k = 0; k < 3; ++k) {
-      const std::uint32_t n = neighbor[t][k];
-      if (n <= t) continue;
-      const voronoi::Tri& ntri = scene.triangles[n];
-      std::uint32_t d = ntri[0];
-      for (std::uint32_t w : ntri) {
-        if (w != tri[k] && w != tri[(k + 1) % 3]) d = w;
-      }
-      const Point3& a = pts[tri[k]];
-      const Point3& b = pts[tri[(k + 1) % 3]];
-      const Point3& c = pts[tri[(k + 2) % 3]];
-      if (CGAL::orientation(a, b, c, pts[d]) != CGAL::COPLANAR) continue;
-      if (CGAL::coplanar_orientation(a, b, c, pts[d]) != CGAL::NEGATIVE) {
-        return triangle_error(scene, Status::kNotConvex, t,
-                              "this face and " + scene.describe_triangle(n) +
-                                  " are coplanar and folded onto each other");
-      }
-      uf.unite(t, n);
-    }
-  }
-  poly.triangle_facet.assign(nt, kNone);
-  poly.facet_triangle.clear();
-  std::vector<std::uint32_t> root_facet(nt, kNone);
-  for (std::uint32_t t = 0; t < nt; ++t) {
-    const std::uint32_t r = uf.find(t);
-    if (root_facet[r] == kNone) {
-      root_facet[r] = static_cast<std::uint32_t>(poly.facet_triangle.size());
-      poly.facet_triangle.push_back(t);
-    }
-    poly.triangle_facet[t] = root_facet[r];
-  }
-
-  // Convexity, exactly: every vertex on or below every facet plane (one representative triangle
-  // per facet: the facet's triangles are exactly coplanar and equally oriented).
-  std::vector<std::uint32_t> used_vertices;
-  for (std::uint32_t v = 0; v < nv; ++v) {
-    if (used[v]) used_vertices.push_back(v);
-  }
-  for (std::uint32_t f = 0; f < poly.facet_triangle.size(); ++f) {
-    const std::uint32_t t = poly.facet_triangle[f];
-    const voronoi::Tri& tri = scene.triangles[t];
-    const Point3& a = pts[tri[0]];
-    const Point3& b = pts[tri[1]];
-    const Point3& c = pts[tri[2]];
-    for (std::uint32_t v : used_vertices) {
-      const CGAL::Orientation o = CGAL::orientation(a, b, c, pts[v]);
-      if (o == CGAL::POSITIVE) {
-        return triangle_error(scene, Status::kNotConvex, t,
-                              "vertex " + std::to_string(v) +
-                                  " lies above the plane of this face: the surface is not convex "
-                                  "(or its faces are oriented inwards)");
-      }
-      if (f == 0 && o == CGAL::NEGATIVE && poly.inside_vertex == kNone) poly.inside_vertex = v;
-    }
-  }
-  if (poly.inside_vertex == kNone) {
-    return scene_error(scene, Status::kNotConvex,
-                       "all vertices lie in one plane: the surface bounds no volume");
-  }
-
-  // Wrapping number around an interior point (sum of solid angles / 4 pi). Every triangle faces
-  // the point, so each solid angle is in [0, 2 pi] and the sum is 4 pi times the number of times
-  // the surface wraps the polytope; closed, manifold and locally supporting surfaces that wrap
-  // twice (a branched double cover) exist and must be refused.
-  {
-    const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[0]];
-    const Vec3 x0 = 0.25 * scene.vertices[tri[0]] + 0.25 * scene.vertices[tri[1]] +
-                    0.25 * scene.vertices[tri[2]] + 0.25 * scene.vertices[poly.inside_vertex];
-    double total = 0.0;
-    for (const voronoi::Tri& t : scene.triangles) {
-      // Van Oosterom and Strackee on unit vectors (the solid angle is scale-free; dividing by
-      // the largest component first avoids under- and overflow in the norm).
-      auto unit = [&](const Vec3& p) {
-        const Vec3 d = p - x0;
-        return (d / d.cwiseAbs().maxCoeff()).normalized();
-      };
-      const Vec3 a = unit(scene.vertices[t[0]]);
-      const Vec3 b = unit(scene.vertices[t[1]]);
-      const Vec3 c = unit(scene.vertices[t[2]]);
-      const double num = a.dot(b.cross(c));
-      const double den = 1.0 + a.dot(b) + a.dot(c) + b.dot(c);
-      total += 2.0 * std::atan2(num, den);
-    }
-    const double wraps = total / (4.0 * std::numbers::pi);
-    if (!(std::abs(wraps - 1.0) < 0.25)) {
-      return scene_error(scene, Status::kNotConvex,
-                         "the surface wraps around its interior " + std::to_string(wraps) +
-                             " times instead of once: not the boundary of a convex polytope");
-    }
-  }
-  return Error{};
-}
-
-// ---------------------------------------------------------------------------------------------
-// Exact facet planes and the square root of |n|^2 (docs/convex-medial-axis.md, "The square
-// root").
-
-// A hyperplane of Q as a primitive integer row: c . (x, t) <= b. Integer rows keep the exact
-// tests cheap (no gcd in products); every input coordinate is a dyadic rational, so the rows of
-// the facet planes are integer after scaling by a power of two.
-struct Hyperplane {
-  std::array<Z, 4> c;
-  Z b;
-};
-
-// The same halfspace as c . y <= b with primitive integer coefficients.
-Hyperplane integer_row(const std::array<Q, 4>& c, const Q& b) {
-  Z l = b.get_den();
-  for (const Q& q : c) mpz_lcm(l.get_mpz_t(), l.get_mpz_t(), q.get_den_mpz_t());
-  Hyperplane h;
-  for (int k = 0; k < 4; ++k) h.c[k] = c[k].get_num() * (l / c[k].get_den());
-  h.b = b.get_num() * (l / b.get_den());
-  Z g = abs(h.b);
-  for (const Z& x : h.c) mpz_gcd(g.get_mpz_t(), g.get_mpz_t(), x.get_mpz_t());
-  if (g > 1) {
-    for (Z& x : h.c) mpz_divexact(x.get_mpz_t(), x.get_mpz_t(), g.get_mpz_t());
-    mpz_divexact(h.b.get_mpz_t(), h.b.get_mpz_t(), g.get_mpz_t());
-  }
-  return h;
-}
-
-// Square-class fingerprint of a positive integer m: for each of the first odd primes p, the
-// parity of v_p(m) and the Legendre symbol of m / p^v_p(m) modulo p, plus the parity of v_2(m).
-// Two integers whose product is a perfect square have equal fingerprints.
-std::pair<std::uint64_t, unsigned> square_class_fingerprint(const Z& m) {
-  static constexpr unsigned kPrimes[] = {3,  5,  7,   11,  13,  17,  19,  23,  29,  31, 37,
-                                         41, 43, 47,  53,  59,  61,  67,  71,  73,  79, 83,
-                                         89, 97, 101, 103, 107, 109, 113, 127, 131, 137};
-  std::uint64_t key = 0;
-  Z unit;
-  for (unsigned p : kPrimes) {
-    unsigned bits = 0;
-    if (mpz_fdiv_ui(m.get_mpz_t(), p) != 0) {
-      bits = mpz_kronecker_ui(m.get_mpz_t(), p) == 1 ? 1u : 0u;
-    } else {
-      Z prime(p);
-      const mp_bitcnt_t v = mpz_remove(unit.get_mpz_t(), m.get_mpz_t(), prime.get_mpz_t());
-      bits = ((v & 1u) << 1) | (mpz_kronecker_ui(unit.get_mpz_t(), p) == 1 ? 1u : 0u);
-    }
-    key = (key << 2) | bits;
-  }
-  const unsigned v2 = static_cast<unsigned>(mpz_scan1(m.get_mpz_t(), 0) & 1u);
-  return {key, v2};
-}
-
-struct FacetPlanes {
-  std::vector<Hyperplane> planes;  // #F facet hyperplanes, then t >= 0 as -t <= 0
-  std::vector<Eigen::Vector3d> unit_normal;
-  std::vector<double> offset;
-  std::size_t square_classes = 0;
-};
-
-// sqrt(r) rounded to a double (relative error below 2^-52), as a rational; no overflow for
-// integers beyond the double range.
-Q rounded_sqrt(const Z& r) {
-  long e;
-  double m = mpz_get_d_2exp(&e, r.get_mpz_t());  // r ~ m 2^e, m in [0.5, 1)
-  if (e % 2 != 0) {
-    m *= 2.0;
-    e -= 1;
-  }
-  Q out(std::sqrt(m));
-  if (e >= 0) {
-    mpq_mul_2exp(out.get_mpq_t(), out.get_mpq_t(), static_cast<mp_bitcnt_t>(e / 2));
-  } else {
-    mpq_div_2exp(out.get_mpq_t(), out.get_mpq_t(), static_cast<mp_bitcnt_t>(-e / 2));
-  }
-  return out;
-}
-
-// x / y for integers of any size, as a double.
-double ratio(const Z& x, const Q& y) {
-  const Q q = Q(x) / y;
-  return q.get_d();
-}
-
-// Facet f: N . x + s t <= N . p with N the primitive integer normal (canonical for the facet's
-// direction, whichever triangle represents it), s ~ |N| (docs: "The square root").
-void build_planes(const Scene& scene, const Polytope& poly, FacetPlanes& out) {
-  const std::size_t nf = poly.facet_triangle.size();
-  out.planes.resize(nf + 1);
-  out.unit_normal.resize(nf);
-  out.offset.resize(nf);
-
-  struct SquareClass {
-    Z r;      // |N|^2 of the representative
-    Q sigma;  // sqrt(r) rounded to a double, as a rational
-  };
-  std::vector<SquareClass> classes;
-  std::map<std::pair<std::uint64_t, unsigned>, std::vector<std::size_t>> by_fingerprint;
-
-  for (std::size_t f = 0; f < nf; ++f) {
-    const voronoi::Tri& tri = scene.triangles[poly.facet_triangle[f]];
-    std::array<Q, 3> a, ab, ac;
-    for (int k = 0; k < 3; ++k) {
-      a[k] = scene.vertices[tri[0]][k];
-      ab[k] = Q(scene.vertices[tri[1]][k]) - a[k];
-      ac[k] = Q(scene.vertices[tri[2]][k]) - a[k];
-    }
-    const std::array<Q, 4> n = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2],
-                                ab[0] * ac[1] - ab[1] * ac[0], Q(0)};
-    const Hyperplane prim = integer_row(n, Q(0));  // primitive integer normal (b = 0)
-    const std::array<Z, 3> N = {prim.c[0], prim.c[1], prim.c[2]};
-    const Z r = N[0] * N[0] + N[1] * N[1] + N[2] * N[2];
-
-    // s ~ sqrt(r), with exact ratios inside a square class.
-    std::vector<std::size_t>& candidates = by_fingerprint[square_class_fingerprint(r)];
-    Q s;
-    bool found = false;
-    for (std::size_t ci : candidates) {
-      const SquareClass& sc = classes[ci];
-      if (sc.r == r) {
-        s = sc.sigma;
-        found = true;
-        break;
-      }
-      const Z prod = r * sc.r;
-      if (mpz_perfect_square_p(prod.get_mpz_t())) {
-        Z root;
-        mpz_sqrt(root.get_mpz_t(), prod.get_mpz_t());
-        s = sc.sigma * Q(root, sc.r);  // sqrt(r / r_rep) = sqrt(r r_rep) / r_rep
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      SquareClass sc;
-      sc.r = r;
-      sc.sigma = rounded_sqrt(r);
-      s = sc.sigma;
-      candidates.push_back(classes.size());
-      classes.push_back(std::move(sc));
-    }
-    const Q b = Q(N[0]) * a[0] + Q(N[1]) * a[1] + Q(N[2]) * a[2];
-    out.planes[f] = integer_row({Q(N[0]), Q(N[1]), Q(N[2]), s}, b);
-    const Q len = rounded_sqrt(r);
-    out.unit_normal[f] = Eigen::Vector3d(ratio(N[0], len), ratio(N[1], len), ratio(N[2], len));
-    out.offset[f] = Q(b / len).get_d();
-  }
-  out.planes[nf].c = {Z(0), Z(0), Z(0), Z(-1)};
-  out.planes[nf].b = Z(0);
-  out.square_classes = classes.size();
-}
-
-Z det3(const std::array<std::array<const Z*, 4>, 4>& m, int r0, int r1, int r2, int c0, int c1,
-       int c2) {
-  return *m[r0][c0] * (*m[r1][c1] * *m[r2][c2] - *m[r1][c2] * *m[r2][c1]) -
-         *m[r0][c1] * (*m[r1][c0] * *m[r2][c2] - *m[r1][c2] * *m[r2][c0]) +
-         *m[r0][c2] * (*m[r1][c0] * *m[r2][c1] - *m[r1][c1] * *m[r2][c0]);
-}
-
-Z det4(const std::array<std::array<const Z*, 4>, 4>& m) {
-  return *m[0][0] * det3(m, 1, 2, 3, 1, 2, 3) - *m[0][1] * det3(m, 1, 2, 3, 0, 2, 3) +
-         *m[0][2] * det3(m, 1, 2, 3, 0, 1, 3) - *m[0][3] * det3(m, 1, 2, 3, 0, 1, 2);
-}
-
-// The common point y = X / D (D > 0) of four hyperplanes c . y = b, by Cramer's rule in
-// integers; false when they are dependent.
-bool intersect4(const std::array<const Hyperplane*, 4>& rows, std::array<Z, 4>& X, Z& D) {
-  std::array<std::array<const Z*, 4>, 4> m;
-  for (int r = 0; r < 4; ++r) {
-    for (int k = 0; k < 4; ++k) m[r][k] = &rows[r]->c[k];
-  }
-  D = det4(m);
-  if (sgn(D) == 0) return false;
-  for (int k = 0; k < 4; ++k) {
-    auto mk = m;
-    for (int r = 0; r < 4; ++r) mk[r][k] = &rows[r]->b;
-    X[k] = det4(mk);
-  }
-  if (sgn(D) < 0) {
-    D = -D;
-    for (Z& x : X) x = -x;
-  }
-  return true;
-}
-
-// True when the point X / D lies on the hyperplane h.
-bool passes_through(const Hyperplane& h, const std::array<Z, 4>& X, const Z& D) {
-  Z acc = h.c[0] * X[0];
-  for (int k = 1; k < 4; ++k) acc += h.c[k] * X[k];
-  return acc == h.b * D;
 }
 
 std::vector<std::uint32_t> sorted_intersection(const std::vector<std::uint32_t>& a,
@@ -626,12 +194,6 @@ std::vector<std::uint32_t> sorted_intersection(const std::vector<std::uint32_t>&
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
   return out;
 }
-
-}  // namespace
-
-// -----------------------------------------------------------------------------------------------
-
-namespace {
 
 ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -1052,15 +614,28 @@ ConvexMedialAxisResult convex_medial_axis(const Scene& scene,
   }
 }
 
-voronoi::PlySoup sheets_to_ply(const ConvexMedialAxisResult& result) {
+namespace {
+
+// A PLY soup of the medial vertices, each with its radius and junction flag (1 at a junction).
+voronoi::PlySoup medial_vertices(const ConvexMedialAxisResult& result, const char* what,
+                                 const char* legend) {
   voronoi::PlySoup soup;
-  soup.comments.push_back("vorotet convex-medial: medial sheets of a convex polytope");
-  soup.comments.push_back("radius = distance to the nearest facet; facet_a/facet_b = the facets");
+  soup.comments.push_back(std::string("vorotet convex-medial: medial ") + what +
+                          " of a convex polytope");
+  soup.comments.push_back(legend);
   soup.vertices = result.vertices;
   std::vector<std::int32_t> junction(result.vertices.size(), 0);
   for (std::uint32_t j : result.junctions) junction[j] = 1;
   soup.vertex_properties.push_back({"radius", result.radius});
   soup.vertex_properties.push_back({"junction", std::move(junction)});
+  return soup;
+}
+
+}  // namespace
+
+voronoi::PlySoup sheets_to_ply(const ConvexMedialAxisResult& result) {
+  voronoi::PlySoup soup = medial_vertices(
+      result, "sheets", "radius = distance to the nearest facet; facet_a/facet_b = the facets");
   std::vector<std::uint32_t> fa, fb, id;
   soup.face_offsets.push_back(0);
   for (std::size_t s = 0; s < result.sheets.size(); ++s) {
@@ -1076,14 +651,8 @@ voronoi::PlySoup sheets_to_ply(const ConvexMedialAxisResult& result) {
 }
 
 voronoi::PlySoup seams_to_ply(const ConvexMedialAxisResult& result) {
-  voronoi::PlySoup soup;
-  soup.comments.push_back("vorotet convex-medial: medial seams of a convex polytope");
-  soup.comments.push_back("facet_0..2 = the three lowest of the facet_count equidistant facets");
-  soup.vertices = result.vertices;
-  std::vector<std::int32_t> junction(result.vertices.size(), 0);
-  for (std::uint32_t j : result.junctions) junction[j] = 1;
-  soup.vertex_properties.push_back({"radius", result.radius});
-  soup.vertex_properties.push_back({"junction", std::move(junction)});
+  voronoi::PlySoup soup = medial_vertices(
+      result, "seams", "facet_0..2 = the three lowest of the facet_count equidistant facets");
   std::vector<std::uint32_t> id, count, f0, f1, f2;
   for (std::size_t s = 0; s < result.seams.size(); ++s) {
     const ConvexMedialSeam& seam = result.seams[s];

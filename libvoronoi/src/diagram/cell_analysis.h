@@ -1,0 +1,157 @@
+// One leaf of the polygonizer (internal to libvoronoi's diagram/): the points its corner labels
+// call for (edge roots, face and cell solves, with the canonicity test) and its sheet polygons,
+// Voronoi-edge segments and vertex. docs/polygonize.md has the cases.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <initializer_list>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "diagram/cell_solver.h"
+#include "voronoi/polygonize.h"
+
+namespace voronoi::diagram {
+
+/// A point computed on one element of a cell.
+struct CellPoint {
+  PointKey key;
+  Vec3 position = Vec3::Zero();
+  double distance = 0.0;
+  PointOrigin origin = PointOrigin::kEdge;
+  bool exact = true;  // solved (not estimated)
+  bool valid = true;  // exact, inside its element, no other corner label nearer
+  bool present = false;
+};
+
+enum class CellStatus { kNoSurface, kCanonical, kNotCanonical };
+
+/// Edge and face points already solved by neighbouring cells (of one block of leaves). A point
+/// depends only on its element, so a hit gives the same bits as solving again.
+struct CachedPoint {
+  Vec3 position;
+  PointOrigin origin;
+  bool exact;
+};
+using ElementCache = std::unordered_map<PointKey, CachedPoint, PointKeyHash>;
+
+struct LocalTriangle {
+  std::array<std::uint32_t, 3> v;  // indices into the cell's points (0..3 corners, 4..9 edges,
+                                   // 10..13 faces, 14 cell)
+  SiteId a, b;
+};
+
+/// Everything about one cell: its points and, when asked, its triangles, segments, vertex.
+class CellAnalysis {
+ public:
+  static constexpr int kCornerBase = 0, kEdgeBase = 4, kFaceBase = 10, kCellIndex = 14;
+
+  CellAnalysis(const Solver& solver, const PairFilter& filter,
+               const std::array<const Corner*, 4>& corners, std::span<const SiteId> labels,
+               ElementCache* cache = nullptr);
+
+  int distinct() const { return nV_; }
+  SiteId corner_label(int i) const { return lab_[i]; }
+
+  bool any_kept_pair() const {
+    for (int i = 0; i < nV_; ++i) {
+      for (int j = i + 1; j < nV_; ++j) {
+        if (filter_.keep(V_[i], V_[j])) return true;
+      }
+    }
+    return false;
+  }
+
+  /// Computes every point the cell's corner labels call for; returns the cell's status.
+  CellStatus solve(int* failed_faces = nullptr, int* failed_cells = nullptr);
+
+  const CellPoint& point(int i) const { return pt_[i]; }
+
+  /// Sheets of the kept pairs, as triangles over point indices (degenerate ones dropped).
+  void triangles(std::vector<LocalTriangle>& out) const;
+
+  /// Voronoi-edge segments (point indices, generators) with at least one kept pair.
+  template <typename Emit>
+  void segments(Emit&& emit) const {
+    if (nV_ == 3) {
+      int f1 = -1, f2 = -1;
+      for (int f = 0; f < 4; ++f) {
+        if (pt_[kFaceBase + f].present) (f1 < 0 ? f1 : f2) = f;
+      }
+      if (f1 >= 0 && f2 >= 0) emit(kFaceBase + f1, kFaceBase + f2, sorted3(V_[0], V_[1], V_[2]));
+    } else if (nV_ == 4) {
+      for (int f = 0; f < 4; ++f) {
+        const int* fc = kFaces[f];
+        emit(kFaceBase + f, kCellIndex, sorted3(lab_[fc[0]], lab_[fc[1]], lab_[fc[2]]));
+      }
+    }
+  }
+
+  std::array<SiteId, 4> all_labels_sorted() const {
+    std::array<SiteId, 4> s{V_[0], V_[1], V_[2], V_[3]};
+    std::sort(s.begin(), s.end());
+    return s;
+  }
+
+  bool keeps_any_of(const std::array<SiteId, 3>& g) const {
+    return filter_.keep(g[0], g[1]) || filter_.keep(g[0], g[2]) || filter_.keep(g[1], g[2]);
+  }
+
+ private:
+  static std::array<SiteId, 3> sorted3(SiteId a, SiteId b, SiteId c) {
+    std::array<SiteId, 3> s{a, b, c};
+    std::sort(s.begin(), s.end());
+    return s;
+  }
+
+  // A point is valid when exact, the feet of its generators lie in their closed sites (so it is
+  // on their true bisector, not in a tie region), and no other corner label is nearer.
+  template <std::size_t N>
+  bool on_diagram(const std::array<SiteId, N>& g, const Vec3& x, double d) const;
+
+  // Points keep the key of the element they were computed on, also when they land on a corner
+  // or another element's point: the topology is that of the corner labels (ties broken by the
+  // label order, a symbolic perturbation), so every sheet stays a manifold; only the geometry
+  // coincides (zero-area triangles), never the connectivity.
+  void solve_edge(int e, int i, int j);
+
+  bool from_cache(CellPoint& p) const;
+  void to_cache(const CellPoint& p) const;
+
+  // A boundary point of the element (corner, edge or face point) that already solves its
+  // equations: the element's point is put there.
+  template <std::size_t N>
+  bool try_snap(const std::array<SiteId, N>& g, std::initializer_list<int> boundary, CellPoint& p);
+
+  // True when site s is nearer to the point than the point's own generators.
+  bool nearer(SiteId s, const CellPoint& p) const;
+
+  template <std::size_t N>
+  void finish_point(CellPoint& p, const std::array<SiteId, N>& g) const;
+
+  void solve_face(int f);
+
+  void solve_face_uncached(int f);
+
+  void solve_cell();
+
+  Vec3 element_centroid(int i) const;
+
+  // The polygon of sheet (A, B) in this cell: segments on the faces, closed through the cell.
+  void sheet(SiteId A, SiteId B, std::vector<LocalTriangle>& out) const;
+
+  const Solver& solver_;
+  const PairFilter& filter_;
+  ElementCache* cache_;
+  std::array<const Corner*, 4> c_;
+  std::array<SiteId, 4> lab_{};
+  std::array<SiteId, 4> V_{kNoSite, kNoSite, kNoSite, kNoSite};
+  int nV_ = 0;
+  std::size_t nL_ = 0;
+  std::array<CellPoint, 15> pt_{};
+};
+
+}  // namespace voronoi::diagram

@@ -1,0 +1,101 @@
+// The solves of the leaf polygonizer: phi, the carrier quadratic and the edge root.
+#include "diagram/cell_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace voronoi::diagram {
+
+double scene_diagonal(const SiteSet& sites) {
+  Eigen::AlignedBox3d box;
+  for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
+  return box.isEmpty() ? 1.0 : std::max((box.max() - box.min()).norm(), 1e-300);
+}
+
+double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
+  const Site& site = sites_.site(s);
+  const Vec3 c = sites_.closest_point(s, x);
+  const Vec3& a = sites_.point(site.v[0]);
+  Vec3 f = a;  // foot on the carrier
+  switch (site.kind) {
+    case SiteKind::kVertex:
+      break;
+    case SiteKind::kEdge: {
+      const Vec3 u = (sites_.point(site.v[1]) - a).normalized();
+      f = a + (x - a).dot(u) * u;
+      break;
+    }
+    case SiteKind::kFace: {
+      const Vec3 n = (sites_.point(site.v[1]) - a).cross(sites_.point(site.v[2]) - a).normalized();
+      f = x - (x - a).dot(n) * n;
+      break;
+    }
+  }
+  const Vec3 r = x - c;
+  const Vec3 q = f - c;
+  const double d = r.norm(), g = q.norm();
+  if (grad) {
+    *grad = (d > 0.0 ? Vec3(r / d) : Vec3::Zero()) + (g > 0.0 ? Vec3(q / g) : Vec3::Zero());
+  }
+  if (gap) *gap = g;
+  return d + g;
+}
+
+std::array<double, 3> Solver::carrier_quadratic(SiteId s, const Vec3& p, const Vec3& q) const {
+  const Site& site = sites_.site(s);
+  const Vec3& a = sites_.point(site.v[0]);
+  Vec3 w = p - a, e = q - p;
+  switch (site.kind) {
+    case SiteKind::kVertex:
+      break;
+    case SiteKind::kEdge: {
+      const Vec3 u = (sites_.point(site.v[1]) - a).normalized();
+      w -= w.dot(u) * u;
+      e -= e.dot(u) * u;
+      break;
+    }
+    case SiteKind::kFace: {
+      const Vec3 n = (sites_.point(site.v[1]) - a).cross(sites_.point(site.v[2]) - a).normalized();
+      const double s0 = n.dot(w), s1 = n.dot(e);
+      return {s1 * s1, 2.0 * s0 * s1, s0 * s0};
+    }
+  }
+  return {e.dot(e), 2.0 * w.dot(e), w.dot(w)};
+}
+
+double Solver::edge_root(const Vec3& p, const Vec3& q, SiteId a, SiteId b) const {
+  auto f = [&](double t) {
+    const Vec3 x = p + t * (q - p);
+    return phi(a, x) - phi(b, x);
+  };
+  double f0 = f(0.0);
+  if (f0 >= -tol_) return 0.0;
+  double f1 = f(1.0);
+  if (f1 <= tol_) return 1.0;
+  // Closed form: where both feet lie in their sites, phi is the distance to the carrier (a
+  // point, line or plane), whose square is a quadratic along the edge; its root is the answer
+  // when phi confirms it.
+  {
+    const auto qa = carrier_quadratic(a, p, q), qb = carrier_quadratic(b, p, q);
+    const double A = qa[0] - qb[0], B = qa[1] - qb[1], C = qa[2] - qb[2];
+    double roots[2];
+    int n = 0;
+    if (std::abs(A) <= 1e-14 * (std::abs(B) + std::abs(C))) {
+      if (B != 0.0) roots[n++] = -C / B;
+    } else {
+      const double disc = B * B - 4.0 * A * C;
+      if (disc >= 0.0) {
+        const double r = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+        if (r != 0.0) roots[n++] = C / r;
+        roots[n++] = r / A;
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      const double t = roots[k];
+      if (t > 0.0 && t < 1.0 && std::abs(f(t)) <= 1e-3 * tol_) return t;
+    }
+  }
+  return illinois(f, f0, f1, 1e-3 * tol_);
+}
+
+}  // namespace voronoi::diagram
