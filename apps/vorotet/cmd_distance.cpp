@@ -8,7 +8,6 @@
 #include "voronoi/defects.h"
 #include "voronoi/distance_field.h"
 #include "voronoi/nrrd.h"
-#include "voronoi/orient.h"
 
 namespace vorotet_cli {
 namespace {
@@ -35,23 +34,22 @@ std::string sites_path(const std::string& out) {
 
 void run(const DistanceArgs& a, Global& g) {
   if ((a.resolution > 0) == (a.spacing > 0.0)) {
-    g.exit_code = report({voronoi::Status::kInvalidArgument, "", 0, -1, "",
-                          "give exactly one of --resolution N (>= 2) or --spacing H (> 0)"});
+    g.exit_code = report(
+        voronoi::make_error(voronoi::Status::kInvalidArgument,
+                            "give exactly one of --resolution N (>= 2) or --spacing H (> 0)"));
     return;
   }
-  auto rr = load_scene(a.input, g);
+  auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
   if (!rr) return;
-  // Signs: a closed solid whose faces are not all oriented alike is oriented first (the same
-  // sites and ids; only the corner order of flipped triangles changes).
-  const voronoi::OrientResult oriented = voronoi::orient_solids(rr->scene);
-  const voronoi::Scene& scene = oriented.flipped_triangles > 0 ? oriented.scene : rr->scene;
+  const voronoi::Scene& scene = rr->scene;
   const voronoi::SiteSet sites(scene);
   voronoi::DistanceFieldOptions opt;
   opt.grid = voronoi::grid_for(scene, a.resolution, a.spacing, a.margin);
   if (opt.grid.size() == 0) {
-    g.exit_code = report({voronoi::Status::kInvalidArgument, "", 0, -1, "",
-                          "bad grid: --resolution must be >= 2, --spacing > 0, --margin >= 0, "
-                          "and at most 2^20 samples per axis"});
+    g.exit_code = report(
+        voronoi::make_error(voronoi::Status::kInvalidArgument,
+                            "bad grid: --resolution must be >= 2, --spacing > 0, --margin >= 0, "
+                            "and at most 2^20 samples per axis"));
     return;
   }
   opt.signed_field = a.signed_field;

@@ -6,7 +6,6 @@
 #include "cli.h"
 #include "scene_loading.h"
 #include "voronoi/defects.h"
-#include "voronoi/orient.h"
 #include "voronoi/nearest.h"
 #include "voronoi/output.h"
 #include "voronoi/points_io.h"
@@ -34,7 +33,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void run(const NearestArgs& a, Global& g) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto rr = load_scene(a.input, g);
+  auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
   if (!rr) return;
   const voronoi::PointsResult pts = voronoi::read_points(a.points);
   if (!pts.error.ok()) {
@@ -42,10 +41,7 @@ void run(const NearestArgs& a, Global& g) {
     return;
   }
   const double t_read = seconds_since(t0);
-  // Signs: a closed solid whose faces are not all oriented alike is oriented first (the same
-  // sites and ids; only the corner order of flipped triangles changes).
-  const voronoi::OrientResult oriented = voronoi::orient_solids(rr->scene);
-  const voronoi::Scene& scene = oriented.flipped_triangles > 0 ? oriented.scene : rr->scene;
+  const voronoi::Scene& scene = rr->scene;
   const voronoi::SiteSet sites(scene);
   const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites);
   const auto t1 = std::chrono::steady_clock::now();

@@ -37,7 +37,7 @@ double since(Clock::time_point t) {
 }
 
 voronoi::Error usage(const std::string& message) {
-  return {voronoi::Status::kInvalidArgument, "", 0, -1, "", message};
+  return voronoi::make_error(voronoi::Status::kInvalidArgument, message);
 }
 
 /// "0.5" -> 0.5 (absolute); "2%" -> 0.02 L. nullopt when it is not a finite number.
@@ -87,15 +87,17 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
     const std::filesystem::path dir = std::filesystem::path(a.output).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      g.exit_code = report({voronoi::Status::kIoError, a.output, 0, -1, "",
-                            "output directory '" + dir.string() + "' does not exist"});
+      g.exit_code =
+          report(voronoi::make_error(voronoi::Status::kIoError, a.output, 0,
+                                     "output directory '" + dir.string() + "' does not exist"));
       return;
     }
     std::string ext = std::filesystem::path(a.output).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".stl") {
-      g.exit_code = report({voronoi::Status::kInvalidArgument, a.output, 0, -1, "",
-                            "unknown mesh format '" + ext + "' (use .ply, .off, .obj or .stl)"});
+      g.exit_code = report(
+          voronoi::make_error(voronoi::Status::kInvalidArgument, a.output, 0,
+                              "unknown mesh format '" + ext + "' (use .ply, .off, .obj or .stl)"));
       return;
     }
   }

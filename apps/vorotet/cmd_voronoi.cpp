@@ -39,7 +39,7 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 voronoi::Error usage(const std::string& message) {
-  return {voronoi::Status::kInvalidArgument, "", 0, -1, "", message};
+  return voronoi::make_error(voronoi::Status::kInvalidArgument, message);
 }
 
 /// The --domain box, or an empty box.
@@ -162,8 +162,9 @@ void run(VoronoiArgs& a, Global& g) {
     const std::filesystem::path dir = std::filesystem::path(*out).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      g.exit_code = report({voronoi::Status::kIoError, *out, 0, -1, "",
-                            "output directory '" + dir.string() + "' does not exist"});
+      g.exit_code =
+          report(voronoi::make_error(voronoi::Status::kIoError, *out, 0,
+                                     "output directory '" + dir.string() + "' does not exist"));
       return;
     }
   }

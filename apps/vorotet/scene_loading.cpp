@@ -1,5 +1,7 @@
 #include "scene_loading.h"
 
+#include "voronoi/orient.h"
+
 namespace vorotet_cli {
 
 void add_scene_input(CLI::App& sub, SceneInput& in) {
@@ -19,6 +21,18 @@ std::optional<voronoi::ReadResult> load_scene(const SceneInput& in, Global& g) {
     g.exit_code = report(r.error);
     return std::nullopt;
   }
+  return r;
+}
+
+std::optional<voronoi::ReadResult> load_oriented_scene(const SceneInput& in, Global& g) {
+  std::optional<voronoi::ReadResult> r = load_scene(in, g);
+  if (!r) return r;
+  voronoi::OrientResult oriented = voronoi::orient_solids(r->scene);
+  if (!oriented.error.ok()) {
+    g.exit_code = report(oriented.error);
+    return std::nullopt;
+  }
+  if (oriented.flipped_triangles > 0) r->scene = std::move(oriented.scene);
   return r;
 }
 

@@ -22,4 +22,9 @@ void add_scene_input(CLI::App& sub, SceneInput& in);
 /// Reads the scene; on failure reports the error and sets g.exit_code, returning nullopt.
 std::optional<voronoi::ReadResult> load_scene(const SceneInput& in, Global& g);
 
+/// load_scene, then each closed solid whose faces are not all oriented alike oriented first
+/// (voronoi::orient_solids: the same sites and ids, only flipped triangles' corner order
+/// changes), so that signs take the exact pseudonormal path.
+std::optional<voronoi::ReadResult> load_oriented_scene(const SceneInput& in, Global& g);
+
 }  // namespace vorotet_cli

@@ -16,10 +16,10 @@ EquidistantResult equidistant_mesh(const voronoi::VoronoiSurface& surface,
   std::uint32_t objects = 0;
   for (SiteId s = 0; s < sites.size(); ++s) objects = std::max(objects, sites.owner(s) + 1);
   if (object_a == object_b || object_a >= objects || object_b >= objects) {
-    r.error.status = Status::kInvalidArgument;
-    r.error.message = "equidistant surface needs two different objects (got " +
-                      std::to_string(object_a) + " and " + std::to_string(object_b) + " of " +
-                      std::to_string(objects) + ")";
+    r.error = voronoi::make_error(
+        Status::kInvalidArgument,
+        "equidistant surface needs two different objects (got " + std::to_string(object_a) +
+            " and " + std::to_string(object_b) + " of " + std::to_string(objects) + ")");
     return r;
   }
   OpenMesh::VPropHandleT<double> distance;

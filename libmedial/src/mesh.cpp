@@ -81,11 +81,8 @@ Error write_mesh(const std::string& path, const TriMesh& mesh) {
   std::string ext = dot == std::string::npos ? "" : path.substr(dot);
   std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
   if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl") {
-    Error e;
-    e.status = Status::kInvalidArgument;
-    e.file = path;
-    e.message = "unknown mesh format '" + ext + "' (use .off, .obj, .ply or .stl)";
-    return e;
+    return voronoi::make_error(Status::kInvalidArgument, path, 0,
+                               "unknown mesh format '" + ext + "' (use .off, .obj, .ply or .stl)");
   }
   // OpenMesh's PLY, OFF and OBJ writers store float32 coordinates whatever the mesh holds, which
   // would round every exact vertex to ~6e-8: those three are written here in double precision.
@@ -100,8 +97,7 @@ Error write_mesh(const std::string& path, const TriMesh& mesh) {
     const bool ok = OpenMesh::IO::write_mesh(mesh, out, ext, options, 17);
     omlog().enable();
     if (!ok) {
-      inner.status = Status::kIoError;
-      inner.message = "OpenMesh could not write the mesh";
+      inner = voronoi::make_error(Status::kIoError, "OpenMesh could not write the mesh");
       return false;
     }
     return true;

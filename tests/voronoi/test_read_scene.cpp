@@ -23,6 +23,7 @@
 #include <CGAL/IO/polygon_soup_io.h>
 
 #include "common/fixtures.h"
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/scene.h"
 
 namespace {
@@ -1091,6 +1092,39 @@ TEST(ReadSceneFuzz, RandomMutationsNeverCrash) {
     }
   }
   std::cout << "[fuzz] " << ok << " mutants read, " << failed << " refused\n";
+}
+
+// The one way to build an Error, and what describe() makes of it.
+TEST(Status, MakeErrorPlacesTheError) {
+  const voronoi::Error plain = voronoi::make_error(voronoi::Status::kIoError, "write failed");
+  EXPECT_EQ(plain.status, voronoi::Status::kIoError);
+  EXPECT_EQ(plain.describe(), "<input>: write failed (io-error)");
+  const voronoi::Error placed = voronoi::make_error(voronoi::Status::kBadIndex, "a.off", 7,
+                                                    "index 9 out of range", 3, "face");
+  EXPECT_EQ(placed.describe(), "a.off:7: face 3: index 9 out of range (bad-index)");
+  EXPECT_TRUE(voronoi::is_input_error(placed.status));
+  EXPECT_FALSE(voronoi::is_input_error(plain.status));
+}
+
+// No exception leaves an entry point: no_throw turns it into kInternal naming it.
+TEST(Status, NoThrowTurnsExceptionsIntoInternalErrors) {
+  struct Result {
+    voronoi::Error error;
+    int value = 0;
+  };
+  const Result ok = voronoi::no_throw<Result>([] { return Result{{}, 42}; });
+  EXPECT_TRUE(ok.error.ok());
+  EXPECT_EQ(ok.value, 42);
+  const Result oom = voronoi::no_throw<Result>([]() -> Result { throw std::bad_alloc(); });
+  EXPECT_EQ(oom.error.status, voronoi::Status::kInternal);
+  EXPECT_EQ(oom.error.message, "out of memory");
+  const Result cgal =
+      voronoi::no_throw<Result>([]() -> Result { throw std::runtime_error("precondition"); });
+  EXPECT_EQ(cgal.error.status, voronoi::Status::kInternal);
+  EXPECT_EQ(cgal.error.message, "exception: precondition");
+  const Result other = voronoi::no_throw<Result>([]() -> Result { throw 7; });
+  EXPECT_EQ(other.error.message, "unknown exception");
+  EXPECT_EQ(other.value, 0);
 }
 
 }  // namespace

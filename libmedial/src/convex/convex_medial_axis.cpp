@@ -26,6 +26,7 @@
 
 #include "convex/planes.h"
 #include "convex/polytope.h"
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/union_find.h"
 
 namespace medial {
@@ -600,18 +601,12 @@ ConvexMedialAxisResult compute(const Scene& scene, const ConvexMedialAxisOptions
 
 ConvexMedialAxisResult convex_medial_axis(const Scene& scene,
                                           const ConvexMedialAxisOptions& options) {
-  // No exception leaves the library: allocation failures and CGAL's own checks become kInternal.
-  try {
-    return compute(scene, options);
-  } catch (const std::exception& ex) {
-    ConvexMedialAxisResult failed;
-    failed.error = scene_error(scene, Status::kInternal, std::string("exception: ") + ex.what());
-    return failed;
-  } catch (...) {
-    ConvexMedialAxisResult failed;
-    failed.error = scene_error(scene, Status::kInternal, "unknown exception");
-    return failed;
+  ConvexMedialAxisResult r =
+      voronoi::no_throw<ConvexMedialAxisResult>([&] { return compute(scene, options); });
+  if (r.error.status == Status::kInternal && r.error.file.empty()) {
+    r.error.file = convex::scene_files(scene);
   }
+  return r;
 }
 
 namespace {

@@ -21,24 +21,20 @@ namespace {
 using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Epick::Point_3;
 
-std::string scene_files(const Scene& scene) {
-  std::string out;
-  for (const std::string& f : scene.files) out += (out.empty() ? "" : ", ") + f;
-  return out;
-}
-
 std::uint64_t edge_key(std::uint32_t u, std::uint32_t v) {
   return (static_cast<std::uint64_t>(u) << 32) | v;
 }
 
 }  // namespace
 
+std::string scene_files(const Scene& scene) {
+  std::string out;
+  for (const std::string& f : scene.files) out += (out.empty() ? "" : ", ") + f;
+  return out;
+}
+
 Error scene_error(const Scene& scene, Status status, std::string message) {
-  Error e;
-  e.status = status;
-  e.file = scene_files(scene);
-  e.message = std::move(message);
-  return e;
+  return voronoi::make_error(status, scene_files(scene), 0, std::move(message));
 }
 
 Error triangle_error(const Scene& scene, Status status, std::uint32_t t, std::string message) {

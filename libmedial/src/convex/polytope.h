@@ -14,6 +14,8 @@ namespace medial::convex {
 
 inline constexpr std::uint32_t kNone = 0xffffffffu;
 
+/// The scene's files, comma separated.
+std::string scene_files(const voronoi::Scene& scene);
 /// An error naming the scene's files.
 voronoi::Error scene_error(const voronoi::Scene& scene, voronoi::Status status,
                            std::string message);

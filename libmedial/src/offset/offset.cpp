@@ -24,6 +24,7 @@
 #include "offset/mesh_stages.h"
 #include "offset/pieces.h"
 #include "voronoi/defects.h"
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
 #include "voronoi/orient.h"
 #include "voronoi/solid_union.h"
@@ -71,7 +72,7 @@ struct Prepared {
 Prepared prepare(const voronoi::Scene& input, const OffsetOptions& options) {
   Prepared p;
   p.oriented = voronoi::orient_solids(input);
-  if (options.merge_overlapping) {
+  if (options.merge_overlapping && p.oriented.error.ok()) {
     p.merged = voronoi::solid_union(p.oriented.flipped_triangles > 0 ? p.oriented.scene : input);
   }
   return p;
@@ -79,8 +80,7 @@ Prepared prepare(const voronoi::Scene& input, const OffsetOptions& options) {
 
 OffsetResult invalid_argument(const std::string& message) {
   OffsetResult r;
-  r.error.status = Status::kInvalidArgument;
-  r.error.message = message;
+  r.error = voronoi::make_error(Status::kInvalidArgument, message);
   return r;
 }
 
@@ -89,8 +89,8 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
                              const OffsetOptions& options,
                              std::chrono::steady_clock::time_point t0) {
   OffsetResult result;
-  if (!p.merged.error.ok()) {
-    result.error = p.merged.error;
+  if (!p.oriented.error.ok() || !p.merged.error.ok()) {
+    result.error = p.oriented.error.ok() ? p.merged.error : p.oriented.error;
     return result;
   }
   result.stats.reoriented_objects = p.oriented.reoriented_objects;
@@ -98,8 +98,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   result.stats.merged_objects = p.merged.merged_objects;
   const voronoi::Scene& scene = p.scene(input);
   auto fail = [&](const std::string& message) {
-    result.error.status = Status::kInvalidArgument;
-    result.error.message = message;
+    result.error = voronoi::make_error(Status::kInvalidArgument, message);
     return std::move(result);
   };
   const double L = scene.diagonal();
@@ -450,10 +449,10 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   mesh.remove_property(feature);
   mesh.remove_property(normal);
   if (!check.valid()) {
-    result.error.status = Status::kInternal;
-    result.error.message = "the offset mesh would not be valid (" + check.describe() +
-                           "); nothing is returned. Please report the input; a smaller "
-                           "--tolerance may avoid it";
+    result.error = voronoi::make_error(
+        Status::kInternal, "the offset mesh would not be valid (" + check.describe() +
+                               "); nothing is returned. Please report the input; a smaller "
+                               "--tolerance may avoid it");
     result.mesh = TriMesh();
     return result;
   }
@@ -466,9 +465,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   return result;
 }
 
-}  // namespace
-
-OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
+OffsetResult offset_of(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!std::isfinite(distance) || distance == 0.0) {
     return invalid_argument("the offset distance must be a finite non-zero number");
@@ -477,7 +474,7 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   return offset_prepared(input, prepare(input, options), distance, options, t0);
 }
 
-OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
+OffsetResult shell_of(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(thickness > 0.0) || !std::isfinite(thickness)) {
     return invalid_argument("the shell thickness must be a finite number > 0");
@@ -489,8 +486,7 @@ OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOp
   OffsetResult inner = offset_prepared(input, p, -thickness, options, t0);
   if (!inner.error.ok()) return inner;
   if (inner.stats.tube) {  // offset_prepared() refuses this already; kept for clarity
-    inner.error.status = Status::kInvalidArgument;
-    inner.error.message = "a shell needs a closed solid";
+    inner.error = voronoi::make_error(Status::kInvalidArgument, "a shell needs a closed solid");
     return inner;
   }
   // The part's own surface, then the inner offset reversed (normals into the cavity).
@@ -528,11 +524,22 @@ OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOp
   const std::uint64_t part_rejected = r.stats.rejected;
   r.stats.rejected += inner.stats.rejected;
   if (part_rejected > 0) {
-    r.error.status = Status::kInvalidArgument;
-    r.error.message = std::to_string(part_rejected) +
-                      " triangles of the part are not 2-manifold: the shell cannot be one mesh";
+    r.error = voronoi::make_error(
+        Status::kInvalidArgument,
+        std::to_string(part_rejected) +
+            " triangles of the part are not 2-manifold: the shell cannot be one mesh");
   }
   return r;
+}
+
+}  // namespace
+
+OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOptions& options) {
+  return voronoi::no_throw<OffsetResult>([&] { return offset_of(input, distance, options); });
+}
+
+OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
+  return voronoi::no_throw<OffsetResult>([&] { return shell_of(input, thickness, options); });
 }
 
 }  // namespace medial

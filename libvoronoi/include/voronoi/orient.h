@@ -5,10 +5,12 @@
 #include <cstdint>
 
 #include "voronoi/scene.h"
+#include "voronoi/status.h"
 
 namespace voronoi {
 
 struct OrientResult {
+  Error error;  ///< kInternal if CGAL failed (then nothing below is set)
   /// The input with the reoriented objects' triangles flipped as needed (every other triangle,
   /// vertex, object and source as given); empty when no triangle flipped.
   Scene scene;

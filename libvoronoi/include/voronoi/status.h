@@ -54,4 +54,10 @@ struct Error {
   std::string describe() const;
 };
 
+/// The way to build an Error: a status and a sentence, and where when known (a file, its
+/// 1-based line, an element and what it counts).
+Error make_error(Status status, std::string message);
+Error make_error(Status status, std::string_view file, std::int64_t line, std::string message,
+                 std::int64_t element = -1, std::string_view element_kind = {});
+
 }  // namespace voronoi

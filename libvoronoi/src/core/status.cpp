@@ -32,6 +32,23 @@ bool is_input_error(Status s) {
          s != Status::kInternal;
 }
 
+Error make_error(Status status, std::string message) {
+  Error e;
+  e.status = status;
+  e.message = std::move(message);
+  return e;
+}
+
+Error make_error(Status status, std::string_view file, std::int64_t line, std::string message,
+                 std::int64_t element, std::string_view element_kind) {
+  Error e = make_error(status, std::move(message));
+  e.file = std::string(file);
+  e.line = line;
+  e.element = element;
+  e.element_kind = std::string(element_kind);
+  return e;
+}
+
 std::string Error::describe() const {
   std::string out = file.empty() ? std::string("<input>") : file;
   if (line > 0) out += ":" + std::to_string(line);

@@ -41,20 +41,6 @@ struct RawFile {
   std::uint64_t raw_faces = 0;  ///< faces (polygons) in the file
 };
 
-/// Builds an error located at an ascii line (line > 0) and/or an element (element >= 0).
-inline Error make_error(Status status, std::string_view file, std::int64_t line,
-                        std::string message, std::int64_t element = -1,
-                        std::string_view element_kind = {}) {
-  Error e;
-  e.status = status;
-  e.file = std::string(file);
-  e.line = line;
-  e.element = element;
-  e.element_kind = std::string(element_kind);
-  e.message = std::move(message);
-  return e;
-}
-
 /// Printable excerpt of a token for messages (control bytes escaped, length capped).
 inline std::string quote(std::string_view token) {
   std::string out = "'";

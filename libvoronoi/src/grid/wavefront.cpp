@@ -15,14 +15,15 @@ WavefrontResult wavefront_labels(const TetGrid& grid) {
   const auto cells = grid.cells();
   const auto corners = grid.corners();
   if (leaves.empty() || sites.size() == 0) {
-    r.error = {Status::kInvalidArgument, "", 0, -1, "", "empty grid or scene"};
+    r.error = make_error(Status::kInvalidArgument, "empty grid or scene");
     return r;
   }
   const int depth = cells[leaves[0]].depth;
   for (std::uint32_t c : leaves) {
     if (cells[c].depth != depth || depth % 3 != 0) {
-      r.error = {Status::kInvalidArgument, "", 0, -1, "",
-                 "the wavefront needs a grid refined uniformly to a multiple of 3 bisections"};
+      r.error =
+          make_error(Status::kInvalidArgument,
+                     "the wavefront needs a grid refined uniformly to a multiple of 3 bisections");
       return r;
     }
   }

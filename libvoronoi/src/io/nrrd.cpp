@@ -27,11 +27,7 @@ std::string number(double x) {
 bool one_line(std::string_view s) { return s.find_first_of("\r\n") == std::string_view::npos; }
 
 Error invalid(const std::string& path, std::string message) {
-  Error e;
-  e.status = Status::kInvalidArgument;
-  e.file = path;
-  e.message = std::move(message);
-  return e;
+  return make_error(Status::kInvalidArgument, path, 0, std::move(message));
 }
 
 Error check_grid(const std::string& path, const GridSpec& grid, std::size_t count,
@@ -89,10 +85,7 @@ struct Parser {
   NrrdReadResult& result;
 
   bool fail(Status s, std::int64_t line, std::string message) {
-    result.error.status = s;
-    result.error.file = name;
-    result.error.line = line;
-    result.error.message = std::move(message);
+    result.error = make_error(s, name, line, std::move(message));
     return false;
   }
 };
@@ -453,17 +446,13 @@ NrrdReadResult read_nrrd(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     NrrdReadResult r;
-    r.error.status = Status::kFileNotFound;
-    r.error.file = path;
-    r.error.message = "cannot open file";
+    r.error = make_error(Status::kFileNotFound, path, 0, "cannot open file");
     return r;
   }
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) {
     NrrdReadResult r;
-    r.error.status = Status::kIoError;
-    r.error.file = path;
-    r.error.message = "read failed";
+    r.error = make_error(Status::kIoError, path, 0, "read failed");
     return r;
   }
   return read_nrrd_from_memory(path, bytes);

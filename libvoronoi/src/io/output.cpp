@@ -14,15 +14,14 @@ namespace voronoi {
 Error write_file_atomically(const std::string& path,
                             const std::function<bool(std::ostream&, Error& inner)>& write) {
   namespace fs = std::filesystem;
-  Error err;
-  err.file = path;
+  auto io_error = [&](std::string message) {
+    return make_error(Status::kIoError, path, 0, std::move(message));
+  };
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    err.status = Status::kIoError;
-    err.message = "output directory '" + dir.string() + "' does not exist";
-    return err;
+    return io_error("output directory '" + dir.string() + "' does not exist");
   }
   // Unique temporary name in the target's directory, so rename() is atomic.
   const fs::path tmp = dir / ("." + target.filename().string() + "." +
@@ -33,9 +32,7 @@ Error write_file_atomically(const std::string& path,
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) {
-      err.status = Status::kIoError;
-      err.message = std::string("cannot create temporary file: ") + std::strerror(errno);
-      return err;
+      return io_error(std::string("cannot create temporary file: ") + std::strerror(errno));
     }
     ok = write(out, inner);
     out.flush();
@@ -44,13 +41,11 @@ Error write_file_atomically(const std::string& path,
   if (!ok) {
     fs::remove(tmp, ec);
     if (!inner.ok()) return inner;
-    err.status = Status::kIoError;
-    err.message = "write failed";
-    return err;
+    return io_error("write failed");
   }
   if (std::rename(tmp.c_str(), target.c_str()) != 0) {
-    err.status = Status::kIoError;
-    err.message = std::string("cannot rename temporary file: ") + std::strerror(errno);
+    const Error err =
+        io_error(std::string("cannot rename temporary file: ") + std::strerror(errno));
     fs::remove(tmp, ec);
     return err;
   }

@@ -18,10 +18,7 @@ constexpr std::uint64_t kMaxCount =
     static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max());
 
 Error invalid(std::string message) {
-  Error e;
-  e.status = Status::kInvalidArgument;
-  e.message = std::move(message);
-  return e;
+  return make_error(Status::kInvalidArgument, std::move(message));
 }
 
 std::size_t value_count(const PlyValues& v) {

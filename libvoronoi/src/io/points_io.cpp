@@ -67,7 +67,7 @@ PointsResult read_points(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     PointsResult r;
-    r.error = {Status::kFileNotFound, path, 0, -1, "", "cannot open point file"};
+    r.error = make_error(Status::kFileNotFound, path, 0, "cannot open point file");
     return r;
   }
   std::ostringstream ss;

@@ -9,6 +9,7 @@
 #include "detail/io_common.h"
 #include "detail/io_formats.h"
 #include "detail/io_mesh.h"
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/scene.h"
 
 namespace voronoi {
@@ -31,7 +32,6 @@ std::string format_bytes(double bytes) {
 namespace {
 
 namespace fs = std::filesystem;
-using detail::make_error;
 using detail::RawFile;
 using detail::RawObject;
 
@@ -260,21 +260,26 @@ ReadResult read_all(std::span<const std::string> names, const ReadOptions& optio
 }  // namespace
 
 ReadResult read_scene(std::span<const std::string> paths, const ReadOptions& options) {
-  return read_all(paths, options, [&](std::size_t i, std::string& storage, std::string_view& out) {
-    Error e = load_file(paths[i], storage);
-    out = storage;
-    return e;
+  return no_throw<ReadResult>([&] {
+    return read_all(paths, options,
+                    [&](std::size_t i, std::string& storage, std::string_view& out) {
+                      Error e = load_file(paths[i], storage);
+                      out = storage;
+                      return e;
+                    });
   });
 }
 
 ReadResult read_scene_from_memory(const std::string& name, std::string_view bytes,
                                   const ReadOptions& options) {
-  const std::string names[1] = {name};
-  return read_all(std::span<const std::string>(names, 1), options,
-                  [&](std::size_t, std::string&, std::string_view& out) {
-                    out = bytes;
-                    return Error{};
-                  });
+  return no_throw<ReadResult>([&] {
+    const std::string names[1] = {name};
+    return read_all(std::span<const std::string>(names, 1), options,
+                    [&](std::size_t, std::string&, std::string_view& out) {
+                      out = bytes;
+                      return Error{};
+                    });
+  });
 }
 
 }  // namespace voronoi

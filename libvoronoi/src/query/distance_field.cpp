@@ -14,9 +14,10 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
+#include "voronoi/detail/no_throw.h"
+#include "voronoi/detail/threads.h"
 #include "voronoi/labeler.h"
 #include "voronoi/nearest.h"
-#include "voronoi/detail/threads.h"
 #include "voronoi/winding_number.h"
 
 namespace voronoi {
@@ -222,26 +223,24 @@ void split(Context& cx, const IBox& b, std::span<const SiteId> list, bool seeded
   }
 }
 
-}  // namespace
-
-DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
-                                   const DistanceFieldOptions& options) {
+DistanceFieldResult sample_field(const Scene& scene, const SiteSet& sites,
+                                 const DistanceFieldOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   DistanceFieldResult r;
   r.grid = options.grid;
   const GridSpec& g = r.grid;
   if (sites.size() == 0 || g.dims[0] <= 0 || g.dims[1] <= 0 || g.dims[2] <= 0 ||
       !(g.spacing > 0.0) || !g.origin.allFinite()) {
-    r.error = {Status::kInvalidArgument, "", 0, -1, "", "empty scene or empty sample grid"};
+    r.error = make_error(Status::kInvalidArgument, "empty scene or empty sample grid");
     return r;
   }
   if (g.size() > (std::size_t(1) << 31)) {
-    r.error = {Status::kInvalidArgument, "", 0, -1, "",
-               "sample grid of " + std::to_string(g.size()) + " samples is too large"};
+    r.error = make_error(Status::kInvalidArgument,
+                         "sample grid of " + std::to_string(g.size()) + " samples is too large");
     return r;
   }
   if (options.band < 0.0 || !std::isfinite(options.band)) {
-    r.error = {Status::kInvalidArgument, "", 0, -1, "", "band must be >= 0"};
+    r.error = make_error(Status::kInvalidArgument, "band must be >= 0");
     return r;
   }
   const double band_length =
@@ -263,7 +262,7 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
   if (cx.cancelled) {
     r.values.clear();
     r.sites.clear();
-    r.error = {Status::kCancelled, "", 0, -1, "", "cancelled"};
+    r.error = make_error(Status::kCancelled, "cancelled");
     return r;
   }
   FieldStats st;
@@ -280,6 +279,13 @@ DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
   st.seconds_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.stats = st;
   return r;
+}
+
+}  // namespace
+
+DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
+                                   const DistanceFieldOptions& options) {
+  return no_throw<DistanceFieldResult>([&] { return sample_field(scene, sites, options); });
 }
 
 }  // namespace voronoi

@@ -77,10 +77,9 @@ WindingNumber::WindingNumber(const SiteSet& sites, const WindingNumberOptions& o
     : options_(options) {
   if (!(options_.beta > 1.0) || !std::isfinite(options_.beta) || options_.order < 0 ||
       options_.order > 2 || options_.leaf_size < 1) {
-    error_.status = Status::kInvalidArgument;
-    error_.message =
-        "winding number options out of range (need beta > 1, order 0..2, "
-        "leaf_size >= 1); using the defaults";
+    error_ = make_error(Status::kInvalidArgument,
+                        "winding number options out of range (need beta > 1, order 0..2, "
+                        "leaf_size >= 1); using the defaults");
     options_ = WindingNumberOptions{};
   }
   const std::uint32_t nf = sites.num_faces();

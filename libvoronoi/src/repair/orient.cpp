@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "voronoi/defects.h"
+#include "voronoi/detail/no_throw.h"
 
 namespace voronoi {
 namespace {
@@ -101,9 +102,7 @@ bool inside_another(const Scene& scene, std::uint32_t o, std::vector<Eigen::Alig
   return false;
 }
 
-}  // namespace
-
-OrientResult orient_solids(const Scene& scene) {
+OrientResult orient_each(const Scene& scene) {
   OrientResult result;
   std::vector<std::uint32_t> to_flip;
   std::vector<Eigen::AlignedBox3d> boxes;
@@ -153,6 +152,12 @@ OrientResult orient_solids(const Scene& scene) {
     std::swap(result.scene.triangles[t][1], result.scene.triangles[t][2]);
   result.flipped_triangles = to_flip.size();
   return result;
+}
+
+}  // namespace
+
+OrientResult orient_solids(const Scene& scene) {
+  return no_throw<OrientResult>([&] { return orient_each(scene); });
 }
 
 }  // namespace voronoi

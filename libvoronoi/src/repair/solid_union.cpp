@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <map>
 
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/union_find.h"
 
 namespace voronoi {
@@ -82,9 +83,7 @@ std::vector<Shell> shells_of(const Scene& scene) {
   return shells;
 }
 
-}  // namespace
-
-SolidUnionResult solid_union(const Scene& scene) {
+SolidUnionResult union_of(const Scene& scene) {
   SolidUnionResult result;
   const std::vector<Shell> shells = shells_of(scene);
   const std::size_t n = shells.size();
@@ -154,9 +153,9 @@ SolidUnionResult solid_union(const Scene& scene) {
       Mesh joined;
       const std::string& other = scene.objects[shells[g[k]].object].name;
       if (!PMP::corefine_and_compute_union(u, next, joined)) {
-        result.error.status = Status::kInvalidArgument;
-        result.error.message = "the union of the overlapping solids '" + name + "' and '" + other +
-                               "' could not be computed";
+        result.error =
+            make_error(Status::kInvalidArgument, "the union of the overlapping solids '" + name +
+                                                     "' and '" + other + "' could not be computed");
         return result;
       }
       u = std::move(joined);
@@ -222,6 +221,12 @@ SolidUnionResult solid_union(const Scene& scene) {
   }
   result.scene = std::move(out);
   return result;
+}
+
+}  // namespace
+
+SolidUnionResult solid_union(const Scene& scene) {
+  return no_throw<SolidUnionResult>([&] { return union_of(scene); });
 }
 
 }  // namespace voronoi
