@@ -21,13 +21,9 @@ namespace {
 struct OffsetArgs {
   SceneInput input;
   std::string distance;  // a length, or a percentage of L ("2%")
-  double tolerance = 1e-3;
-  int resolution = 8;
-  int max_depth = 36;
-  int threads = 0;
+  medial::OffsetOptions options;  // the library's defaults; the flags below set its fields
   bool no_simplify = false;
   bool no_union = false;
-  double simplify_share = medial::OffsetOptions{}.simplify_share;
   std::string output;
 };
 
@@ -57,23 +53,12 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   const auto t_start = Clock::now();
   const char* name = is_shell ? "shell" : "offset";
   const char* what = is_shell ? "--thickness" : "--distance";
-  if (!(a.tolerance > 0.0) || !std::isfinite(a.tolerance)) {
-    g.exit_code =
-        report(usage("--tolerance must be a finite number > 0 (relative to the bbox "
-                     "diagonal L)"));
-    return;
-  }
-  if (a.resolution < 1) {
-    g.exit_code = report(usage("--resolution must be >= 1, got " + std::to_string(a.resolution)));
-    return;
-  }
-  if (a.max_depth < 0 || a.max_depth > 60) {
-    g.exit_code =
-        report(usage("--max-depth must be in [0, 60], got " + std::to_string(a.max_depth)));
-    return;
-  }
-  if (a.threads < 0) {
-    g.exit_code = report(usage("--threads must be >= 0 (0: all cores)"));
+  medial::OffsetOptions opt = a.options;
+  opt.simplify = !a.no_simplify;
+  opt.merge_overlapping = !a.no_union;
+  // The library checks its options; asked before the input is read, so a typo costs no load.
+  if (const voronoi::Error e = medial::check_options(opt); !e.ok()) {
+    g.exit_code = report(e);
     return;
   }
   if (!parse_length(a.distance, 1.0)) {
@@ -110,14 +95,6 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
     g.exit_code = report(usage(std::string(what) + (is_shell ? " must be > 0" : " must not be 0")));
     return;
   }
-  medial::OffsetOptions opt;
-  opt.tolerance = a.tolerance;
-  opt.resolution = a.resolution;
-  opt.max_depth = a.max_depth;
-  opt.threads = a.threads;
-  opt.simplify = !a.no_simplify;
-  opt.merge_overlapping = !a.no_union;
-  opt.simplify_share = a.simplify_share;
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
   if (!r.error.ok()) {
@@ -160,9 +137,9 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   j.end_array();
   j.value(is_shell ? "thickness" : "distance", length)
       .value("L", L)
-      .value("tolerance", a.tolerance)
-      .value("resolution", a.resolution)
-      .value("max_depth", a.max_depth)
+      .value("tolerance", opt.tolerance)
+      .value("resolution", opt.resolution)
+      .value("max_depth", opt.max_depth)
       .value("tube", s.tube)
       .value("merged_objects", s.merged_objects)
       .value("reoriented_objects", s.reoriented_objects)
@@ -192,23 +169,27 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
 }
 
 void add_common(CLI::App* sub, OffsetArgs& a) {
-  sub->add_option("--tolerance", a.tolerance,
+  medial::OffsetOptions& o = a.options;
+  sub->add_option("--tolerance", o.tolerance,
                   "Largest wanted distance from the output's faces to the true offset, "
-                  "relative to the bbox diagonal L (default 1e-3)");
-  sub->add_option("--resolution", a.resolution,
-                  "Base cubes along the longest domain axis (>= 1, default 8)");
-  sub->add_option("--max-depth", a.max_depth,
-                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 36)");
-  sub->add_option("--threads", a.threads, "Worker threads (0: all cores); same output");
+                  "relative to the bbox diagonal L")
+      ->capture_default_str();
+  sub->add_option("--resolution", o.resolution, "Base cubes along the longest domain axis (>= 1)")
+      ->capture_default_str();
+  sub->add_option("--max-depth", o.max_depth,
+                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60)")
+      ->capture_default_str();
+  sub->add_option("--threads", o.threads, "Worker threads (0: all cores); same output")
+      ->capture_default_str();
   sub->add_flag("--no-union", a.no_union,
                 "Keep overlapping solids as given (by default they are replaced by their union's "
                 "boundary; with this flag distances also see the walls inside another solid)");
   sub->add_flag("--no-simplify", a.no_simplify,
                 "Keep the grid's triangles (no exact-vertex simplification)");
-  sub->add_option("--simplify-share", a.simplify_share,
+  sub->add_option("--simplify-share", o.simplify_share,
                   "Share of the tolerance the simplification may use (0: merge flat regions "
-                  "only; default 0.5)")
-      ->check(CLI::Range(0.0, 1.0));
+                  "only)")
+      ->capture_default_str();
   sub->add_option("-o,--output", a.output,
                   "Output mesh: .ply (binary, per-vertex 'exact'), .off, .obj or .stl")
       ->required();

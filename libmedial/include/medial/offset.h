@@ -41,6 +41,10 @@ struct OffsetOptions {
   double simplify_angle = 15.0;
 };
 
+/// kInvalidArgument naming the first option out of its range (by its field name), else kOk.
+/// offset() and shell() check their options with it; callers may check before loading.
+voronoi::Error check_options(const OffsetOptions& options);
+
 struct OffsetStats {
   bool tube = false;        ///< the input was not closed: |d| = |r| around it
   /// Overlapping solids replaced by their union's boundary (voronoi::solid_union), 0 if none.

@@ -14,8 +14,10 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -33,6 +35,39 @@
 
 namespace medial {
 
+voronoi::Error check_options(const OffsetOptions& o) {
+  auto bad = [](std::string message) {
+    return voronoi::make_error(voronoi::Status::kInvalidArgument, std::move(message));
+  };
+  auto got = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(", got ") + buf;
+  };
+  if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance)) {
+    return bad("tolerance must be a finite number > 0 (relative to the bbox diagonal L)" +
+               got(o.tolerance));
+  }
+  if (o.resolution < 1) return bad("resolution must be >= 1" + got(o.resolution));
+  if (o.max_depth < 0 || o.max_depth > 60) {
+    return bad("max-depth must be in [0, 60]" + got(o.max_depth));
+  }
+  if (o.threads < 0) return bad("threads must be >= 0 (0: all cores)" + got(o.threads));
+  if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
+    return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
+  }
+  if (!(o.simplify_share >= 0.0 && o.simplify_share <= 1.0)) {
+    return bad("simplify-share must be in [0, 1]" + got(o.simplify_share));
+  }
+  if (!(o.feature_angle >= 0.0 && o.feature_angle <= 180.0)) {
+    return bad("feature angle must be in [0, 180] degrees" + got(o.feature_angle));
+  }
+  if (!(o.simplify_angle >= 0.0 && o.simplify_angle <= 180.0)) {
+    return bad("simplify angle must be in [0, 180] degrees" + got(o.simplify_angle));
+  }
+  return {};
+}
+
 using namespace detail;
 
 namespace {
@@ -43,12 +78,7 @@ double elapsed(std::chrono::steady_clock::time_point t0) {
 
 /// What offsets and shells check before any work: "" when the options and the scene are fit.
 std::string unfit(const voronoi::Scene& input, const OffsetOptions& options) {
-  if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance)) {
-    return "the tolerance must be a finite number > 0 (relative to L)";
-  }
-  if (options.resolution < 1 || options.max_depth < 0 || options.max_depth > 60) {
-    return "resolution must be >= 1 and max_depth in [0, 60]";
-  }
+  if (const voronoi::Error e = check_options(options); !e.ok()) return e.message;
   if (input.triangles.empty()) return "the scene has no triangles";
   return "";
 }
