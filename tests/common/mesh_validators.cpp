@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
@@ -29,6 +30,8 @@ using Face = std::array<std::uint32_t, 3>;
 using voronoi::UnionFind;
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using ExactPoint = EK::Point_3;
 
 K::Point_3 to_cgal(const Vec3& p) { return {p.x(), p.y(), p.z()}; }
 
@@ -306,36 +309,27 @@ std::string TopologyReport::summary() const {
 
 namespace {
 
-/// PMP's do_faces_intersect on soup indices (same predicates, same cases).
-bool soup_faces_intersect(const std::vector<Point>& P, const Face& f, const Face& g) {
-  int shared = 0;
-  int fi[3], gi[3];
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (f[i] == g[j]) {
-        fi[shared] = i;
-        gi[shared] = j;
-        ++shared;
-      }
-    }
+/// Do faces f and g of a soup meet anywhere but in what they share? Decided on what their
+/// intersection is, computed exactly (Epeck constructions): empty when they share nothing, their
+/// shared vertex, or their shared edge. Independent of the library's test (voronoi::
+/// check_closed_mesh decides the same question with predicates, case by case).
+bool soup_faces_intersect(const std::vector<ExactPoint>& P, const Face& f, const Face& g) {
+  std::vector<std::uint32_t> shared;
+  for (std::uint32_t a : f) {
+    if (std::find(g.begin(), g.end(), a) != g.end()) shared.push_back(a);
   }
-  const K::Triangle_3 tf(P[f[0]], P[f[1]], P[f[2]]);
-  const K::Triangle_3 tg(P[g[0]], P[g[1]], P[g[2]]);
-  if (shared >= 3) return true;  // the same triangle twice
-  if (shared == 2) {
-    const Point& p = P[f[fi[0]]];
-    const Point& q = P[f[fi[1]]];
-    const Point& a = P[f[3 - fi[0] - fi[1]]];
-    const Point& b = P[g[3 - gi[0] - gi[1]]];
-    return CGAL::coplanar(p, q, a, b) && CGAL::coplanar_orientation(p, q, a, b) == CGAL::POSITIVE;
+  if (shared.size() == 3) return true;  // the same triangle twice
+  const auto x = CGAL::intersection(EK::Triangle_3(P[f[0]], P[f[1]], P[f[2]]),
+                                    EK::Triangle_3(P[g[0]], P[g[1]], P[g[2]]));
+  if (!x) return false;
+  if (shared.empty()) return true;
+  if (const auto* p = boost::get<ExactPoint>(&*x)) return shared.size() != 1 || *p != P[shared[0]];
+  if (const auto* s = boost::get<EK::Segment_3>(&*x)) {
+    if (shared.size() != 2) return true;
+    const ExactPoint &a = P[shared[0]], &b = P[shared[1]];
+    return !((s->source() == a && s->target() == b) || (s->source() == b && s->target() == a));
   }
-  if (shared == 1) {
-    const int i = fi[0], j = gi[0];
-    const K::Segment_3 sf(P[f[(i + 1) % 3]], P[f[(i + 2) % 3]]);
-    const K::Segment_3 sg(P[g[(j + 1) % 3]], P[g[(j + 2) % 3]]);
-    return CGAL::do_intersect(tf, sg) || CGAL::do_intersect(tg, sf);
-  }
-  return CGAL::do_intersect(tf, tg);
+  return true;  // a triangle or a polygon: the faces overlap in their plane
 }
 
 }  // namespace
@@ -391,10 +385,13 @@ SelfIntersectionReport check_self_intersections(const SoupMesh& m, bool force_so
     std::vector<const Box*> ptr;
     ptr.reserve(boxes.size());
     for (const Box& b : boxes) ptr.push_back(&b);
+    std::vector<ExactPoint> X;
+    X.reserve(m.vertices.size());
+    for (const Vec3& v : m.vertices) X.emplace_back(v.x(), v.y(), v.z());
     auto callback = [&](const Box* a, const Box* b) {
       const Face& f = m.faces[a->info()];
       const Face& g = m.faces[b->info()];
-      if (soup_faces_intersect(P, f, g)) {
+      if (soup_faces_intersect(X, f, g)) {
         found.emplace_back(std::min(a->info(), b->info()), std::max(a->info(), b->info()));
       }
     };
