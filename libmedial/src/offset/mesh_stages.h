@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -22,15 +24,23 @@ void flip_slivers(TriMesh& mesh);
 /// junction or a crease point whose pair is unknown).
 inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 
+/// The simplification's one question about the surface beyond the mesh: the exact outward unit
+/// normal at point `c` on the side of the nearest of `candidates` (the two halves of the
+/// crease features of a new face's corners: sites for an offset, regions for a mesh); false
+/// when it cannot tell (the face is then refused).
+using SideNormal = std::function<bool(
+    const voronoi::Vec3& c, std::span<const std::uint32_t> candidates, voronoi::Vec3& normal)>;
+
 /// Half-edge collapses that keep every remaining vertex exact: each removed vertex stays within
 /// `deviation` of the result, faces within acos(min_cos) of the exact normals (`normal`: the
 /// offset solid's outward normals at each vertex, two at a crease point), sharp creases lose
-/// vertices only along themselves. Vertices whose entry in `frozen` is set are kept (an empty
-/// `frozen` keeps none). `outward` is -1 for an inward offset. Garbage-collects the mesh.
+/// vertices only along themselves; a new face whose corners are all but one sharp crease points
+/// must follow `side`. Vertices whose entry in `frozen` is set are kept (an empty `frozen` keeps
+/// none). Garbage-collects the mesh.
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
-              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
-              const voronoi::SiteSet& sites, double outward, const std::vector<char>& frozen);
+              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SideNormal& side,
+              const std::vector<char>& frozen);
 
 /// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
 /// keeping every intersecting triangle pair (face indices; up to 2^22).
@@ -43,7 +53,6 @@ voronoi::MeshCheck check_mesh(const TriMesh& mesh);
 voronoi::MeshCheck simplify_checked(TriMesh& mesh, double deviation, double min_cos,
                                     OpenMesh::VPropHandleT<std::uint64_t> feature,
                                     OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
-                                    const voronoi::SiteSet& sites, double outward,
-                                    std::uint32_t& retries);
+                                    const SideNormal& side, std::uint32_t& retries);
 
 }  // namespace medial::detail

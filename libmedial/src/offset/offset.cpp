@@ -471,9 +471,26 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   const double deviation = std::max(share * tol_abs, 1e-12 * L);
   const double min_cos =
       share > 0.0 ? std::cos(options.simplify_angle * std::acos(-1.0) / 180.0) : -1.0;
+  // The side of a face along a crease: the exact normal of the nearest of its crease sites.
+  const SideNormal crease_side = [&](const Vec3& c, std::span<const std::uint32_t> candidates,
+                                     Vec3& n) {
+    SiteId best = candidates[0];
+    double best_sq = sites.squared_distance(best, c);
+    for (std::size_t k = 1; k < candidates.size(); ++k) {
+      const double sq = sites.squared_distance(candidates[k], c);
+      if (voronoi::label_less(sq, sites.kind(candidates[k]), candidates[k], best_sq,
+                              sites.kind(best), best)) {
+        best = candidates[k];
+        best_sq = sq;
+      }
+    }
+    if (!(best_sq > 0.0)) return false;
+    n = outward * (c - sites.closest_point(best, c)).normalized();
+    return true;
+  };
   const voronoi::MeshCheck check =
       options.simplify && mesh.n_faces() > 0
-          ? simplify_checked(mesh, deviation, min_cos, feature, normal, sites, outward,
+          ? simplify_checked(mesh, deviation, min_cos, feature, normal, crease_side,
                              result.stats.simplify_retries)
           : check_mesh(mesh);
   mesh.remove_property(feature);

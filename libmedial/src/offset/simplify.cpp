@@ -122,14 +122,13 @@ class Simplifier {
   using CollapseInfo = OpenMesh::Decimater::CollapseInfoT<TriMesh>;
   Simplifier(TriMesh& mesh, double deviation, double min_cos,
              OpenMesh::VPropHandleT<std::uint64_t> feature, OpenMesh::VPropHandleT<Normals> normal,
-             const SiteSet& sites, double outward)
+             const SideNormal& side)
       : mesh_(mesh),
         deviation_(deviation),
         min_cos_(min_cos),
         feature_(feature),
         normal_(normal),
-        sites_(sites),
-        outward_(outward) {
+        side_(side) {
     mesh_.add_property(points_);
   }
   ~Simplifier() { mesh_.remove_property(points_); }
@@ -425,32 +424,22 @@ class Simplifier {
   /// they do not tell the face's side (bracket -1%: faces of three crease points, or two and a
   /// smooth point, at 90 deg to the exact normal at their centroids, within the deviation). The
   /// side is where its centroid is: the nearest of the corners' crease sites there, whose exact
-  /// normal the face must follow. True for every other face.
+  /// normal the face must follow (`side_`). True for every other face.
   bool side_follows(const NewFace& t) const {
-    SiteId candidates[6];
+    std::uint32_t candidates[6];
     int n = 0, smooth = 0;
     for (int k = 0; k < 3; ++k) {
       const std::uint64_t f = mesh_.property(feature_, Mesh::VertexHandle(t.v[k]));
       if (f == 0) ++smooth;
       if (f == 0 || f == kLocked) continue;
-      candidates[n++] = static_cast<SiteId>(f >> 32);
-      candidates[n++] = static_cast<SiteId>(f & 0xFFFFFFFFu);
+      candidates[n++] = static_cast<std::uint32_t>(f >> 32);
+      candidates[n++] = static_cast<std::uint32_t>(f & 0xFFFFFFFFu);
     }
     if (smooth > 1) return true;
     if (n == 0) return smooth > 0;  // junctions only: no side known
     const Vec3 c = (vec(t.q[0]) + vec(t.q[1]) + vec(t.q[2])) / 3.0;
-    SiteId best = candidates[0];
-    double best_sq = sites_.squared_distance(best, c);
-    for (int k = 1; k < n; ++k) {
-      const double sq = sites_.squared_distance(candidates[k], c);
-      if (voronoi::label_less(sq, sites_.kind(candidates[k]), candidates[k], best_sq,
-                              sites_.kind(best), best)) {
-        best = candidates[k];
-        best_sq = sq;
-      }
-    }
-    if (!(best_sq > 0.0)) return false;
-    const Vec3 g = outward_ * (c - sites_.closest_point(best, c)).normalized();
+    Vec3 g;
+    if (!side_(c, std::span<const std::uint32_t>(candidates, n), g)) return false;
     return OpenMesh::dot(t.normal, Point(g.x(), g.y(), g.z())) >= min_cos_;
   }
 
@@ -459,8 +448,7 @@ class Simplifier {
   const double min_cos_;
   OpenMesh::VPropHandleT<std::uint64_t> feature_;
   OpenMesh::VPropHandleT<Normals> normal_;
-  const SiteSet& sites_;
-  const double outward_;  ///< -1 when the offset solid's outside is towards the input
+  const SideNormal& side_;
   OpenMesh::FPropHandleT<std::vector<Sample>> points_;
   std::vector<NewFace> faces_;
   std::vector<Nearby> around_;
@@ -474,8 +462,8 @@ class Simplifier {
 /// vertices within `deviation` of the result, sharp creases kept (Simplifier).
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
-              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SiteSet& sites,
-              double outward, const std::vector<char>& frozen) {
+              OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SideNormal& side,
+              const std::vector<char>& frozen) {
   if (mesh.n_faces() == 0) return;
   mesh.request_vertex_status();
   mesh.request_edge_status();
@@ -485,7 +473,7 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
     const bool keep = vh.idx() < static_cast<int>(frozen.size()) && frozen[vh.idx()];
     if (keep || mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
-  Simplifier(mesh, deviation, min_cos, feature, normal, sites, outward).run();
+  Simplifier(mesh, deviation, min_cos, feature, normal, side).run();
   mesh.garbage_collection();
   mesh.release_face_status();
   mesh.release_halfedge_status();
