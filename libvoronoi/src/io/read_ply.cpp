@@ -3,6 +3,7 @@
 // other property and element is skipped, lists included.
 #include <algorithm>
 #include <string>
+#include <type_traits>
 #include <unordered_set>
 
 #include "detail/io_formats.h"
@@ -81,47 +82,35 @@ void integer_range(PlyType t, std::int64_t& lo, std::int64_t& hi) {
   }
 }
 
-// Reads one binary scalar as double (exact for every PLY type).
-double load_value(const char* p, PlyType t, bool swap) {
+// Reads one binary scalar of type t as an Out: a double holds every PLY type exactly; an integer
+// Out holds the integer types (0 for a float type, which the caller has refused).
+template <typename Out>
+Out load_as(const char* p, PlyType t, bool swap) {
   switch (t) {
     case PlyType::kInt8:
-      return load<std::int8_t>(p, swap);
+      return static_cast<Out>(load<std::int8_t>(p, swap));
     case PlyType::kUint8:
-      return load<std::uint8_t>(p, swap);
+      return static_cast<Out>(load<std::uint8_t>(p, swap));
     case PlyType::kInt16:
-      return load<std::int16_t>(p, swap);
+      return static_cast<Out>(load<std::int16_t>(p, swap));
     case PlyType::kUint16:
-      return load<std::uint16_t>(p, swap);
+      return static_cast<Out>(load<std::uint16_t>(p, swap));
     case PlyType::kInt32:
-      return load<std::int32_t>(p, swap);
+      return static_cast<Out>(load<std::int32_t>(p, swap));
     case PlyType::kUint32:
-      return load<std::uint32_t>(p, swap);
+      return static_cast<Out>(load<std::uint32_t>(p, swap));
     case PlyType::kFloat32:
-      return load<float>(p, swap);
+      if constexpr (std::is_floating_point_v<Out>) return load<float>(p, swap);
+      return 0;
     case PlyType::kFloat64:
-      return load<double>(p, swap);
+      if constexpr (std::is_floating_point_v<Out>) return load<double>(p, swap);
+      return 0;
   }
   return 0;
 }
-
-// Reads one binary integer scalar.
+double load_value(const char* p, PlyType t, bool swap) { return load_as<double>(p, t, swap); }
 std::int64_t load_integer(const char* p, PlyType t, bool swap) {
-  switch (t) {
-    case PlyType::kInt8:
-      return load<std::int8_t>(p, swap);
-    case PlyType::kUint8:
-      return load<std::uint8_t>(p, swap);
-    case PlyType::kInt16:
-      return load<std::int16_t>(p, swap);
-    case PlyType::kUint16:
-      return load<std::uint16_t>(p, swap);
-    case PlyType::kInt32:
-      return load<std::int32_t>(p, swap);
-    case PlyType::kUint32:
-      return load<std::uint32_t>(p, swap);
-    default:
-      return 0;
-  }
+  return load_as<std::int64_t>(p, t, swap);
 }
 
 enum class Role { kSkip, kX, kY, kZ, kFaceIndices };
