@@ -21,6 +21,7 @@ include(CGAL_Eigen3_support)
 
 add_subdirectory(libvoronoi)
 add_subdirectory(libmedial)
+add_subdirectory(tests/shapes)  # vorotet_shapes, for the tests and the benchmarks
 if(VOROTET_BUILD_APPS)
   add_subdirectory(apps)
 endif()

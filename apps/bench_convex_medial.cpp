@@ -1,66 +1,23 @@
 // bench_convex_medial: time medial::convex_medial_axis on random convex polytopes of 10, 100 and
-// 1000 facets (convex hulls of random points on a sphere), one thread, median of several runs.
+// 1000 facets (vorotet_shapes::sphere_polytope: convex hulls of random points on a sphere), one
+// thread, median of several runs.
 // Rewrites its own section of docs/BENCHMARKS.md (between the bench_convex_medial markers).
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_3.h>
 #include <tbb/global_control.h>
+
 #include <CLI/CLI.hpp>
 
-#include "bench_common.h"
+#include "bench/harness.h"
 #include "medial/convex_medial_axis.h"
+#include "shapes/shapes.h"
 #include "voronoi/scene.h"
 
 namespace {
-
-using Eigen::Vector3d;
-
-// The convex hull of n random points on the unit sphere: all are vertices, the facets are
-// triangles (2n - 4 of them).
-voronoi::Scene sphere_polytope(int n, std::uint64_t seed) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Mesh = CGAL::Surface_mesh<K::Point_3>;
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g;
-  std::vector<K::Point_3> pts;
-  for (int i = 0; i < n; ++i) {
-    const Vector3d p = Vector3d(g(rng), g(rng), g(rng)).normalized();
-    pts.emplace_back(p.x(), p.y(), p.z());
-  }
-  Mesh mesh;
-  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-  voronoi::Scene s;
-  s.files = {"sphere_" + std::to_string(n) + ".off"};
-  std::map<Mesh::Vertex_index, std::uint32_t> id;
-  for (Mesh::Vertex_index v : mesh.vertices()) {
-    id[v] = static_cast<std::uint32_t>(s.vertices.size());
-    const K::Point_3& p = mesh.point(v);
-    s.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (Mesh::Face_index f : mesh.faces()) {
-    std::vector<std::uint32_t> c;
-    for (Mesh::Vertex_index v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      c.push_back(id[v]);
-    }
-    for (std::size_t k = 1; k + 1 < c.size(); ++k) s.triangles.push_back({c[0], c[k], c[k + 1]});
-  }
-  voronoi::Object o;
-  o.name = s.files[0];
-  o.triangle_count = static_cast<std::uint32_t>(s.triangles.size());
-  s.objects = {o};
-  s.triangle_object.assign(s.triangles.size(), 0);
-  s.triangle_source.resize(s.triangles.size());
-  for (std::size_t t = 0; t < s.triangles.size(); ++t) s.triangle_source[t].face = std::int64_t(t);
-  return s;
-}
 
 struct Row {
   int target_facets = 0;
@@ -76,9 +33,7 @@ int main(int argc, char** argv) {
   std::vector<int> facets{10, 100, 1000};
   int runs = 7;
   std::uint64_t seed = 1;
-  std::string doc =
-      (std::filesystem::path(__FILE__).parent_path().parent_path() / "docs" / "BENCHMARKS.md")
-          .string();
+  std::string doc = vorotet_bench::source_root() + "/docs/BENCHMARKS.md";
   bool no_doc = false;
   app.add_option("--facets", facets, "Facet counts of the random polytopes (even, >= 4)");
   app.add_option("--runs", runs, "Runs per size; the median is reported")
@@ -95,7 +50,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_convex_medial: facet counts must be even and >= 4 (got %d)\n", f);
       return 2;
     }
-    const voronoi::Scene scene = sphere_polytope(f / 2 + 2, seed + static_cast<std::uint64_t>(f));
+    const voronoi::Scene scene =
+        vorotet_shapes::sphere_polytope(f / 2 + 2, seed + static_cast<std::uint64_t>(f));
     Row row;
     row.target_facets = f;
     std::vector<double> total, check, hull, faces;
@@ -131,7 +87,8 @@ int main(int argc, char** argv) {
         "facets.\n\n";
   md << "- Command: `" << vorotet_bench::command_line(argc, argv) << "`\n";
   md << "- Machine: " << vorotet_bench::machine_description() << "\n";
-  md << "- Date: " << vorotet_bench::today_utc() << "\n\n";
+  md << "- Date: " << vorotet_bench::today_utc() << "\n";
+  md << vorotet_bench::commit_line() << "\n";
   md << "| facets | triangles | medial vertices | sheets | seams | junctions | hull simplices | "
         "check [s] | hull [s] | faces [s] | **total [s]** |\n";
   md << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -15,17 +15,9 @@
 //          interior band 3 voxels, same voxel size, transform aligned with our grid origin).
 //   query  random nearest queries on one thread: NearestQuery::nearest_unsigned vs CGAL
 //          closest_point_and_primitive vs Embree rtcPointQuery.
-#include <embree3/rtcore.h>
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
 #include <tbb/blocked_range.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
-
-#include <CGAL/AABB_traits.h>
-#include <CGAL/AABB_tree.h>
-#include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <CLI/CLI.hpp>
 
@@ -42,29 +34,23 @@
 #include <string>
 #include <vector>
 
-#include "bench_common.h"
-#include "bench_parts.h"
-#include "voronoi/defects.h"
+#include "bench/harness.h"
+#include "bench/peer_cgal.h"
+#include "bench/peer_embree.h"
+#include "bench/peer_openvdb.h"
+#include "shapes/shapes.h"
 #include "voronoi/distance_field.h"
 #include "voronoi/geometry.h"
 #include "voronoi/nearest.h"
 #include "voronoi/scene.h"
 #include "voronoi/sites.h"
 
+namespace vorotet_bench {
 namespace {
 
 using voronoi::Scene;
 using voronoi::SiteSet;
 using voronoi::Vec3;
-using vorotet_bench::emit_record;
-using vorotet_bench::get_number;
-using vorotet_bench::median;
-using vorotet_bench::num;
-using vorotet_bench::ratio;
-using vorotet_bench::Record;
-using vorotet_bench::shell_quote;
-using vorotet_bench::source_root;
-using vorotet_bench::Stopwatch;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -94,21 +80,8 @@ struct Options {
   int resolution = 128;
 };
 
-/// One child's answer: flat key -> value strings ("RESULT k=v k=v ..." on its stdout).
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 // ------------------------------------------------------------------------------------------
 // Scenes.
-
-/// Scenes by name: vorotet_bench::load_named_scene (apps/bench_parts.h).
-bool load_scene(const Options& o, const std::string& name, Scene& scene, std::string& error) {
-  return vorotet_bench::load_named_scene(o.data_dir, name, scene, error);
-}
 
 std::size_t index_of(const voronoi::GridSpec& g, int i, int j, int k) {
   return (std::size_t(k) * g.dims[1] + j) * g.dims[0] + i;
@@ -132,167 +105,6 @@ void for_each_sample(const voronoi::GridSpec& g, F&& body) {
                         for (int i = 0; i < g.dims[0]; ++i) body(base + i, g.point(i, j, k));
                       }
                     });
-}
-
-// ------------------------------------------------------------------------------------------
-// Peers.
-
-/// CGAL AABB tree of the scene's triangles (Epick). Queries are thread-safe once built.
-class CgalPeer {
- public:
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Triangle = K::Triangle_3;
-  using Iterator = std::vector<Triangle>::const_iterator;
-  using Primitive = CGAL::AABB_triangle_primitive<K, Iterator>;
-  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-  explicit CgalPeer(const Scene& s) {
-    triangles_.reserve(s.triangles.size());
-    auto P = [&](std::uint32_t v) {
-      const Vec3& p = s.vertices[v];
-      return K::Point_3(p.x(), p.y(), p.z());
-    };
-    for (const auto& t : s.triangles) triangles_.emplace_back(P(t[0]), P(t[1]), P(t[2]));
-    tree_.insert(triangles_.begin(), triangles_.end());
-    tree_.build();
-    tree_.accelerate_distance_queries();
-    // The distance-query accelerator is built lazily: build it now, before parallel queries.
-    const Vec3 c = s.bbox().center();
-    (void)tree_.squared_distance(K::Point_3(c.x(), c.y(), c.z()));
-  }
-  double distance(const Vec3& p) const {
-    return std::sqrt(tree_.squared_distance(K::Point_3(p.x(), p.y(), p.z())));
-  }
-  /// Closest point and its triangle index.
-  std::pair<Vec3, std::uint32_t> closest(const Vec3& p) const {
-    const auto r = tree_.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
-    return {Vec3(r.first.x(), r.first.y(), r.first.z()),
-            static_cast<std::uint32_t>(r.second - triangles_.begin())};
-  }
-
- private:
-  std::vector<Triangle> triangles_;
-  Tree tree_;
-};
-
-/// Embree 3 triangle BVH with point queries; the callback computes the exact double-precision
-/// point-triangle distance (voronoi::closest_on_triangle on the scene's double vertices) and
-/// shrinks the query radius. Embree holds float vertices and a float query point, so the radius
-/// is padded by a relative 1e-6 of the coordinates' scale: culling never drops the triangle
-/// that is closest in double precision.
-class EmbreePeer {
- public:
-  EmbreePeer(const Scene& s, int threads) : scene_(&s) {
-    const std::string config = "threads=" + std::to_string(std::max(1, threads));
-    device_ = rtcNewDevice(config.c_str());
-    rtc_ = rtcNewScene(device_);
-    RTCGeometry g = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), s.vertices.size()));
-    double scale = 0.0;
-    for (std::size_t i = 0; i < s.vertices.size(); ++i) {
-      for (int k = 0; k < 3; ++k) v[3 * i + k] = static_cast<float>(s.vertices[i][k]);
-      scale = std::max(scale, s.vertices[i].cwiseAbs().maxCoeff());
-    }
-    auto* t = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), s.triangles.size()));
-    for (std::size_t i = 0; i < s.triangles.size(); ++i) {
-      for (int k = 0; k < 3; ++k) t[3 * i + k] = s.triangles[i][k];
-    }
-    rtcCommitGeometry(g);
-    rtcAttachGeometry(rtc_, g);
-    rtcReleaseGeometry(g);
-    rtcCommitScene(rtc_);
-    pad_ = static_cast<float>(1e-6 * (scale + s.diagonal()));
-  }
-  ~EmbreePeer() {
-    rtcReleaseScene(rtc_);
-    rtcReleaseDevice(device_);
-  }
-  EmbreePeer(const EmbreePeer&) = delete;
-  EmbreePeer& operator=(const EmbreePeer&) = delete;
-
-  struct Answer {
-    double sq = kInf;
-    std::uint32_t triangle = std::numeric_limits<std::uint32_t>::max();
-    Vec3 point = Vec3::Zero();
-  };
-
-  Answer closest(const Vec3& p) const {
-    Query q{scene_, p, {}, pad_};
-    RTCPointQuery pq;
-    pq.x = static_cast<float>(p.x());
-    pq.y = static_cast<float>(p.y());
-    pq.z = static_cast<float>(p.z());
-    pq.time = 0.0f;
-    pq.radius = std::numeric_limits<float>::infinity();
-    RTCPointQueryContext ctx;
-    rtcInitPointQueryContext(&ctx);
-    rtcPointQuery(rtc_, &pq, &ctx, &EmbreePeer::callback, &q);
-    return q.best;
-  }
-  double distance(const Vec3& p) const { return std::sqrt(closest(p).sq); }
-
- private:
-  struct Query {
-    const Scene* scene;
-    Vec3 p;
-    Answer best;
-    float pad;
-  };
-  static bool callback(RTCPointQueryFunctionArguments* args) {
-    auto* q = static_cast<Query*>(args->userPtr);
-    const std::uint32_t t = args->primID;
-    const auto& tri = q->scene->triangles[t];
-    const auto& V = q->scene->vertices;
-    const voronoi::TriangleClosest c =
-        voronoi::closest_on_triangle(q->p, V[tri[0]], V[tri[1]], V[tri[2]]);
-    if (c.sq_distance < q->best.sq || (c.sq_distance == q->best.sq && t < q->best.triangle)) {
-      q->best = {c.sq_distance, t, c.point};
-      const float r = std::nextafter(static_cast<float>(std::sqrt(c.sq_distance)),
-                                     std::numeric_limits<float>::infinity());
-      if (r + q->pad < args->query->radius) {
-        args->query->radius = r + q->pad;
-        return true;
-      }
-    }
-    return false;
-  }
-
-  const Scene* scene_;
-  RTCDevice device_ = nullptr;
-  RTCScene rtc_ = nullptr;
-  float pad_ = 0.0f;
-};
-
-/// OpenVDB mesh adapter reading our double vertices in index space of the grid.
-struct VdbMesh {
-  const Scene* scene;
-  Vec3 origin;
-  double inv_h;
-  std::size_t polygonCount() const { return scene->triangles.size(); }
-  std::size_t pointCount() const { return scene->vertices.size(); }
-  std::size_t vertexCount(std::size_t) const { return 3; }
-  void getIndexSpacePoint(std::size_t n, std::size_t v, openvdb::Vec3d& pos) const {
-    const Vec3 p = (scene->vertices[scene->triangles[n][v]] - origin) * inv_h;
-    pos = openvdb::Vec3d(p.x(), p.y(), p.z());
-  }
-};
-
-struct VdbResult {
-  openvdb::FloatGrid::Ptr distance;
-  openvdb::Int32Grid::Ptr triangle;
-};
-
-VdbResult vdb_band(const Scene& s, const voronoi::GridSpec& g, float band) {
-  VdbResult r;
-  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(g.spacing);
-  xf->postTranslate(openvdb::Vec3d(g.origin.x(), g.origin.y(), g.origin.z()));
-  r.triangle = openvdb::Int32Grid::create(openvdb::Int32(openvdb::util::INVALID_IDX));
-  const VdbMesh mesh{&s, g.origin, 1.0 / g.spacing};
-  r.distance = openvdb::tools::meshToVolume<openvdb::FloatGrid>(
-      mesh, *xf, band, band, openvdb::tools::UNSIGNED_DISTANCE_FIELD, r.triangle.get());
-  return r;
 }
 
 // ------------------------------------------------------------------------------------------
@@ -371,9 +183,9 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
   rec["dims"] =
       std::to_string(g.dims[0]) + "x" + std::to_string(g.dims[1]) + "x" + std::to_string(g.dims[2]);
   rec["field_bytes"] = std::to_string(g.size() * sizeof(float));
-  rec["rss_before"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["rss_before"] = std::to_string(peak_rss_bytes());
   std::vector<float> values;
-  std::unique_ptr<CgalPeer> cgal;
+  std::unique_ptr<CgalAabbTree> cgal;
   std::unique_ptr<EmbreePeer> embree;
   Timing timing;
   voronoi::FieldStats stats;
@@ -395,7 +207,7 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
       cgal.reset();
       values.clear();
       values.shrink_to_fit();
-      cgal = std::make_unique<CgalPeer>(scene);
+      cgal = std::make_unique<CgalAabbTree>(scene);
       values.assign(g.size(), 0.0f);
       for_each_sample(g,
                       [&](std::size_t i, const Vec3& p) { values[i] = float(cgal->distance(p)); });
@@ -414,7 +226,7 @@ int child_dense(const Options& o, const Scene& scene, const SiteSet& sites, Reco
     throw std::runtime_error("unknown method " + o.method);
   }
   timing.put(rec);
-  rec["peak_rss"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["peak_rss"] = std::to_string(peak_rss_bytes());
 
   // Exactness on random samples: the stored float for ours (the field's own output), the
   // double-precision query for the peers (so their kernels, not the float store, are measured).
@@ -446,10 +258,10 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
   constexpr float kBand = 3.0f;
   const double band_length = kBand * g.spacing;
   rec["samples"] = std::to_string(g.size());
-  rec["rss_before"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["rss_before"] = std::to_string(peak_rss_bytes());
   Timing timing;
   voronoi::DistanceFieldResult ours;
-  VdbResult vdb;
+  OpenVdbBand vdb;
   if (o.method == "ours") {
     timing.run(o.repeats, [&](int) {
       ours = {};
@@ -463,17 +275,17 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
     });
     put_stats(rec, ours.stats);
   } else if (o.method == "openvdb") {
-    openvdb::initialize();
+    openvdb_initialize();
     timing.run(o.repeats, [&](int) {
-      vdb = {};
-      vdb = vdb_band(scene, g, kBand);
+      vdb = OpenVdbBand();
+      vdb = OpenVdbBand(scene, g, kBand);
     });
-    rec["active_voxels"] = std::to_string(vdb.distance->activeVoxelCount());
+    rec["active_voxels"] = std::to_string(vdb.active_voxels());
   } else {
     throw std::runtime_error("unknown method " + o.method);
   }
   timing.put(rec);
-  rec["peak_rss"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["peak_rss"] = std::to_string(peak_rss_bytes());
 
   // Which samples to check: every sample within band_length (+ slack) of some triangle's box
   // (a superset of the exact band), and every sample the method computed. Reference: Embree
@@ -496,23 +308,14 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
     }
   }
   std::uint64_t outside_grid = 0;
-  openvdb::FloatGrid::ConstAccessor* vdb_acc = nullptr;
-  std::unique_ptr<openvdb::FloatGrid::ConstAccessor> acc_holder;
-  std::unique_ptr<openvdb::Int32Grid::ConstAccessor> tri_acc;
-  if (vdb.distance) {
-    acc_holder =
-        std::make_unique<openvdb::FloatGrid::ConstAccessor>(vdb.distance->getConstAccessor());
-    vdb_acc = acc_holder.get();
-    tri_acc = std::make_unique<openvdb::Int32Grid::ConstAccessor>(vdb.triangle->getConstAccessor());
-    for (auto it = vdb.distance->cbeginValueOn(); it; ++it) {
-      const openvdb::Coord c = it.getCoord();
-      if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= g.dims[0] || c.y() >= g.dims[1] ||
-          c.z() >= g.dims[2]) {
+  if (vdb.computed()) {
+    vdb.for_each_active([&](int x, int y, int z) {
+      if (x < 0 || y < 0 || z < 0 || x >= g.dims[0] || y >= g.dims[1] || z >= g.dims[2]) {
         ++outside_grid;
-        continue;
+        return;
       }
-      mark[index_of(g, c.x(), c.y(), c.z())] = 1;
-    }
+      mark[index_of(g, x, y, z)] = 1;
+    });
   } else {
     for (std::size_t i = 0; i < g.size(); ++i) {
       if (ours.values[i] != ours.background || ours.sites[i] != voronoi::kNoSite) mark[i] = 1;
@@ -544,13 +347,12 @@ int child_band(const Options& o, const Scene& scene, const SiteSet& sites, Recor
     bool have = false;
     double v = 0.0;
     double closest = kInf;
-    if (vdb_acc) {
-      const openvdb::Coord c(int(i % g.dims[0]), int((i / g.dims[0]) % g.dims[1]),
-                             int(i / (std::size_t(g.dims[0]) * g.dims[1])));
+    if (vdb.computed()) {
       float fv;
-      have = vdb_acc->probeValue(c, fv);
+      std::int32_t t;
+      have = vdb.probe(int(i % g.dims[0]), int((i / g.dims[0]) % g.dims[1]),
+                       int(i / (std::size_t(g.dims[0]) * g.dims[1])), fv, t);
       v = fv;
-      const openvdb::Int32 t = tri_acc->getValue(c);
       if (have && t >= 0 && std::size_t(t) < scene.triangles.size()) {
         closest = triangle_distance(scene, std::uint32_t(t), p);
       }
@@ -626,7 +428,7 @@ int child_query(const Options& o, const Scene& scene, const SiteSet& sites, Reco
           wrong_site += q.nearest_unsigned(pts[i]).site != bf[i].site;
       }
     } else if (o.method == "cgal") {
-      const CgalPeer q(scene);
+      const CgalAabbTree q(scene);
       build.push_back(w.seconds());
       w.restart();
       for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -653,7 +455,7 @@ int child_query(const Options& o, const Scene& scene, const SiteSet& sites, Reco
   }
   rec["build_s"] = num(median(build));
   rec["qps"] = num(median(qps));
-  rec["peak_rss"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["peak_rss"] = std::to_string(peak_rss_bytes());
   rec["checksum"] = num(checksum, 12);
   // Exactness on the first check_samples queries: the reported distance and the distance to the
   // reported triangle, against brute force.
@@ -672,11 +474,7 @@ int child_query(const Options& o, const Scene& scene, const SiteSet& sites, Reco
 
 int run_child(const Options& o) {
   Scene scene;
-  std::string error;
-  if (!load_scene(o, o.mesh, scene, error)) {
-    std::cerr << "bench_field: " << error << "\n";
-    return 2;
-  }
+  if (!load_named_scene("bench_field", o.data_dir, o.mesh, scene)) return 2;
   const SiteSet sites(scene);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             std::size_t(std::max(1, o.threads)));
@@ -715,24 +513,16 @@ int run_child(const Options& o) {
 /// Runs one configuration as a child process; returns its record (empty on failure).
 Record run_config(const Options& o, const std::string& job, const std::string& mesh,
                   const std::string& method, int resolution, int threads) {
-  std::ostringstream cmd;
-  cmd << shell_quote(vorotet_bench::self_exe("bench_field")) << " --one " << job << " --mesh "
-      << shell_quote(mesh) << " --method " << method << " --resolution " << resolution
-      << " --threads " << threads << " --repeats " << o.repeats << " --check-samples "
-      << o.check_samples << " --queries " << o.queries << " --seed " << o.seed << " --data "
-      << shell_quote(o.data_dir);
-  Record rec;
-  const int status = vorotet_bench::run_child_command(cmd.str(), rec);
-  if (status != 0) {
-    std::cerr << "bench_field: child failed (" << status << "): " << cmd.str() << "\n";
-    rec.clear();
+  std::ostringstream args;
+  args << "--one " << job << " --mesh " << shell_quote(mesh) << " --method " << method
+       << " --resolution " << resolution << " --threads " << threads << " --repeats " << o.repeats
+       << " --check-samples " << o.check_samples << " --queries " << o.queries << " --seed "
+       << o.seed << " --data " << shell_quote(o.data_dir);
+  const ChildRun run = run_self("bench_field", args.str());
+  if (run.state != ChildState::kOk) {
+    std::cerr << "bench_field: child failed (" << run.status << "): " << run.command << "\n";
   }
-  return rec;
-}
-
-std::string cell(const Record& r, const std::string& key, int digits = 3) {
-  const double v = get_number(r, key);
-  return std::isnan(v) ? "—" : num(v, digits);
+  return run.rec;
 }
 
 /// "wall× / cpu×": speedup of b over a by wall-clock and by CPU seconds.
@@ -742,10 +532,6 @@ std::string speedups(const Record& peer, const Record& ours) {
 }
 
 double added(const Record& r) { return get_number(r, "peak_rss") - get_number(r, "rss_before"); }
-
-std::string mib(double bytes) {
-  return std::isnan(bytes) ? "—" : num(bytes / (1024.0 * 1024.0), 4);
-}
 
 struct Results {
   // key: job|mesh|method|resolution|threads
@@ -770,9 +556,10 @@ std::string report(const Options& o, const Results& R, const std::string& comman
   const int top = *std::max_element(o.resolutions.begin(), o.resolutions.end());
   md << "## bench_field: exact distance fields and nearest queries\n\n";
   md << "- Command (from the repository root, Release build): `" << command << "`\n";
-  md << "- Machine: " << vorotet_bench::machine_description() << "\n";
-  md << "- Date: " << vorotet_bench::today_utc() << "; load average (1 min) at start " << load_start
-     << ", at end " << vorotet_bench::load_average() << "\n";
+  md << "- Machine: " << machine_description() << "\n";
+  md << "- Date: " << today_utc() << "; load average (1 min) at start " << load_start << ", at end "
+     << load_average() << "\n";
+  md << commit_line();
   md << "- Medians of " << o.repeats
      << " runs; every configuration runs in a fresh child "
         "process (peak memory = its ru_maxrss, including the loaded scene and the libraries). "
@@ -979,22 +766,15 @@ std::string report(const Options& o, const Results& R, const std::string& comman
 }
 
 int run_parent(const Options& o, const std::string& command) {
-  const std::string load_start = vorotet_bench::load_average();
+  const std::string load_start = load_average();
   Results R;
   std::vector<std::string> mesh_info;
   for (const auto& m : o.meshes) {
     Scene scene;
-    std::string error;
-    if (!load_scene(o, m, scene, error)) {
-      std::cerr << "bench_field: " << error << "\n";
-      return 2;
-    }
+    if (!load_named_scene("bench_field", o.data_dir, m, scene)) return 2;
     const SiteSet sites(scene);
-    std::string source, bad;
-    if (!vorotet_bench::describe_source(m, scene, source, bad)) {
-      std::cerr << "bench_field: generated part " << m << " is invalid: " << bad << "\n";
-      return 1;
-    }
+    std::string source;
+    if (!describe_source("bench_field", m, scene, source)) return 1;
     mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
                         std::to_string(sites.size()) + " | " + source + " |");
   }
@@ -1024,21 +804,15 @@ int run_parent(const Options& o, const std::string& command) {
     }
   }
   const std::string md = report(o, R, command, mesh_info, load_start);
-  return vorotet_bench::publish_section(o.no_doc ? std::string() : o.doc, "bench_field", md);
+  return publish_section(o.no_doc ? std::string() : o.doc, "bench_field", md);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   Options o;
-  o.data_dir = source_root() + "/data/cgal";
   CLI::App app{"bench_field: Vorotet distance fields and nearest queries vs CGAL, Embree, OpenVDB"};
   app.add_flag("--quick", o.quick, "smoke run: N = 128 only, fandisk and bracket, fewer queries");
-  app.add_option("--repeats", o.repeats, "runs per configuration (median reported)")
-      ->check(CLI::Range(1, 100));
-  app.add_option("--meshes", o.meshes,
-                 "meshes: CGAL demo names in --data, mesh paths, or bracket / flange")
-      ->delimiter(',');
+  add_repeats_option(app, o.repeats);
+  add_meshes_option(app, o.meshes, "meshes");
   app.add_option("--resolutions", o.resolutions, "samples along the longest axis")
       ->delimiter(',')
       ->check(CLI::Range(2, 4096));
@@ -1049,36 +823,27 @@ int main(int argc, char** argv) {
   app.add_option("--queries", o.queries, "random nearest queries per run")
       ->check(CLI::Range(1, 100000000));
   app.add_option("--seed", o.seed, "seed of every random sample");
-  app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
-  app.add_option("--doc", o.doc,
-                 "markdown file whose bench_field section is rewritten "
-                 "(default docs/BENCHMARKS.md of the source tree; none for --quick)");
-  app.add_flag("--no-doc", o.no_doc, "print the report only");
+  add_data_option(app, o.data_dir);
+  add_doc_options(app, o.doc, o.no_doc, "bench_field");
   app.add_option("--write-parts", o.write_parts,
                  "write the generated parts as OFF files into this directory and exit");
   // Internal: one configuration in this process (used by the parent for clean peaks).
-  app.add_option("--one", o.one, "internal: run one job (dense, band, query) and print RESULT");
-  app.add_option("--mesh", o.mesh, "internal: mesh of --one");
+  add_child_options(app, o.one, o.mesh, "dense, band, query");
   app.add_option("--method", o.method, "internal: ours, cgal, embree or openvdb");
   app.add_option("--resolution", o.resolution, "internal: N of --one");
   CLI11_PARSE(app, argc, argv);
 
   if (!o.write_parts.empty()) {
-    std::filesystem::create_directories(o.write_parts);
-    for (const char* name : {"bracket", "flange"}) {
-      const Scene s = std::string(name) == "bracket" ? vorotet_bench::make_bracket()
-                                                     : vorotet_bench::make_flange();
-      const std::string bad = vorotet_bench::verify_part(s);
-      std::cerr << name << ": " << s.triangles.size() << " triangles, "
-                << (bad.empty() ? "valid" : "INVALID: " + bad) << "\n";
-      std::ofstream out(o.write_parts + "/" + name + ".off");
-      out << "OFF\n" << s.vertices.size() << " " << s.triangles.size() << " 0\n";
-      out.precision(17);
-      for (const Vec3& v : s.vertices) out << v.x() << " " << v.y() << " " << v.z() << "\n";
-      for (const auto& t : s.triangles) out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
-      if (!bad.empty()) return 1;
+    const std::vector<OffInput> parts{{"bracket", vorotet_shapes::bracket()},
+                                      {"flange", vorotet_shapes::flange()}};
+    if (!write_inputs("bench_field", o.write_parts, parts)) return 1;
+    std::string bad;
+    for (const OffInput& p : parts) {
+      const std::string why = vorotet_shapes::check_solid(p.scene);
+      std::cerr << p.name << ": " << (why.empty() ? "valid" : "INVALID: " + why) << "\n";
+      bad += why;
     }
-    return 0;
+    return bad.empty() ? 0 : 1;
   }
   if (!o.one.empty()) return run_child(o);
 
@@ -1091,5 +856,10 @@ int main(int argc, char** argv) {
   if (o.resolutions.empty()) o.resolutions = {128, 256};
   if (o.meshes.empty()) o.meshes = {"fandisk", "armadillo", "bunny00", "bracket", "flange"};
   if (o.doc.empty() && !o.quick) o.doc = source_root() + "/docs/BENCHMARKS.md";
-  return run_parent(o, vorotet_bench::command_line(argc, argv));
+  return run_parent(o, command_line(argc, argv));
 }
+
+}  // namespace
+}  // namespace vorotet_bench
+
+int main(int argc, char** argv) { return vorotet_bench::bench_main(argc, argv); }

@@ -36,24 +36,14 @@
 // Outputs with more than --max-faces faces (200k) are evaluated on an evenly strided,
 // deterministic subset of that many faces and their vertices. The parent collects the results
 // and rewrites the bench_offset section of docs/BENCHMARKS.md.
-#include <sys/wait.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <unistd.h>
-
-#include <openvdb/openvdb.h>
-#include <openvdb/tools/MeshToVolume.h>
-#include <openvdb/tools/VolumeToMesh.h>
-
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/alpha_wrap_3.h>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <csignal>
 #include <cstdint>
@@ -66,26 +56,20 @@
 #include <vector>
 
 #include "allocator.h"
-#include "bench_common.h"
-#include "bench_parts.h"
+#include "bench/harness.h"
+#include "bench/peer_cgal.h"
+#include "bench/peer_openvdb.h"
 #include "medial/offset.h"
 #include "voronoi/defects.h"
 #include "voronoi/nearest.h"
 #include "voronoi/scene.h"
 #include "voronoi/sites.h"
 
+namespace vorotet_bench {
 namespace {
 
 using voronoi::Scene;
 using voronoi::Vec3;
-using vorotet_bench::emit_record;
-using vorotet_bench::get_number;
-using vorotet_bench::median;
-using vorotet_bench::num;
-using vorotet_bench::ratio;
-using vorotet_bench::Record;
-using vorotet_bench::shell_quote;
-using vorotet_bench::Stopwatch;
 
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kRepeatWindow = 30.0;    // seconds: no further run past this since the first
@@ -124,57 +108,10 @@ struct Options {
 // ------------------------------------------------------------------------------------------
 // Inputs and outputs.
 
-/// Scenes by name: vorotet_bench::load_named_scene (apps/bench_parts.h).
-bool load_scene(const Options& o, const std::string& name, Scene& scene, std::string& error) {
-  return vorotet_bench::load_named_scene(o.data_dir, name, scene, error);
-}
-
-/// Every method's output as an indexed triangle soup in double precision.
-struct Soup {
-  std::vector<Vec3> points;
-  std::vector<std::array<std::uint32_t, 3>> triangles;
-  std::vector<std::uint8_t> exact;  // ours only: the mesh's per-vertex "exact" flag
-};
-
-/// A RESULT value must not contain whitespace: spaces become %20 (and % becomes %25).
-std::string encode_value(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '%') {
-      out += "%25";
-    } else if (std::isspace(static_cast<unsigned char>(c))) {
-      out += "%20";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string decode_value(const std::string& s) {
-  std::string out;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.compare(i, 3, "%20") == 0) {
-      out += ' ';
-      i += 2;
-    } else if (s.compare(i, 3, "%25") == 0) {
-      out += '%';
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
 // ------------------------------------------------------------------------------------------
-// The three methods. Each times its library calls only (not the conversions to and from them)
-// and reads the peak memory right after them, before its output is copied into the soup.
-
-struct Measure {
-  double seconds = 0.0;
-  std::uint64_t peak_rss = 0;
-};
+// The three methods (OpenVDB and CGAL: apps/bench/peer_*.h). Each times its library calls only
+// (not the conversions to and from them) and reads the peak memory right after them, before
+// its output is copied into the soup.
 
 /// Ours: medial::offset. On failure, `error` holds the library's message and the soup is empty.
 Soup run_ours(const Scene& scene, double r, double tolerance, int threads, Measure& m,
@@ -184,7 +121,7 @@ Soup run_ours(const Scene& scene, double r, double tolerance, int threads, Measu
   opt.tolerance = tolerance;
   const Stopwatch w;
   const medial::OffsetResult res = medial::offset(scene, r, opt);
-  m = {w.seconds(), vorotet_bench::peak_rss_bytes()};
+  m = {w.seconds(), peak_rss_bytes()};
   Soup s;
   stats = res.stats;
   if (!res.error.ok()) {
@@ -207,86 +144,6 @@ Soup run_ours(const Scene& scene, double r, double tolerance, int threads, Measu
     std::array<std::uint32_t, 3> t{};
     int k = 0;
     for (const auto v : mesh.fv_range(f)) t[k++] = index[v.idx()];
-    s.triangles.push_back(t);
-  }
-  return s;
-}
-
-/// OpenVDB mesh adapter: the scene's double vertices in index space (origin, voxel size h).
-struct VdbMesh {
-  const Scene* scene;
-  Vec3 origin;
-  double inv_h;
-  std::size_t polygonCount() const { return scene->triangles.size(); }
-  std::size_t pointCount() const { return scene->vertices.size(); }
-  std::size_t vertexCount(std::size_t) const { return 3; }
-  void getIndexSpacePoint(std::size_t n, std::size_t v, openvdb::Vec3d& pos) const {
-    const Vec3 p = (scene->vertices[scene->triangles[n][v]] - origin) * inv_h;
-    pos = openvdb::Vec3d(p.x(), p.y(), p.z());
-  }
-};
-
-/// OpenVDB: signed narrow-band level set of voxel size h wide enough to hold the iso-surface
-/// d = r, meshed at isovalue r. `active_voxels` receives the level set's active voxel count.
-Soup run_openvdb(const Scene& scene, double r, double h, Measure& m, std::uint64_t& active_voxels) {
-  const Stopwatch w;
-  const Vec3 origin = scene.bbox().min();
-  openvdb::math::Transform::Ptr xf = openvdb::math::Transform::createLinearTransform(h);
-  xf->postTranslate(openvdb::Vec3d(origin.x(), origin.y(), origin.z()));
-  const VdbMesh mesh{&scene, origin, 1.0 / h};
-  const float wide = static_cast<float>(std::abs(r) / h + 2.0);
-  const float exterior = r > 0 ? wide : 3.0f;
-  const float interior = r < 0 ? wide : 3.0f;
-  const openvdb::FloatGrid::Ptr grid =
-      openvdb::tools::meshToVolume<openvdb::FloatGrid>(mesh, *xf, exterior, interior);
-  active_voxels = grid->activeVoxelCount();
-  std::vector<openvdb::Vec3s> points;
-  std::vector<openvdb::Vec3I> triangles;
-  std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*grid, points, triangles, quads, r, 0.0);
-  m = {w.seconds(), vorotet_bench::peak_rss_bytes()};
-  Soup s;
-  s.points.reserve(points.size());
-  for (const auto& p : points) s.points.emplace_back(p.x(), p.y(), p.z());
-  s.triangles.reserve(triangles.size() + 2 * quads.size());
-  // volumeToMesh winds its polygons with normals into the level set's negative side: reversed
-  // here, so every method's normals point out of the offset solid.
-  for (const auto& t : triangles) s.triangles.push_back({t[0], t[2], t[1]});
-  for (const auto& q : quads) {
-    s.triangles.push_back({q[0], q[2], q[1]});
-    s.triangles.push_back({q[0], q[3], q[2]});
-  }
-  return s;
-}
-
-/// CGAL: alpha_wrap_3 of the input triangles with alpha = r/5 and offset = r (r > 0).
-Soup run_cgal(const Scene& scene, double r, Measure& m) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Point = K::Point_3;
-  std::vector<Point> points;
-  points.reserve(scene.vertices.size());
-  for (const Vec3& p : scene.vertices) points.emplace_back(p.x(), p.y(), p.z());
-  std::vector<std::array<std::size_t, 3>> faces;
-  faces.reserve(scene.triangles.size());
-  for (const auto& t : scene.triangles) faces.push_back({t[0], t[1], t[2]});
-  CGAL::Surface_mesh<Point> wrap;
-  const Stopwatch w;
-  CGAL::alpha_wrap_3(points, faces, r / 5.0, r, wrap);
-  m = {w.seconds(), vorotet_bench::peak_rss_bytes()};
-  wrap.collect_garbage();  // vertex indices 0 .. n-1
-  Soup s;
-  s.points.reserve(wrap.number_of_vertices());
-  for (const auto v : wrap.vertices()) {
-    const Point& p = wrap.point(v);
-    s.points.emplace_back(p.x(), p.y(), p.z());
-  }
-  s.triangles.reserve(wrap.number_of_faces());
-  for (const auto f : wrap.faces()) {
-    std::array<std::uint32_t, 3> t{};
-    int k = 0;
-    for (const auto v : CGAL::vertices_around_face(wrap.halfedge(f), wrap)) {
-      t[k++] = static_cast<std::uint32_t>(v.idx());
-    }
     s.triangles.push_back(t);
   }
   return s;
@@ -385,21 +242,18 @@ extern "C" void on_cap(int) { _exit(124); }
 
 int run_child(const Options& o) {
   Scene scene;
+  if (!load_named_scene("bench_offset", o.data_dir, o.mesh, scene)) return 2;
   std::string error;
-  if (!load_scene(o, o.mesh, scene, error)) {
-    std::cerr << "bench_offset: " << error << "\n";
-    return 2;
-  }
   const double L = scene.diagonal();
   const double r = o.distance * L;
   Record rec{{"method", o.one}, {"threads", std::to_string(o.threads)}};
-  rec["rss_before"] = std::to_string(vorotet_bench::peak_rss_bytes());
+  rec["rss_before"] = std::to_string(peak_rss_bytes());
   std::vector<double> wall;
   std::uint64_t peak = 0;
   Soup soup;
   medial::OffsetStats stats;
   std::uint64_t active_voxels = 0;
-  if (o.one == "openvdb") openvdb::initialize();
+  if (o.one == "openvdb") openvdb_initialize();
   if (o.one == "cgal") std::signal(SIGALRM, on_cap);
   {
     // Only the measured runs are limited to o.threads; the evaluation below uses every core.
@@ -413,10 +267,10 @@ int run_child(const Options& o) {
       if (o.one == "ours") {
         soup = run_ours(scene, r, o.tolerance, o.threads, m, stats, error);
       } else if (o.one == "openvdb") {
-        soup = run_openvdb(scene, r, L / o.n, m, active_voxels);
+        soup = openvdb_offset(scene, r, L / o.n, m, active_voxels);
       } else if (o.one == "cgal") {
         alarm(static_cast<unsigned>(std::ceil(o.cgal_cap)));
-        soup = run_cgal(scene, r, m);
+        soup = cgal_alpha_wrap(scene, r / 5.0, r, m);  // alpha = r/5, offset = r
         alarm(0);
       } else {
         std::cerr << "bench_offset: unknown method " << o.one << "\n";
@@ -473,32 +327,25 @@ struct Result {
 
 Result run_config(const Options& o, const std::string& method, const std::string& mesh,
                   double distance, int n, int threads, bool eval, double tolerance = 1e-3) {
-  std::ostringstream cmd;
-  cmd << "timeout " << kChildKill << " " << shell_quote(vorotet_bench::self_exe("bench_offset"))
-      << " --one " << method << " --mesh " << shell_quote(mesh) << " --distance "
-      << num(distance, 17) << " --n " << n << " --threads " << threads << " --repeats " << o.repeats
-      << " --cgal-cap " << o.cgal_cap << " --max-faces " << o.max_faces << " --data "
-      << shell_quote(o.data_dir) << " --tolerance " << num(tolerance, 17)
-      << (eval ? "" : " --no-eval");
+  std::ostringstream args;
+  args << "--one " << method << " --mesh " << shell_quote(mesh) << " --distance "
+       << num(distance, 17) << " --n " << n << " --threads " << threads << " --repeats "
+       << o.repeats << " --cgal-cap " << o.cgal_cap << " --max-faces " << o.max_faces << " --data "
+       << shell_quote(o.data_dir) << " --tolerance " << num(tolerance, 17)
+       << (eval ? "" : " --no-eval");
   std::cerr << "  " << mesh << " r=" << num(100 * distance, 3) << "% " << method
             << (method == "ours" && tolerance != 1e-3 ? " tol=" + num(tolerance, 3) : "")
             << (method == "openvdb" ? " L/" + std::to_string(n) : "") << " threads=" << threads
             << " ... " << std::flush;
-  Stopwatch w;
+  ChildRun run = run_self("bench_offset", args.str(), kChildKill, true);
+  print_outcome(run,
+                get(run.rec, "seconds") + " s, " + get(run.rec, "triangles") + " triangles (" +
+                    num(run.seconds, 3) + " s for the child)",
+                "timeout");
   Result res;
-  const int status = vorotet_bench::run_child_command(cmd.str(), res.rec);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 124) {
-    res.state = "timeout";
-    res.rec.clear();
-    std::cerr << "timeout\n";
-  } else if (status != 0 || res.rec.empty()) {
-    res.state = "failed";
-    res.rec.clear();
-    std::cerr << "FAILED (" << status << "): " << cmd.str() << "\n";
-  } else {
-    std::cerr << res.rec["seconds"] << " s, " << res.rec["triangles"] << " triangles ("
-              << num(w.seconds(), 3) << " s for the child)\n";
-  }
+  if (run.state == ChildState::kTimeout) res.state = "timeout";
+  if (run.state == ChildState::kFailed) res.state = "failed";
+  res.rec = std::move(run.rec);
   return res;
 }
 
@@ -545,14 +392,14 @@ std::string mib(const Result& r) {
 std::string report(const Options& o, const std::vector<Case>& cases, const std::string& command,
                    const std::vector<std::string>& mesh_info, const std::string& load_start,
                    double total_seconds, const std::vector<std::string>& notes) {
-  const int T = vorotet_bench::available_cpus();
+  const int T = available_cpus();
   std::ostringstream md;
   md << "## bench_offset: offset surfaces (`medial::offset`)\n\n";
   md << "- Command (from the repository root, Release build): `" << command << "`\n";
-  md << "- Machine: " << vorotet_bench::machine_description() << "\n";
-  md << "- Date: " << vorotet_bench::today_utc() << "; load average (1 min) at start " << load_start
-     << ", at end " << vorotet_bench::load_average() << "; the whole run took "
-     << num(total_seconds / 60.0, 3) << " min\n";
+  md << "- Machine: " << machine_description() << "\n";
+  md << "- Date: " << today_utc() << "; load average (1 min) at start " << load_start << ", at end "
+     << load_average() << "; the whole run took " << num(total_seconds / 60.0, 3) << " min\n";
+  md << commit_line();
   md << "- Every configuration runs in a fresh child process. Times are wall-clock medians of up "
         "to "
      << o.repeats << " runs (a further run only when it ends within " << kRepeatWindow
@@ -712,9 +559,9 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
 }
 
 int run_parent(const Options& o, const std::string& command) {
-  const std::string load_start = vorotet_bench::load_average();
+  const std::string load_start = load_average();
   Stopwatch total;
-  const int T = vorotet_bench::available_cpus();
+  const int T = available_cpus();
   std::vector<std::string> mesh_info, notes;
   std::vector<Case> cases;
   // The all-threads run of a configuration, made only when its 1-thread run was cheap.
@@ -732,16 +579,9 @@ int run_parent(const Options& o, const std::string& command) {
   };
   for (const auto& m : o.meshes) {
     Scene scene;
-    std::string error;
-    if (!load_scene(o, m, scene, error)) {
-      std::cerr << "bench_offset: " << error << "\n";
-      return 2;
-    }
-    std::string source, bad;
-    if (!vorotet_bench::describe_source(m, scene, source, bad)) {
-      std::cerr << "bench_offset: generated part " << m << " is invalid: " << bad << "\n";
-      return 1;
-    }
+    if (!load_named_scene("bench_offset", o.data_dir, m, scene)) return 2;
+    std::string source;
+    if (!describe_source("bench_offset", m, scene, source)) return 1;
     mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
                         num(scene.diagonal(), 4) + " | " + source + " |");
     std::cerr << m << ":\n";
@@ -838,25 +678,19 @@ int run_parent(const Options& o, const std::string& command) {
   }
   if (o.quick) notes.push_back("--quick: a smoke run (r = +5% only, OpenVDB L/128 only).");
   const std::string md = report(o, cases, command, mesh_info, load_start, total.seconds(), notes);
-  return vorotet_bench::publish_section(o.no_publish ? std::string() : o.doc, "bench_offset", md);
+  return publish_section(o.no_publish ? std::string() : o.doc, "bench_offset", md);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   vorotet_apps::keep_freed_memory();  // for every method run (each --one child runs main)
   Options o;
-  o.data_dir = vorotet_bench::source_root() + "/data/cgal";
-  o.doc = vorotet_bench::source_root() + "/docs/BENCHMARKS.md";
+  o.doc = source_root() + "/docs/BENCHMARKS.md";
   CLI::App app{"bench_offset: medial::offset vs OpenVDB level sets and CGAL alpha wrap"};
   app.add_flag("--quick", o.quick,
                "smoke run: fandisk and bracket at r = +5%, OpenVDB L/128 only, 1 run, no publish");
-  app.add_option("--repeats", o.repeats, "runs per configuration (median reported)")
-      ->check(CLI::Range(1, 100));
-  app.add_option("--meshes", o.meshes,
-                 "meshes: CGAL demo names in --data, mesh paths, or bracket / flange")
-      ->delimiter(',');
-  app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
+  add_repeats_option(app, o.repeats);
+  add_meshes_option(app, o.meshes, "meshes");
+  add_data_option(app, o.data_dir);
   app.add_option("--sweep-tolerances", o.sweep_tolerances,
                  "tolerances of ours' sweep at r = +1% (default 5e-4, 2.5e-4)")
       ->delimiter(',');
@@ -869,8 +703,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-faces", o.max_faces, "faces evaluated per output (an even stride beyond)")
       ->check(CLI::Range(1, 100000000));
   // Internal: one configuration in this process.
-  app.add_option("--one", o.one, "internal: run one method (ours, openvdb, cgal), print RESULT");
-  app.add_option("--mesh", o.mesh, "internal: mesh of --one");
+  add_child_options(app, o.one, o.mesh, "a method: ours, openvdb, cgal");
   app.add_option("--distance", o.distance, "internal: signed distance of --one, relative to L");
   app.add_option("--n", o.n, "internal: OpenVDB voxel size L/n");
   app.add_option("--tolerance", o.tolerance, "internal: tolerance of ours (relative to L)")
@@ -893,5 +726,10 @@ int main(int argc, char** argv) {
   if (o.voxels.empty()) o.voxels = {128, 256, 512};
   if (o.sweep_tolerances.empty()) o.sweep_tolerances = {5e-4, 2.5e-4};
   if (o.sweep_meshes.empty()) o.sweep_meshes = {"fandisk", "armadillo"};
-  return run_parent(o, vorotet_bench::command_line(argc, argv));
+  return run_parent(o, command_line(argc, argv));
 }
+
+}  // namespace
+}  // namespace vorotet_bench
+
+int main(int argc, char** argv) { return vorotet_bench::bench_main(argc, argv); }

@@ -14,7 +14,7 @@
 //          each side (15 base cubes, depth 6 = two halvings, domain set explicitly), 1 thread
 //          (and 2).
 //   parts  filter non-incident, adaptive, on CGAL's fandisk (data/cgal/fandisk.off) and the
-//          generated bracket and flange (apps/bench_parts.h), with the finest cell L / N for
+//          generated bracket and flange (tests/shapes/parts.cpp), with the finest cell L / N for
 //          N = 48, 96, 192 (L = longest bbox side): domain = bbox grown by L / 12 on each side,
 //          7 base cubes, max_depth 9, 12, 15; 1 and 2 threads.
 //
@@ -24,7 +24,6 @@
 // another run would end more than --cap seconds after the first began) and reports the median; it
 // also hashes the encoded sheet PLY so the parent can check that 1 and 2 threads give the same
 // bytes.
-#include <sys/wait.h>
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
@@ -37,152 +36,23 @@
 #include <functional>
 #include <iostream>
 #include <map>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "bench_common.h"
-#include "bench_parts.h"
-#include "voronoi/defects.h"
+#include "bench/harness.h"
+#include "shapes/shapes.h"
 #include "voronoi/ply_writer.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/scene.h"
 #include "voronoi/sites.h"
 
+namespace vorotet_bench {
 namespace {
 
 using voronoi::Scene;
 using voronoi::SiteSet;
 using voronoi::Vec3;
-using vorotet_bench::emit_record;
-using vorotet_bench::get_number;
-using vorotet_bench::median;
-using vorotet_bench::num;
-using vorotet_bench::ratio;
-using vorotet_bench::Record;
-using vorotet_bench::shell_quote;
-using vorotet_bench::source_root;
-using vorotet_bench::Stopwatch;
-
-// ------------------------------------------------------------------------------------------
-// Inputs generated in code (also written as OFF files by --write-inputs, for the CLI).
-
-/// Appends `other` to `scene` as new objects (vertices are not shared between objects).
-void append(Scene& scene, const Scene& other) {
-  const auto v0 = static_cast<std::uint32_t>(scene.vertices.size());
-  const auto t0 = static_cast<std::uint32_t>(scene.triangles.size());
-  const auto o0 = static_cast<std::uint32_t>(scene.objects.size());
-  const auto f0 = static_cast<std::uint32_t>(scene.files.size());
-  scene.files.insert(scene.files.end(), other.files.begin(), other.files.end());
-  scene.vertices.insert(scene.vertices.end(), other.vertices.begin(), other.vertices.end());
-  for (voronoi::Object o : other.objects) {
-    o.file += f0;
-    o.first_triangle += t0;
-    scene.objects.push_back(o);
-  }
-  for (std::size_t t = 0; t < other.triangles.size(); ++t) {
-    const auto& tri = other.triangles[t];
-    scene.triangles.push_back({tri[0] + v0, tri[1] + v0, tri[2] + v0});
-    scene.triangle_object.push_back(other.triangle_object[t] + o0);
-    voronoi::TriangleSource s = other.triangle_source[t];
-    s.file += f0;
-    scene.triangle_source.push_back(s);
-  }
-}
-
-/// A closed torus (outward oriented) of major radius R, tube radius r, n x m quads (two
-/// triangles each, 2 n m triangles), in the plane through `centre` spanned by unit vectors u, v
-/// (axis u x v).
-Scene make_torus(const std::string& name, double R, double r, int n, int m, const Vec3& centre,
-                 const Vec3& u, const Vec3& v) {
-  const Vec3 w = u.cross(v);
-  Scene s;
-  s.files = {name + ".generated"};
-  auto idx = [&](int i, int j) { return std::uint32_t((i % n) * m + (j % m)); };
-  for (int i = 0; i < n; ++i) {
-    const double th = 2.0 * std::numbers::pi * double(i) / double(n);
-    const Vec3 radial = std::cos(th) * u + std::sin(th) * v;
-    for (int j = 0; j < m; ++j) {
-      const double ph = 2.0 * std::numbers::pi * double(j) / double(m);
-      s.vertices.push_back(centre + (R + r * std::cos(ph)) * radial + r * std::sin(ph) * w);
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < m; ++j) {
-      // (i, j) -> (i+1, j) -> (i+1, j+1) -> (i, j+1) is counter-clockwise seen from outside.
-      s.triangles.push_back({idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)});
-      s.triangles.push_back({idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)});
-    }
-  }
-  s.objects = {{name, 0, 0, static_cast<std::uint32_t>(s.triangles.size())}};
-  s.triangle_object.assign(s.triangles.size(), 0);
-  for (std::size_t t = 0; t < s.triangles.size(); ++t) {
-    s.triangle_source.push_back({0, static_cast<std::int64_t>(t), 0});
-  }
-  return s;
-}
-
-/// Figure 6: three triangles loosely forming a cone around the z axis (apex region near
-/// z = 0.9, base on the unit circle at z = 0). Triangle k covers the angles 120 k +- 50 degrees
-/// (20-degree gaps between neighbours) and its top corner is pulled 0.1 off the axis towards
-/// its own middle, so no two triangles touch. Normals point outward.
-Scene make_cone3() {
-  Scene s;
-  s.files = {"cone3.generated"};
-  const double deg = std::numbers::pi / 180.0;
-  for (int k = 0; k < 3; ++k) {
-    const double c = 120.0 * k * deg;
-    const Vec3 top(0.1 * std::cos(c), 0.1 * std::sin(c), 0.9);
-    const Vec3 a(std::cos(c - 50 * deg), std::sin(c - 50 * deg), 0.0);
-    const Vec3 b(std::cos(c + 50 * deg), std::sin(c + 50 * deg), 0.0);
-    const auto v0 = static_cast<std::uint32_t>(s.vertices.size());
-    s.vertices.insert(s.vertices.end(), {a, b, top});
-    s.triangles.push_back({v0, v0 + 1, v0 + 2});
-  }
-  s.objects = {{"cone3", 0, 0, 3}};
-  s.triangle_object.assign(3, 0);
-  for (std::int64_t t = 0; t < 3; ++t) s.triangle_source.push_back({0, t, 0});
-  return s;
-}
-
-/// Section 7: a closed torus of exactly 2,032 triangles (127 x 8 quads), R = 1, r = 0.35.
-Scene make_torus2032() {
-  return make_torus("torus2032", 1.0, 0.35, 127, 8, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
-}
-
-/// Figure 7: two linked tori (R = 1, r = 0.3, 32 x 12 quads = 768 triangles each): A in the
-/// xy plane around the origin, B in the xz plane around (1, 0, 0), so each passes through the
-/// other's hole with a clearance of 0.4.
-Scene make_tori() {
-  Scene s = make_torus("torus_a", 1.0, 0.3, 32, 12, Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY());
-  append(s, make_torus("torus_b", 1.0, 0.3, 32, 12, Vec3(1.0, 0.0, 0.0), Vec3::UnitX(),
-                       Vec3::UnitZ()));
-  return s;
-}
-
-bool write_off(const std::string& path, const Scene& s, std::uint32_t object) {
-  const voronoi::Object& o = s.objects[object];
-  std::map<std::uint32_t, std::uint32_t> local;
-  std::vector<std::uint32_t> verts;
-  for (std::uint32_t t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
-    for (std::uint32_t v : s.triangles[t]) {
-      if (local.try_emplace(v, std::uint32_t(verts.size())).second) verts.push_back(v);
-    }
-  }
-  std::ofstream out(path);
-  out << "OFF\n" << verts.size() << " " << o.triangle_count << " 0\n";
-  out.precision(17);
-  for (std::uint32_t v : verts) {
-    const Vec3& p = s.vertices[v];
-    out << p.x() << " " << p.y() << " " << p.z() << "\n";
-  }
-  for (std::uint32_t t = o.first_triangle; t < o.first_triangle + o.triangle_count; ++t) {
-    const auto& tri = s.triangles[t];
-    out << "3 " << local[tri[0]] << " " << local[tri[1]] << " " << local[tri[2]] << "\n";
-  }
-  return bool(out);
-}
 
 // ------------------------------------------------------------------------------------------
 // Configurations.
@@ -206,25 +76,6 @@ struct Options {
   int child_threads = 1;
 };
 
-bool load_mesh(const Options& o, const std::string& name, Scene& scene, std::string& error) {
-  if (name == "bracket") {
-    scene = vorotet_bench::make_bracket();
-  } else if (name == "flange") {
-    scene = vorotet_bench::make_flange();
-  } else {
-    std::string path = name;
-    if (!std::filesystem::exists(path)) path = o.data_dir + "/" + name + ".off";
-    const std::vector<std::string> paths{path};
-    voronoi::ReadResult r = voronoi::read_scene(paths);
-    if (!r.error.ok()) {
-      error = r.error.describe() + " (scripts/setup.sh unpacks the CGAL demo meshes)";
-      return false;
-    }
-    scene = std::move(r.scene);
-  }
-  return true;
-}
-
 /// Domain = bbox grown by `cells` finest cells of size (longest bbox side) / n on every side.
 Eigen::AlignedBox3d grown_bbox(const Scene& s, int n, double cells) {
   Eigen::AlignedBox3d b = s.bbox();
@@ -239,7 +90,7 @@ bool configure(const Options& o, const std::string& job, const std::string& mesh
                Scene& scene, voronoi::VoronoiOptions& v, std::string& error) {
   v = voronoi::VoronoiOptions{};
   if (job == "fig6u" || job == "fig6a" || job == "fig6all") {
-    scene = make_cone3();
+    scene = vorotet_shapes::cone3();
     v.filter = job == "fig6all" ? voronoi::VoronoiFilter::kAll : voronoi::VoronoiFilter::kFaces;
     v.margin = 0.05;
     v.resolution = 20;
@@ -248,7 +99,7 @@ bool configure(const Options& o, const std::string& job, const std::string& mesh
     return true;
   }
   if (job == "fig7") {
-    scene = make_tori();
+    scene = vorotet_shapes::linked_tori();
     v.filter = voronoi::VoronoiFilter::kObjects;
     v.margin = 0.05;
     v.resolution = 20;
@@ -256,7 +107,7 @@ bool configure(const Options& o, const std::string& job, const std::string& mesh
     return true;
   }
   if (job == "sec7") {
-    scene = make_torus2032();
+    scene = vorotet_shapes::torus2032();
     v.filter = voronoi::VoronoiFilter::kAll;
     v.uniform = true;
     v.resolution = 15;  // 15 base cubes of 4 finest cells = 60 = 50 + 2 * 5
@@ -265,7 +116,10 @@ bool configure(const Options& o, const std::string& job, const std::string& mesh
     return true;
   }
   if (job == "parts") {
-    if (!load_mesh(o, mesh, scene, error)) return false;
+    if (!load_named_scene("bench_voronoi", o.data_dir, mesh, scene)) {
+      error = "cannot read " + mesh;
+      return false;
+    }
     int C = 0;  // halvings below the base cubes: 6 * 2^C = n
     while (6 * (1 << C) < n) ++C;
     if (6 * (1 << C) != n) {
@@ -355,7 +209,7 @@ int run_child(const Options& o) {
              {"points", std::to_string(surface.points.size())},
              {"points_not_exact", std::to_string(not_exact)},
              {"finest_cell", num(finest_cell(scene, v))},
-             {"peak_rss", std::to_string(vorotet_bench::peak_rss_bytes())},
+             {"peak_rss", std::to_string(peak_rss_bytes())},
              {"ply_hash", hash}};
   emit_record(rec);
   return 0;
@@ -372,31 +226,24 @@ struct Result {
 
 Result run_config(const Options& o, const std::string& job, const std::string& mesh, int n,
                   int threads) {
-  std::ostringstream cmd;
-  // The child stops repeating after --cap seconds; `timeout` kills one run longer than that.
-  // One run may take --cap seconds; the rest (sites, PLY encoding) gets 30 s more.
-  cmd << "timeout " << int(std::ceil(o.cap)) + 30 << " "
-      << shell_quote(vorotet_bench::self_exe("bench_voronoi")) << " --one " << job << " --mesh "
-      << shell_quote(mesh.empty() ? "-" : mesh) << " --n " << n << " --child-threads " << threads
-      << " --repeats " << o.repeats << " --cap " << o.cap << " --data " << shell_quote(o.data_dir);
+  std::ostringstream args;
+  args << "--one " << job << " --mesh " << shell_quote(mesh.empty() ? "-" : mesh) << " --n " << n
+       << " --child-threads " << threads << " --repeats " << o.repeats << " --cap " << o.cap
+       << " --data " << shell_quote(o.data_dir);
   std::cerr << "  " << job << (mesh.empty() ? "" : " " + mesh)
             << (n ? " N=" + std::to_string(n) : "") << " threads=" << threads << " ... "
             << std::flush;
-  Stopwatch w;
+  // The child stops repeating after --cap seconds; `timeout` kills one run longer than that.
+  // One run may take --cap seconds; the rest (sites, PLY encoding) gets 30 s more.
+  ChildRun run = run_self("bench_voronoi", args.str(), int(std::ceil(o.cap)) + 30);
+  print_outcome(run,
+                get(run.rec, "seconds") + " s median of " + get(run.rec, "runs") + " runs (" +
+                    num(run.seconds, 3) + " s for the child process)",
+                "capped at " + num(o.cap) + " s");
   Result res;
-  const int status = vorotet_bench::run_child_command(cmd.str(), res.rec);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 124) {
-    res.capped = true;
-    res.rec.clear();
-    std::cerr << "capped at " << o.cap << " s\n";
-  } else if (status != 0) {
-    res.failed = true;
-    res.rec.clear();
-    std::cerr << "FAILED (" << status << "): " << cmd.str() << "\n";
-  } else {
-    std::cerr << res.rec["seconds"] << " s median of " << res.rec["runs"] << " runs ("
-              << num(w.seconds(), 3) << " s for the child process)\n";
-  }
+  res.capped = run.state == ChildState::kTimeout;
+  res.failed = run.state == ChildState::kFailed;
+  res.rec = std::move(run.rec);
   return res;
 }
 
@@ -424,14 +271,15 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
   };
   std::ostringstream md;
   md << "## bench_voronoi: Voronoi diagram of triangles (`voronoi::voronoi_diagram`)\n\n";
-  md << "Produced by `" << command << "` on " << vorotet_bench::today_utc()
-     << " (machine: " << vorotet_bench::machine_description() << "; load average " << load_start
-     << " before, " << vorotet_bench::load_average() << " after). Times are wall-clock medians "
+  md << "Produced by `" << command << "` on " << today_utc()
+     << " (machine: " << machine_description() << "; load average " << load_start << " before, "
+     << load_average() << " after). Times are wall-clock medians "
      << "of up to " << o.repeats << " runs (fewer when they would take more than " << o.cap
      << " s together; a run longer than that is killed and shown as \"> cap\", and the "
         "finer resolutions of that mesh are skipped), grid + "
         "extraction, sites built beforehand. \"same bytes\": the sheet PLY of 2 threads equals "
         "that of 1 thread byte for byte. Inputs and settings: docs/voronoi.md.\n\n";
+  md << commit_line() << "\n";
   const int t1 = o.threads.front();
   const int t2 = o.threads.back();
 
@@ -551,7 +399,7 @@ std::string report(const Options& o, std::map<std::string, Result>& R, const std
 }
 
 int run_parent(Options& o, const std::string& command) {
-  const std::string load_start = vorotet_bench::load_average();
+  const std::string load_start = load_average();
   std::map<std::string, Result> R;
   auto want = [&](const std::string& j) {
     return std::find(o.jobs.begin(), o.jobs.end(), j) != o.jobs.end();
@@ -581,18 +429,10 @@ int run_parent(Options& o, const std::string& command) {
   if (want("parts")) {
     for (const auto& m : o.meshes) {
       Scene scene;
-      std::string error;
-      if (!load_mesh(o, m, scene, error)) {
-        std::cerr << "bench_voronoi: " << error << "\n";
-        return 2;
-      }
+      if (!load_named_scene("bench_voronoi", o.data_dir, m, scene)) return 2;
       const SiteSet sites(scene);
-      const bool generated = m == "bracket" || m == "flange";
-      mesh_info.push_back(
-          "| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
-          std::to_string(sites.size()) + " | " +
-          (generated ? "generated (apps/bench_parts.h)" : "CGAL demo (data/cgal/" + m + ".off)") +
-          " |");
+      mesh_info.push_back("| " + m + " | " + std::to_string(scene.triangles.size()) + " | " +
+                          std::to_string(sites.size()) + " | " + source_of(m) + " |");
       std::cerr << m << ":\n";
       bool capped = false;  // a finer N than a capped one would be capped too
       for (int n : o.resolutions) {
@@ -609,63 +449,45 @@ int run_parent(Options& o, const std::string& command) {
     }
   }
   const std::string md = report(o, R, command, mesh_info, load_start);
-  return vorotet_bench::publish_section(o.no_doc ? std::string() : o.doc, "bench_voronoi", md);
+  return publish_section(o.no_doc ? std::string() : o.doc, "bench_voronoi", md);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int bench_main(int argc, char** argv) {
   Options o;
-  o.data_dir = source_root() + "/data/cgal";
   CLI::App app{"bench_voronoi: Voronoi diagrams of triangles on the paper's workloads and parts"};
   app.add_flag("--quick", o.quick,
                "smoke run: section 7 and figure 6 only, bracket at N = 48, 1 run, no doc");
-  app.add_option("--repeats", o.repeats, "runs per configuration (median reported)")
-      ->check(CLI::Range(1, 100));
+  add_repeats_option(app, o.repeats);
   app.add_option("--cap", o.cap, "seconds per configuration before it is cut (default 120)")
       ->check(CLI::Range(1.0, 86400.0));
   app.add_option("--jobs", o.jobs, "which workloads: fig6, fig7, sec7, parts")->delimiter(',');
-  app.add_option("--meshes", o.meshes,
-                 "parts: CGAL demo names in --data, mesh paths, or bracket / flange")
-      ->delimiter(',');
+  add_meshes_option(app, o.meshes, "parts");
   app.add_option("--resolutions", o.resolutions, "parts: N = 6 * 2^k (48, 96, 192, ...)")
       ->delimiter(',');
   app.add_option("--threads", o.threads, "thread counts (first and last are compared)")
       ->delimiter(',')
       ->check(CLI::Range(1, 256));
-  app.add_option("--data", o.data_dir, "directory of the CGAL demo meshes (NAME.off)");
-  app.add_option("--doc", o.doc,
-                 "markdown file whose bench_voronoi section is rewritten (default "
-                 "docs/BENCHMARKS.md of the source tree; none for --quick)");
-  app.add_flag("--no-doc", o.no_doc, "print the report only");
+  add_data_option(app, o.data_dir);
+  add_doc_options(app, o.doc, o.no_doc, "bench_voronoi");
   app.add_option("--write-inputs", o.write_inputs,
                  "write the generated inputs (cone3, torus2032, torus_a, torus_b, bracket, "
                  "flange) as OFF files into this directory and exit");
   // Internal: one configuration in this process.
-  app.add_option("--one", o.one,
-                 "internal: run one job (fig6u, fig6a, fig6all, fig7, sec7, parts)");
-  app.add_option("--mesh", o.mesh, "internal: mesh of --one parts");
+  add_child_options(app, o.one, o.mesh, "fig6u, fig6a, fig6all, fig7, sec7, parts");
   app.add_option("--n", o.n, "internal: N of --one parts");
   app.add_option("--child-threads", o.child_threads, "internal: threads of --one");
   CLI11_PARSE(app, argc, argv);
 
   if (!o.write_inputs.empty()) {
-    std::filesystem::create_directories(o.write_inputs);
-    const Scene tori = make_tori();
-    const std::vector<std::pair<std::string, std::pair<Scene, std::uint32_t>>> files{
-        {"cone3", {make_cone3(), 0}},
-        {"torus2032", {make_torus2032(), 0}},
-        {"torus_a", {tori, 0}},
-        {"torus_b", {tori, 1}},
-        {"bracket", {vorotet_bench::make_bracket(), 0}},
-        {"flange", {vorotet_bench::make_flange(), 0}}};
-    for (const auto& [name, so] : files) {
-      const std::string path = o.write_inputs + "/" + name + ".off";
-      if (!write_off(path, so.first, so.second)) {
-        std::cerr << "bench_voronoi: cannot write " << path << "\n";
-        return 1;
-      }
-      std::cerr << path << ": " << so.first.objects[so.second].triangle_count << " triangles\n";
+    const Scene tori = vorotet_shapes::linked_tori();
+    if (!write_inputs("bench_voronoi", o.write_inputs,
+                      {{"cone3", vorotet_shapes::cone3(), 0},
+                       {"torus2032", vorotet_shapes::torus2032(), 0},
+                       {"torus_a", tori, 0},
+                       {"torus_b", tori, 1},
+                       {"bracket", vorotet_shapes::bracket(), 0},
+                       {"flange", vorotet_shapes::flange(), 0}})) {
+      return 1;
     }
     {  // The section 7 domain, for `vorotet voronoi --domain $(cat DIR/torus2032.domain)`.
       voronoi::VoronoiOptions v;
@@ -679,7 +501,7 @@ int main(int argc, char** argv) {
       std::cerr << o.write_inputs << "/torus2032.domain: the section 7 domain (bbox + 5 cells of "
                 << "bbox / 50 per side)\n";
     }
-    const std::string bad = vorotet_bench::verify_part(make_torus2032());
+    const std::string bad = vorotet_shapes::check_solid(vorotet_shapes::torus2032());
     std::cerr << "torus2032: "
               << (bad.empty() ? "closed, manifold, oriented, no "
                                 "self-intersections"
@@ -701,5 +523,10 @@ int main(int argc, char** argv) {
   if (o.resolutions.empty()) o.resolutions = {48, 96, 192};
   std::sort(o.resolutions.begin(), o.resolutions.end());
   if (o.doc.empty() && !o.quick) o.doc = source_root() + "/docs/BENCHMARKS.md";
-  return run_parent(o, vorotet_bench::command_line(argc, argv));
+  return run_parent(o, command_line(argc, argv));
 }
+
+}  // namespace
+}  // namespace vorotet_bench
+
+int main(int argc, char** argv) { return vorotet_bench::bench_main(argc, argv); }

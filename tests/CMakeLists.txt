@@ -1,12 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared validators and fixtures (tests/common/).
+# Shared validators and test-only fixtures (tests/common/); the generated shapes are the
+# vorotet_shapes library (tests/shapes/, shared with the benchmarks).
 file(GLOB test_common_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
 add_library(vorotet_test_common STATIC ${test_common_sources})
 vorotet_target_defaults(vorotet_test_common)
 target_include_directories(vorotet_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vorotet_test_common PUBLIC vorotet::voronoi vorotet::medial GTest::gtest PRIVATE CGAL::CGAL)
+target_link_libraries(vorotet_test_common PUBLIC vorotet_shapes vorotet::voronoi vorotet::medial GTest::gtest
+                      PRIVATE CGAL::CGAL)
 target_compile_definitions(vorotet_test_common PUBLIC
   VOROTET_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   VOROTET_DATA="${PROJECT_SOURCE_DIR}/data"

@@ -16,12 +16,11 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/PLY.h>
-#include <CGAL/Surface_mesh.h>
-#include <CGAL/convex_hull_3.h>
 #include <gtest/gtest.h>
 
 #include "common/convex_validators.h"
 #include "medial/convex_medial_axis.h"
+#include "shapes/shapes.h"
 #include "voronoi/ply_writer.h"
 
 namespace {
@@ -32,8 +31,8 @@ using medial::ConvexMedialAxisResult;
 using voronoi::Scene;
 using voronoi::Status;
 using voronoi::Tri;
+using vorotet_shapes::make_scene;
 using vorotet_test::check_convex_medial_axis;
-using vorotet_test::make_scene;
 
 // ---------------------------------------------------------------------------------------------
 // Fixtures built in code.
@@ -155,32 +154,6 @@ Scene prism(const std::vector<Eigen::Vector2d>& poly, std::size_t fan, double h,
   return make_scene(v, t, name);
 }
 
-// The CGAL convex hull of `points` as a scene (triangulated, outward).
-Scene hull_scene(const std::vector<Vector3d>& points, const std::string& name) {
-  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Mesh = CGAL::Surface_mesh<K::Point_3>;
-  std::vector<K::Point_3> pts;
-  for (const Vector3d& p : points) pts.emplace_back(p.x(), p.y(), p.z());
-  Mesh mesh;
-  CGAL::convex_hull_3(pts.begin(), pts.end(), mesh);
-  std::map<Mesh::Vertex_index, std::uint32_t> id;
-  std::vector<Vector3d> v;
-  for (Mesh::Vertex_index vi : mesh.vertices()) {
-    id[vi] = static_cast<std::uint32_t>(v.size());
-    const K::Point_3& p = mesh.point(vi);
-    v.emplace_back(p.x(), p.y(), p.z());
-  }
-  std::vector<Tri> t;
-  for (Mesh::Face_index f : mesh.faces()) {
-    std::vector<std::uint32_t> c;
-    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      c.push_back(id[vi]);
-    }
-    for (std::size_t k = 1; k + 1 < c.size(); ++k) t.push_back({c[0], c[k], c[k + 1]});
-  }
-  return make_scene(v, t, name);
-}
-
 bool spans_3d(const std::vector<Vector3d>& p) {
   for (std::size_t i = 1; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {
@@ -238,7 +211,7 @@ Scene random_polytope(std::uint64_t seed, int kind) {
     }
     if (spans_3d(p)) break;
   }
-  return hull_scene(p, "random_" + std::to_string(seed) + ".off");
+  return vorotet_shapes::convex_hull_scene(p, "random_" + std::to_string(seed) + ".off");
 }
 
 ConvexMedialAxisResult run(const Scene& s) { return convex_medial_axis(s); }

@@ -11,6 +11,7 @@
 
 #include "common/fixtures.h"
 #include "medial/equidistant.h"
+#include "shapes/shapes.h"
 #include "voronoi/polygonize.h"
 
 using namespace voronoi;
@@ -26,8 +27,9 @@ double object_distance(const SiteSet& sites, std::uint32_t object, const Vec3& p
 }
 
 struct TwoBoxes {
-  Scene scene = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1.2, 0.9)),
-                                       vorotet_test::box(Vec3(1.6, 0.1, -0.2), Vec3(2.5, 1.0, 0.8))});
+  Scene scene =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1.2, 0.9)),
+                               vorotet_shapes::box(Vec3(1.6, 0.1, -0.2), Vec3(2.5, 1.0, 0.8))});
   SiteSet sites{scene};
 
   /// The objects-filter diagram of the two boxes.

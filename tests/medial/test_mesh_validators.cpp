@@ -11,6 +11,7 @@
 
 #include "common/fixtures.h"
 #include "common/mesh_validators.h"
+#include "shapes/shapes.h"
 
 using vorotet_test::SoupMesh;
 using Vec3 = Eigen::Vector3d;
@@ -18,7 +19,9 @@ using Face = std::array<std::uint32_t, 3>;
 
 namespace {
 
-SoupMesh cube(const Vec3& lo, const Vec3& hi) { return vorotet_test::to_soup(vorotet_test::box(lo, hi)); }
+SoupMesh cube(const Vec3& lo, const Vec3& hi) {
+  return vorotet_test::to_soup(vorotet_shapes::box(lo, hi));
+}
 
 /// Concatenation without welding (each part keeps its own vertices).
 SoupMesh concat(const SoupMesh& a, const SoupMesh& b) {
@@ -297,7 +300,7 @@ TEST(MeshValidators, TriMeshOverloads) {
 TEST(MeshValidators, SphereDistanceSagitta) {
   const Vec3 c(0.3, -0.2, 0.1);
   const double R = 1.5;
-  const SoupMesh m = vorotet_test::to_soup(vorotet_test::uv_sphere(c, R, 9, 14));
+  const SoupMesh m = vorotet_test::to_soup(vorotet_shapes::uv_sphere(c, R, 9, 14));
   const double L = 2 * R;
   auto d = [&](const Vec3& p) { return (p - c).norm() - R; };
   // The independent answer: for a point sum w_i v_i (sum w = 1) of a triangle inscribed in the

@@ -13,10 +13,10 @@
 #include <string>
 #include <tuple>
 
-#include "../../apps/bench_parts.h"
 #include "common/fixtures.h"
 #include "common/mesh_validators.h"
 #include "medial/offset.h"
+#include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/geometry.h"
 #include "voronoi/nearest.h"
@@ -96,7 +96,7 @@ void expect_valid_solid(const medial::OffsetResult& r, const std::string& what) 
 
 TEST(Offset, CubeInwardIsACubeWithExactCreases) {
   const Vector3d lo(0, 0, 0), hi(1, 1, 1);
-  const Scene cube = vorotet_test::box(lo, hi);
+  const Scene cube = vorotet_shapes::box(lo, hi);
   const double L = cube.diagonal(), r = -0.2;
   const medial::OffsetResult res = medial::offset(cube, r);
   expect_valid_solid(res, "cube inward");
@@ -141,7 +141,7 @@ TEST(Offset, CubeInwardIsACubeWithExactCreases) {
 
 TEST(Offset, CubeOutwardIsARoundedBoxWithoutCreases) {
   const Vector3d lo(0, 0, 0), hi(1, 1, 1);
-  const Scene cube = vorotet_test::box(lo, hi);
+  const Scene cube = vorotet_shapes::box(lo, hi);
   const double L = cube.diagonal(), r = 0.1;
   medial::OffsetOptions opt;
   const medial::OffsetResult res = medial::offset(cube, r, opt);
@@ -168,7 +168,7 @@ TEST(Offset, CubeOutwardIsARoundedBoxWithoutCreases) {
 TEST(Offset, PointIsASphere) {
   // A tiny triangle: its offset at a distance 1e4 times its size is a sphere to 1e-8 L.
   const Scene tri =
-      vorotet_test::make_scene({Vec3(0, 0, 0), Vec3(1e-5, 0, 0), Vec3(0, 1e-5, 0)}, {{0, 1, 2}});
+      vorotet_shapes::make_scene({Vec3(0, 0, 0), Vec3(1e-5, 0, 0), Vec3(0, 1e-5, 0)}, {{0, 1, 2}});
   const double r = 0.1;
   medial::OffsetOptions opt;
   opt.tolerance = 1e-3 * r / tri.diagonal();  // 1e-3 of the sphere's radius
@@ -183,7 +183,7 @@ TEST(Offset, PointIsASphere) {
 
 TEST(Offset, SphereOffsetsToALargerSphere) {
   const double R0 = 1.0, r = 0.25;
-  const Scene s = vorotet_test::uv_sphere(Vec3::Zero(), R0, 8, 16);
+  const Scene s = vorotet_shapes::uv_sphere(Vec3::Zero(), R0, 8, 16);
   const double L = s.diagonal();
   medial::OffsetOptions opt;
   const medial::OffsetResult res = medial::offset(s, r, opt);
@@ -262,7 +262,7 @@ TEST(Offset, LBracketInward) {
 }
 
 TEST(Offset, OpenSurfaceGetsATube) {
-  const Scene grid = vorotet_test::open_grid(3, 1.0);
+  const Scene grid = vorotet_shapes::open_grid(3, 1.0);
   const double L = grid.diagonal(), r = 0.1;
   const medial::OffsetResult res = medial::offset(grid, r);
   expect_valid_solid(res, "tube around an open grid");
@@ -279,8 +279,9 @@ TEST(Offset, OpenSurfaceGetsATube) {
 TEST(Offset, InwardOffsetSplitsAndOutwardMerges) {
   // Two boxes joined by a thin neck: the inward offset at more than the neck's half-width
   // splits into two components; two separate boxes closer than 2r merge outward.
-  const Scene two = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                           vorotet_test::box(Vec3(1.1, 0, 0), Vec3(2.1, 1, 1))});
+  const Scene two =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(1.1, 0, 0), Vec3(2.1, 1, 1))});
   medial::OffsetOptions opt;
   opt.tolerance = 2e-3;  // keeps the test fast; the bounds below use it
   const medial::OffsetResult merged = medial::offset(two, 0.1, opt);
@@ -350,7 +351,7 @@ TEST(Offset, OverlappingSolidsAreOneUnion) {
   // union's analytic signed distance.
   const Vector3d lo1(0, 0, 0), hi1(1, 1, 1), lo2(0.6, 0.3, 0.2), hi2(1.5, 0.8, 1.3);
   const Scene two =
-      vorotet_test::combine({vorotet_test::box(lo1, hi1), vorotet_test::box(lo2, hi2)});
+      vorotet_shapes::combine({vorotet_shapes::box(lo1, hi1), vorotet_shapes::box(lo2, hi2)});
   ASSERT_EQ(two.objects.size(), 2u);
   medial::OffsetOptions opt;
   opt.tolerance = 2e-3;
@@ -384,7 +385,7 @@ TEST(Offset, OverlappingSolidsAsGivenTakeTheirSidesFromTheWindingNumber) {
   // against the union's analytic distance (outside both boxes it is the nearer box's).
   const Vector3d lo1(0, 0, 0), hi1(1, 1, 1), lo2(0.6, 0.3, 0.2), hi2(1.5, 0.8, 1.3);
   const Scene two =
-      vorotet_test::combine({vorotet_test::box(lo1, hi1), vorotet_test::box(lo2, hi2)});
+      vorotet_shapes::combine({vorotet_shapes::box(lo1, hi1), vorotet_shapes::box(lo2, hi2)});
   const voronoi::SiteSet sites(two);
   ASSERT_EQ(voronoi::analyze_defects(two, sites).sign_method, voronoi::SignMethod::kWindingNumber);
   medial::OffsetOptions opt;
@@ -412,10 +413,10 @@ TEST(Offset, OverlappingSolidsAsGivenTakeTheirSidesFromTheWindingNumber) {
 TEST(Offset, HollowBoxKeepsItsVoid) {
   // A box with an inner void (inner surface inward-facing): the outward offset grows the outer
   // surface and shrinks the void; the void stays a negative-volume component.
-  Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
-  Scene inner = vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
+  Scene outer = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  Scene inner = vorotet_shapes::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
   for (auto& t : inner.triangles) std::swap(t[1], t[2]);
-  const Scene hollow = vorotet_test::combine({outer, inner});
+  const Scene hollow = vorotet_shapes::combine({outer, inner});
   medial::OffsetOptions opt;
   opt.tolerance = 4e-3;
   const medial::OffsetResult res = medial::offset(hollow, 0.2, opt);
@@ -426,7 +427,7 @@ TEST(Offset, HollowBoxKeepsItsVoid) {
 }
 
 TEST(Offset, ShellIsPartMinusInwardOffset) {
-  const Scene cube = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene cube = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const medial::OffsetResult res = medial::shell(cube, 0.1);
   ASSERT_TRUE(res.error.ok()) << res.error.describe();
   const auto topo = check_topology(res.mesh);
@@ -455,8 +456,8 @@ TEST(Offset, SameBytesForAnyThreadCount) {
 // where sides are cached per corner and inferred between nearby points.
 TEST(Offset, WindingNumberSidesSameBytesForAnyThreadCount) {
   const Scene two =
-      vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                             vorotet_test::box(Vec3(0.6, 0.3, 0.2), Vec3(1.5, 0.8, 1.3))});
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(0.6, 0.3, 0.2), Vec3(1.5, 0.8, 1.3))});
   medial::OffsetOptions one, two_threads;
   one.threads = 1;
   two_threads.threads = 2;
@@ -582,10 +583,10 @@ TEST(OffsetSlow, DemoMeshes) {
   }
 }
 
-// The benchmark's generated CAD-like parts (apps/bench_parts.h): many holes and fillets.
+// The benchmarks' generated CAD-like parts (tests/shapes/shapes.h): many holes and fillets.
 TEST(OffsetSlow, BenchmarkParts) {
-  check_scene(vorotet_bench::make_bracket(), "bracket", 1e-3, 0);
-  check_scene(vorotet_bench::make_flange(), "flange", 1e-3, 0);
+  check_scene(vorotet_shapes::bracket(), "bracket", 1e-3, 0);
+  check_scene(vorotet_shapes::flange(), "flange", 1e-3, 0);
 }
 
 // The two ways a face turned over on the benchmark parts, each at the offset that showed it:
@@ -593,8 +594,8 @@ TEST(OffsetSlow, BenchmarkParts) {
 // on the wrong side of it, and flange +1%, where a leaf on one edge's cylinder fanned its quad
 // across a corner that lay almost on the diagonal. Both valid, exact, and none turned over.
 TEST(OffsetRelease, NoFaceTurnedOverOnBenchmarkParts) {
-  for (const auto& [scene, name, f] : {std::tuple{vorotet_bench::make_bracket(), "bracket", -0.01},
-                                       std::tuple{vorotet_bench::make_flange(), "flange", 0.01}}) {
+  for (const auto& [scene, name, f] : {std::tuple{vorotet_shapes::bracket(), "bracket", -0.01},
+                                       std::tuple{vorotet_shapes::flange(), "flange", 0.01}}) {
     const voronoi::SiteSet sites(scene);
     EXPECT_GT(check_offset(scene, exact_query(sites, scene), name, f, 1e-3, 0), 0u) << name;
   }
@@ -691,7 +692,7 @@ TEST(OffsetRelease, ShuffledDemoMeshesOffsetLikeTheirOrientedCopies) {
 /// the simplified faces of one side crossed the other (103 pairs at e = 0.06, tolerance 4e-3 L,
 /// before the simplification was checked and redone around them).
 void check_elbow(const std::vector<double>& es, double tolerance) {
-  const Scene elbow = vorotet_test::pipe_elbow(30.0, 10.0, 7.0, 12, 16);
+  const Scene elbow = vorotet_shapes::pipe_elbow(30.0, 10.0, 7.0, 12, 16);
   const double L = elbow.diagonal(), w = 3.0;
   const voronoi::SiteSet sites(elbow);
   const voronoi::NearestQuery query = exact_query(sites, elbow);
@@ -762,7 +763,7 @@ TEST(OffsetSlow, EveryClosedDemoMesh) {
 }
 
 TEST(Offset, BadArguments) {
-  const Scene cube = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene cube = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   EXPECT_EQ(medial::offset(cube, 0.0).error.status, voronoi::Status::kInvalidArgument);
   EXPECT_EQ(medial::offset(cube, std::nan("")).error.status, voronoi::Status::kInvalidArgument);
   medial::OffsetOptions opt;

@@ -2,11 +2,12 @@
 #include <gtest/gtest.h>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/orient.h"
 
 using namespace voronoi;
-using vorotet_test::make_scene;
+using vorotet_shapes::make_scene;
 
 namespace {
 DefectReport analyze(const Scene& s) {
@@ -16,7 +17,7 @@ DefectReport analyze(const Scene& s) {
 }  // namespace
 
 TEST(Defects, CleanBoxHasNone) {
-  const DefectReport d = analyze(vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 3));
+  const DefectReport d = analyze(vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 3));
   EXPECT_EQ(d.degenerate_faces, 0u);
   EXPECT_EQ(d.duplicate_faces, 0u);
   EXPECT_TRUE(d.scene.closed());
@@ -29,14 +30,14 @@ TEST(Defects, CleanBoxHasNone) {
 }
 
 TEST(Defects, OpenGridBoundary) {
-  const DefectReport d = analyze(vorotet_test::open_grid(4, 1.0));
+  const DefectReport d = analyze(vorotet_shapes::open_grid(4, 1.0));
   EXPECT_EQ(d.scene.boundary_edges, 16u);  // 4 sides x 4 segments
   EXPECT_FALSE(d.scene.closed());
   EXPECT_EQ(d.sign_method, SignMethod::kWindingNumber);
 }
 
 TEST(Defects, FlippedFaceIsInconsistent) {
-  Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   std::swap(s.triangles[0][1], s.triangles[0][2]);
   const DefectReport d = analyze(s);
   EXPECT_EQ(d.scene.inconsistent_edges, 3u);  // the flipped triangle's three edges
@@ -45,7 +46,7 @@ TEST(Defects, FlippedFaceIsInconsistent) {
 }
 
 TEST(Defects, DuplicateAndDegenerate) {
-  Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   s.triangles.push_back(s.triangles[3]);                                             // duplicate
   s.triangles.push_back({s.triangles[0][0], s.triangles[0][0], s.triangles[0][1]});  // degenerate
   s.triangle_object.resize(s.triangles.size(), 0);
@@ -64,7 +65,7 @@ TEST(Defects, NonManifoldEdgeAndVertex) {
   DefectReport d = analyze(book);
   EXPECT_EQ(d.scene.non_manifold_edges, 1u);
   // Two tetrahedra touching at one vertex (a bow tie).
-  Scene a = vorotet_test::tetrahedron();
+  Scene a = vorotet_shapes::tetrahedron();
   std::vector<Vec3> V = a.vertices;
   std::vector<Tri> T = a.triangles;
   for (int i = 1; i < 4; ++i)
@@ -84,8 +85,8 @@ TEST(Defects, NonManifoldEdgeAndVertex) {
 }
 
 TEST(Defects, InterpenetratingBoxesIntersect) {
-  const Scene s = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
-                                         vorotet_test::box(Vec3(1, 1, 1), Vec3(3, 3, 3))});
+  const Scene s = vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                           vorotet_shapes::box(Vec3(1, 1, 1), Vec3(3, 3, 3))});
   const DefectReport d = analyze(s);
   EXPECT_GT(d.self_intersecting_pairs, 0u);
   EXPECT_EQ(d.scene.components, 2u);
@@ -119,8 +120,8 @@ Scene flipped(Scene s, std::uint64_t mask) {
 
 /// Outer box [0,3]^3 outward and an inner box [1,2]^3 facing inward: one hollow object.
 Scene hollow_box() {
-  Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
-  const Scene inner = flipped(vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2)), ~0ull);
+  Scene outer = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  const Scene inner = flipped(vorotet_shapes::box(Vec3(1, 1, 1), Vec3(2, 2, 2)), ~0ull);
   std::vector<Vec3> V = outer.vertices;
   std::vector<Tri> T = outer.triangles;
   const auto base = static_cast<std::uint32_t>(V.size());
@@ -131,7 +132,7 @@ Scene hollow_box() {
 }  // namespace
 
 TEST(Orient, ShuffledBoxIsOrientedOutward) {
-  const Scene box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  const Scene box = vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
   const Scene shuffled = flipped(box, 0x9e3779b97f4a7c15ull);
   ASSERT_FALSE(analyze(shuffled).scene.consistently_oriented());
   const OrientResult r = orient_solids(shuffled);
@@ -159,10 +160,10 @@ TEST(Orient, ShuffledHollowBoxKeepsItsVoid) {
 
 TEST(Orient, InsideOutSolidsTurnAndConsistentOnesStay) {
   // Consistent and outward, or hollow (outer out, inner in): as given.
-  EXPECT_EQ(orient_solids(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1))).flipped_triangles, 0u);
+  EXPECT_EQ(orient_solids(vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1))).flipped_triangles, 0u);
   EXPECT_EQ(orient_solids(hollow_box()).flipped_triangles, 0u);
   // Consistent but inside out (CGAL's beam.off is one): every face turns.
-  const Scene box = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene box = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const OrientResult a = orient_solids(flipped(box, ~0ull));
   EXPECT_EQ(a.flipped_triangles, 12u);
   EXPECT_EQ(a.scene.triangles, box.triangles);
@@ -170,7 +171,7 @@ TEST(Orient, InsideOutSolidsTurnAndConsistentOnesStay) {
   const OrientResult h = orient_solids(flipped(hollow_box(), ~0ull));
   EXPECT_EQ(h.scene.triangles, hollow_box().triangles);
   // Open: nothing to orient towards.
-  const OrientResult b = orient_solids(flipped(vorotet_test::open_grid(3, 1.0), 0x5ull));
+  const OrientResult b = orient_solids(flipped(vorotet_shapes::open_grid(3, 1.0), 0x5ull));
   EXPECT_EQ(b.flipped_triangles, 0u);
   EXPECT_EQ(b.reoriented_objects, 0u);
 }
@@ -178,15 +179,15 @@ TEST(Orient, InsideOutSolidsTurnAndConsistentOnesStay) {
 TEST(Orient, EachObjectOnItsOwn) {
   // Two objects: a shuffled box, and a box inside it that is its own consistent, outward
   // object (a solid to merge with the first, not a void of it): only the first changes.
-  const Scene outer = vorotet_test::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
-  const Scene inner = vorotet_test::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
-  const Scene both = vorotet_test::combine({flipped(outer, 0x3ull), inner});
+  const Scene outer = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(3, 3, 3));
+  const Scene inner = vorotet_shapes::box(Vec3(1, 1, 1), Vec3(2, 2, 2));
+  const Scene both = vorotet_shapes::combine({flipped(outer, 0x3ull), inner});
   const OrientResult r = orient_solids(both);
   EXPECT_EQ(r.reoriented_objects, 1u);
   EXPECT_EQ(r.flipped_triangles, 2u);
-  EXPECT_EQ(r.scene.triangles, vorotet_test::combine({outer, inner}).triangles);
+  EXPECT_EQ(r.scene.triangles, vorotet_shapes::combine({outer, inner}).triangles);
   // An inside-out box as its own object inside another object's box: a void of that one, kept.
-  const Scene void_object = vorotet_test::combine({outer, flipped(inner, ~0ull)});
+  const Scene void_object = vorotet_shapes::combine({outer, flipped(inner, ~0ull)});
   EXPECT_EQ(orient_solids(void_object).flipped_triangles, 0u);
 }
 
@@ -195,7 +196,7 @@ TEST(Orient, EachObjectOnItsOwn) {
 // ------------------------------------------------------------------------------------------------
 
 TEST(MeshCheck, BoxIsValidAndEachBreakIsNamed) {
-  const Scene box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  const Scene box = vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
   const MeshCheck ok = check_closed_mesh(box.vertices, box.triangles);
   EXPECT_TRUE(ok.valid()) << ok.describe();
   EXPECT_EQ(ok.describe(), "valid");
@@ -228,8 +229,9 @@ TEST(MeshCheck, BoxIsValidAndEachBreakIsNamed) {
 
 TEST(MeshCheck, AgreesWithAnalyzeDefects) {
   // Two interpenetrating boxes, as one triangle list: the same pairs as the scene's report.
-  const Scene two = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                           vorotet_test::box(Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2))});
+  const Scene two =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(0.5, 0.5, 0.5), Vec3(2, 2, 2))});
   const DefectReport d = analyze(two);
   const MeshCheck c = check_closed_mesh(two.vertices, two.triangles, 1000);
   EXPECT_EQ(c.self_intersecting_pairs, d.self_intersecting_pairs);

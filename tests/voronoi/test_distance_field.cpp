@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/distance_field.h"
 #include "voronoi/nearest.h"
 
@@ -47,18 +48,18 @@ void expect_exact(const Scene& s, int resolution, double band, bool with_sites) 
 }  // namespace
 
 TEST(DistanceField, DenseEqualsBruteForce) {
-  expect_exact(vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2), 24, 0.0, true);
-  expect_exact(vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 8, 12), 20, 0.0, true);
-  expect_exact(vorotet_test::open_grid(3, 1.0), 16, 0.0, false);
+  expect_exact(vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2), 24, 0.0, true);
+  expect_exact(vorotet_shapes::uv_sphere(Vec3(0, 0, 0), 1.0, 8, 12), 20, 0.0, true);
+  expect_exact(vorotet_shapes::open_grid(3, 1.0), 16, 0.0, false);
 }
 
 TEST(DistanceField, BandEqualsBruteForceInsideAndBackgroundOutside) {
-  expect_exact(vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2), 32, 3.0, true);
-  expect_exact(vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 8, 12), 28, 2.0, false);
+  expect_exact(vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2), 32, 3.0, true);
+  expect_exact(vorotet_shapes::uv_sphere(Vec3(0, 0, 0), 1.0, 8, 12), 28, 2.0, false);
 }
 
 TEST(DistanceField, SignedBoxMatchesAnalytic) {
-  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const SiteSet sites(s);
   DistanceFieldOptions opt;
   opt.grid = grid_for(s, 21, 0.0, 0.25);
@@ -84,7 +85,7 @@ TEST(DistanceField, SignedBoxMatchesAnalytic) {
 }
 
 TEST(DistanceField, SameBytesForOneAndTwoThreads) {
-  const Scene s = vorotet_test::uv_sphere(Vec3(0.1, 0.2, 0.3), 1.0, 10, 16);
+  const Scene s = vorotet_shapes::uv_sphere(Vec3(0.1, 0.2, 0.3), 1.0, 10, 16);
   const SiteSet sites(s);
   DistanceFieldOptions opt;
   opt.grid = grid_for(s, 40, 0.0, 0.1);
@@ -101,7 +102,7 @@ TEST(DistanceField, SameBytesForOneAndTwoThreads) {
 }
 
 TEST(DistanceField, RejectsEmptyGrid) {
-  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const SiteSet sites(s);
   DistanceFieldOptions opt;
   EXPECT_EQ(distance_field(s, sites, opt).error.status, Status::kInvalidArgument);

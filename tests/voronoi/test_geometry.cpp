@@ -5,6 +5,7 @@
 #include <random>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/geometry.h"
 
 using namespace voronoi;
@@ -87,7 +88,7 @@ TEST(Geometry, AgainstSampledMinimum) {
 }
 
 TEST(Geometry, SolidAngleOfClosedSurface) {
-  const auto s = vorotet_test::tetrahedron();
+  const auto s = vorotet_shapes::tetrahedron();
   auto wn = [&](const Vec3& p) {
     double sum = 0;
     for (const auto& t : s.triangles) {

@@ -5,11 +5,12 @@
 #include <random>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/labeler.h"
 #include "voronoi/nearest.h"
 
 using namespace voronoi;
-using vorotet_test::make_scene;
+using vorotet_shapes::make_scene;
 
 namespace {
 
@@ -179,7 +180,7 @@ TEST(Labeler, Lemma51CounterexampleRegression) {
 TEST(Labeler, FiltersShrinkListsAwayFromFeatures) {
   // A cell over the middle of one box face, close to it: only that face can own its points
   // (the two coplanar triangles of the face and their diagonal remain at most).
-  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const SiteSet sites(s);
   const Labeler lab(sites);
   std::vector<Vec3> corners;

@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/nearest.h"
 
@@ -60,13 +61,13 @@ Mismatches compare_on(const Scene& s, std::size_t n, std::uint64_t seed, bool wi
 TEST(Nearest, MatchesBruteForceOnGeneratedShapes) {
   const std::uint64_t seed = vorotet_test::seed_for("Nearest.MatchesBruteForceOnGeneratedShapes");
   const std::vector<Scene> shapes = {
-      vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 4),
-      vorotet_test::uv_sphere(Vec3(0.3, 0.2, 0.1), 2.0, 12, 24),
-      vorotet_test::open_grid(10, 5.0),
-      vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
-                             vorotet_test::uv_sphere(Vec3(2, 2, 2), 1.0, 8, 16)}),
+      vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 4),
+      vorotet_shapes::uv_sphere(Vec3(0.3, 0.2, 0.1), 2.0, 12, 24),
+      vorotet_shapes::open_grid(10, 5.0),
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                               vorotet_shapes::uv_sphere(Vec3(2, 2, 2), 1.0, 8, 16)}),
       // Large coordinates with small features.
-      vorotet_test::uv_sphere(Vec3(1e6, -2e6, 3e6), 0.01, 8, 16),
+      vorotet_shapes::uv_sphere(Vec3(1e6, -2e6, 3e6), 0.01, 8, 16),
   };
   std::size_t total = 0;
   for (std::size_t k = 0; k < shapes.size(); ++k) {
@@ -109,7 +110,7 @@ TEST(NearestSlow, HundredThousandPointsOnDemoMeshes) {
 }
 
 TEST(Nearest, LabelTiesOnSharedVerticesAndEdges) {
-  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   const SiteSet sites(s);
   const NearestQuery q(sites, SignMethod::kPseudonormal);
   // Beyond a corner along its diagonal: every incident edge and face is equally near at the
@@ -137,7 +138,7 @@ TEST(Nearest, LabelTiesOnSharedVerticesAndEdges) {
 }
 
 TEST(Nearest, SignsOnClosedAndDefectiveMeshes) {
-  Scene s = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
+  Scene s = vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), 2);
   std::mt19937_64 rng(vorotet_test::seed_for("Nearest.SignsOnClosedAndDefectiveMeshes"));
   const auto pts = vorotet_test::random_points(s, 2000, 0.2, rng);
   auto inside = [](const Vec3& p) { return (p.array() > 0).all() && (p.array() < 1).all(); };
@@ -170,8 +171,9 @@ TEST(Nearest, SignsOnClosedAndDefectiveMeshes) {
 
 TEST(Nearest, GridAndHierarchyAgreeBitForBit) {
   const std::uint64_t seed = vorotet_test::seed_for("Nearest.GridAndHierarchyAgreeBitForBit");
-  const Scene s = vorotet_test::combine({vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 3),
-                                         vorotet_test::uv_sphere(Vec3(3, 1, 1), 0.5, 8, 12)});
+  const Scene s =
+      vorotet_shapes::combine({vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 3),
+                               vorotet_shapes::uv_sphere(Vec3(3, 1, 1), 0.5, 8, 12)});
   const SiteSet sites(s);
   NearestOptions grid;
   grid.use_grid = true;

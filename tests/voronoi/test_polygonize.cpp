@@ -22,6 +22,7 @@
 #include "common/fixtures.h"
 #include "common/voronoi_validators.h"
 #include "medial/convex_medial_axis.h"
+#include "shapes/shapes.h"
 #include "voronoi/nearest.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/winding_number.h"
@@ -200,7 +201,7 @@ TEST(PolygonizeAnalytic, ParallelTrianglesMidPlane) {
   const std::vector<Vec3> V = parallel_triangle_vertices(h);
   for (auto f : {VoronoiFilter::kAll, VoronoiFilter::kFaces}) {
     SCOPED_TRACE(std::string(to_string(f)));
-    Diagram d(vorotet_test::make_scene(V, {{0, 1, 2}, {3, 5, 4}}), opts(f, 8, 9));
+    Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 5, 4}}), opts(f, 8, 9));
     expect_valid(d, d.check(), true);
     const SiteId f0 = d.sites.triangle_sites(0)[6], f1 = d.sites.triangle_sites(1)[6];
     ASSERT_GT(count_pair(d.surface, f0, f1), 0u) << stats_line(d);
@@ -247,7 +248,7 @@ TEST(PolygonizeAnalytic, ParallelTrianglesMidPlane) {
 TEST(PolygonizeAnalytic, PointPlaneParaboloid) {
   const std::vector<Vec3> V = {{-1.3, -1.1, 0}, {1.7, -0.9, 0}, {0.1, 1.9, 0},
                                {0.13, 0.21, 0.57}, {0.45, 0.33, 1.1}, {0.02, 0.52, 1.05}};
-  Diagram d(vorotet_test::make_scene(V, {{0, 1, 2}, {3, 4, 5}}), opts(VoronoiFilter::kAll, 8, 9));
+  Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 4, 5}}), opts(VoronoiFilter::kAll, 8, 9));
   expect_valid(d, d.check(), true);
   const SiteId v = 3, face = d.sites.triangle_sites(0)[6];
   ASSERT_EQ(d.sites.kind(v), SiteKind::kVertex);
@@ -279,7 +280,7 @@ TEST(PolygonizeAnalytic, SkewSegmentsHyperbolicParaboloid) {
   for (const auto& p : local) V.push_back(place(p));
   for (auto f : {VoronoiFilter::kAll, VoronoiFilter::kNonIncident}) {
     SCOPED_TRACE(std::string(to_string(f)));
-    Diagram d(vorotet_test::make_scene(V, {{0, 1, 2}, {3, 5, 4}}), opts(f, 8, 9));
+    Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 5, 4}}), opts(f, 8, 9));
     expect_valid(d, d.check(), true);
     const SiteId ea = edge_site(d.sites, 0, 1), eb = edge_site(d.sites, 3, 4);
     ASSERT_NE(ea, kNoSite);
@@ -318,7 +319,7 @@ TEST(PolygonizeAnalytic, BoxMedialSheets) {
     SCOPED_TRACE("subdivision " + std::to_string(n));
     VoronoiOptions o = opts(VoronoiFilter::kMedial, 8, 9);
     o.domain = Eigen::AlignedBox3d(lo - Vec3(0.0731, 0.0417, 0.0593), hi + Vec3(0.061, 0.052, 0.047));
-    Diagram d(vorotet_test::subdivided_box(lo, hi, n), o);
+    Diagram d(vorotet_shapes::subdivided_box(lo, hi, n), o);
     expect_valid(d, d.check(), true);
     ASSERT_GT(d.surface.triangles.size(), 0u);
     finest[n == 1 ? 0 : 1] = finest_cell(d);
@@ -387,7 +388,7 @@ TEST(PolygonizeAnalytic, BoxMedialSheets) {
     EXPECT_LE(unmapped, 1e-9 * total) << "sheet area of box edge or corner sites";
   }
   // The exact medial axis of the box.
-  const Scene box = vorotet_test::box(lo, hi);
+  const Scene box = vorotet_shapes::box(lo, hi);
   const auto exact = medial::convex_medial_axis(box);
   ASSERT_TRUE(exact.error.ok()) << exact.error.message;
   for (const auto& sh : exact.sheets) {
@@ -442,9 +443,10 @@ TEST(PolygonizeFilters, NonIncidentClosestPointsApart) {
     T.push_back({i, j + 6, i + 6});
   }
   std::vector<std::pair<std::string, Scene>> shapes;
-  shapes.push_back({"subdivided box", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1.3, 0.8), 2)});
-  shapes.push_back({"tetrahedron", vorotet_test::tetrahedron()});
-  shapes.push_back({"L prism", vorotet_test::make_scene(V, T)});
+  shapes.push_back(
+      {"subdivided box", vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1.3, 0.8), 2)});
+  shapes.push_back({"tetrahedron", vorotet_shapes::tetrahedron()});
+  shapes.push_back({"L prism", vorotet_shapes::make_scene(V, T)});
   for (auto& [name, scene] : shapes) {
     SCOPED_TRACE(name);
     Diagram d(std::move(scene), opts(VoronoiFilter::kNonIncident, 8, 9));
@@ -470,8 +472,9 @@ TEST(PolygonizeFilters, NonIncidentClosestPointsApart) {
 // Objects filter on two separated boxes: every corner is equidistant to the two objects (brute
 // force minimum over each object's sites) and every pair has different owners.
 TEST(PolygonizeFilters, ObjectsEquidistant) {
-  Scene s = vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                   vorotet_test::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))});
+  Scene s =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))});
   Diagram d(std::move(s), opts(VoronoiFilter::kObjects, 8, 9));
   expect_valid(d, d.check(), true);
   ASSERT_GT(d.surface.triangles.size(), 0u);
@@ -502,7 +505,7 @@ TEST(PolygonizeFilters, ObjectsEquidistant) {
 // Faces filter on the paper's Figure 6 input (three triangles loosely forming a cone): only
 // face-face pairs, all three pairs present.
 TEST(PolygonizeFilters, FacesOnConeTriangles) {
-  Diagram d(vorotet_test::cone_triangles(), opts(VoronoiFilter::kFaces, 8, 9));
+  Diagram d(vorotet_shapes::cone_triangles(), opts(VoronoiFilter::kFaces, 8, 9));
   expect_valid(d, d.check(), true);
   std::set<std::pair<SiteId, SiteId>> pairs;
   std::size_t not_faces = 0;
@@ -525,7 +528,7 @@ TEST(PolygonizeFilters, FacesOnConeTriangles) {
 // Voronoi polylines: every segment is in exactly one polyline, consecutive polyline points are a
 // segment of that polyline's generator triple.
 TEST(Polygonize, PolylinesChainSegments) {
-  Diagram d(vorotet_test::cone_triangles(), opts(VoronoiFilter::kAll, 8, 9));
+  Diagram d(vorotet_shapes::cone_triangles(), opts(VoronoiFilter::kAll, 8, 9));
   expect_valid(d, d.check(), false);
   std::map<std::tuple<SiteId, SiteId, SiteId, std::uint32_t, std::uint32_t>, int> segs;
   for (const auto& s : d.surface.segments) {
@@ -560,12 +563,14 @@ TEST(Polygonize, DeterministicBytes) {
     VoronoiFilter filter;
   };
   std::vector<Case> cases;
-  cases.push_back({"cone all", vorotet_test::cone_triangles(), VoronoiFilter::kAll});
-  cases.push_back({"boxes objects",
-                   vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                          vorotet_test::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))}),
-                   VoronoiFilter::kObjects});
-  cases.push_back({"box medial", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1.3, 0.8), 2),
+  cases.push_back({"cone all", vorotet_shapes::cone_triangles(), VoronoiFilter::kAll});
+  cases.push_back(
+      {"boxes objects",
+       vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                                vorotet_shapes::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))}),
+       VoronoiFilter::kObjects});
+  cases.push_back({"box medial",
+                   vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1.3, 0.8), 2),
                    VoronoiFilter::kMedial});
   for (auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -581,7 +586,7 @@ TEST(Polygonize, DeterministicBytes) {
 
 // The PLY soups carry the pairs: face properties site_a/site_b match the triangles.
 TEST(Polygonize, SheetsPlyCarriesPairs) {
-  Diagram d(vorotet_test::cone_triangles(), opts(VoronoiFilter::kAll, 8, 9));
+  Diagram d(vorotet_shapes::cone_triangles(), opts(VoronoiFilter::kAll, 8, 9));
   const PlySoup soup = sheets_to_ply(d.surface, d.sites);
   EXPECT_TRUE(validate_ply_soup(soup).ok());
   ASSERT_EQ(soup.face_count(), d.surface.triangles.size());
@@ -615,24 +620,30 @@ TEST(PolygonizeDegenerate, LatticeAlignedAndCospherical) {
   std::vector<Case> cases;
   // Regular tetrahedron centred at the origin, domain [-2, 2]^3 at resolution 4: the Voronoi
   // vertex of its four faces and its own corners are grid corners.
-  cases.push_back({"tetrahedron all", vorotet_test::tetrahedron(), VoronoiFilter::kAll, sym, 4, 6});
-  cases.push_back({"tetrahedron medial", vorotet_test::tetrahedron(), VoronoiFilter::kMedial, sym, 4, 9});
+  cases.push_back(
+      {"tetrahedron all", vorotet_shapes::tetrahedron(), VoronoiFilter::kAll, sym, 4, 6});
+  cases.push_back(
+      {"tetrahedron medial", vorotet_shapes::tetrahedron(), VoronoiFilter::kMedial, sym, 4, 9});
   // Cube [-1, 1]^3 in [-2, 2]^3: the bisector planes x = +-y etc. pass through lattice corners;
   // the centre is equidistant to six faces.
-  cases.push_back({"cube all", vorotet_test::box(Vec3::Constant(-1), Vec3::Constant(1)),
+  cases.push_back({"cube all", vorotet_shapes::box(Vec3::Constant(-1), Vec3::Constant(1)),
                    VoronoiFilter::kAll, sym, 4, 6});
-  cases.push_back({"cube medial", vorotet_test::box(Vec3::Constant(-1), Vec3::Constant(1)),
+  cases.push_back({"cube medial", vorotet_shapes::box(Vec3::Constant(-1), Vec3::Constant(1)),
                    VoronoiFilter::kMedial, sym, 4, 9});
   cases.push_back({"cube non-incident",
-                   vorotet_test::subdivided_box(Vec3::Constant(-1), Vec3::Constant(1), 2),
+                   vorotet_shapes::subdivided_box(Vec3::Constant(-1), Vec3::Constant(1), 2),
                    VoronoiFilter::kNonIncident, sym, 4, 6});
   for (auto& [name, s] : vorotet_test::property_shapes()) {
     if (name == "coplanar") cases.push_back({"coplanar all", s, VoronoiFilter::kAll, {}, 6, 6});
   }
-  cases.push_back({"cocircular all", vorotet_test::cocircular_triangles(), VoronoiFilter::kAll,
+  cases.push_back({"cocircular all", vorotet_shapes::cocircular_triangles(), VoronoiFilter::kAll,
                    Eigen::AlignedBox3d(Vec3(-2.5, -2.5, -1), Vec3(2.5, 2.5, 1)), 5, 6});
-  cases.push_back({"cocircular faces", vorotet_test::cocircular_triangles(),
-                   VoronoiFilter::kFaces, {}, 8, 6});
+  cases.push_back({"cocircular faces",
+                   vorotet_shapes::cocircular_triangles(),
+                   VoronoiFilter::kFaces,
+                   {},
+                   8,
+                   6});
   for (auto& c : cases) {
     SCOPED_TRACE(c.name);
     VoronoiOptions o = opts(c.filter, c.resolution, c.depth);
@@ -712,7 +723,7 @@ TEST(PolygonizeAnalytic, FallbackShrinksWithDepth) {
   const std::vector<Vec3> V = parallel_triangle_vertices(h);
   double fallback_area[2], exact_area[2];
   for (int k = 0; k < 2; ++k) {
-    Diagram d(vorotet_test::make_scene(V, {{0, 1, 2}, {3, 5, 4}}),
+    Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 5, 4}}),
               opts(VoronoiFilter::kFaces, 8, 6 + 3 * k));
     exact_area[k] = fallback_area[k] = 0;
     for (const auto& t : d.surface.triangles) {
@@ -727,9 +738,10 @@ TEST(PolygonizeAnalytic, FallbackShrinksWithDepth) {
 TEST(PolygonizeValidators, DetectCorruption) {
   // Two boxes under the objects filter: no pair's closures touch, so every corner of a sheet is
   // a strict bisector point and a moved point must show.
-  Diagram d(vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
-                                   vorotet_test::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))}),
-            opts(VoronoiFilter::kObjects, 8, 9));
+  Diagram d(
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(1.7, 0.2, 0.1), Vec3(2.5, 1.3, 0.9))}),
+      opts(VoronoiFilter::kObjects, 8, 9));
   ASSERT_GT(d.surface.triangles.size(), 4u);
   ASSERT_GT(d.surface.segments.size(), 0u);
   const auto good = d.check();

@@ -5,14 +5,15 @@
 #include <random>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/nearest.h"
 #include "voronoi/sites.h"
 
 using namespace voronoi;
-using vorotet_test::make_scene;
+using vorotet_shapes::make_scene;
 
 TEST(Sites, BoxCountsAndIncidence) {
-  const Scene s = vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 2, 3));
+  const Scene s = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 2, 3));
   const SiteSet sites(s);
   // Euler: V - E + F = 2 for the triangulated box: 8 - 18 + 12.
   EXPECT_EQ(sites.num_vertices(), 8u);
@@ -74,8 +75,8 @@ TEST(Sites, DuplicatedFaceContributesOneSite) {
 }
 
 TEST(Sites, OwnersFollowObjects) {
-  const Scene s = vorotet_test::combine(
-      {vorotet_test::tetrahedron(), vorotet_test::box(Vec3(3, 0, 0), Vec3(4, 1, 1))});
+  const Scene s = vorotet_shapes::combine(
+      {vorotet_shapes::tetrahedron(), vorotet_shapes::box(Vec3(3, 0, 0), Vec3(4, 1, 1))});
   const SiteSet sites(s);
   EXPECT_EQ(sites.num_vertices(), 12u);
   for (SiteId id = 0; id < sites.size(); ++id) {
@@ -87,7 +88,7 @@ TEST(Sites, OwnersFollowObjects) {
 }
 
 TEST(Sites, PseudonormalsOfBoxPointOutward) {
-  const Scene s = vorotet_test::box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const Scene s = vorotet_shapes::box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
   const SiteSet sites(s);
   for (SiteId v = 0; v < sites.num_vertices(); ++v) {
     // A cube corner's angle-weighted pseudonormal is the diagonal direction.
@@ -105,7 +106,7 @@ TEST(Sites, NearestAmongPrunedAndHintedIsTheBruteForceLabel) {
   // nearest_among skips sites whose bounding sphere is farther than the best so far and offers a
   // hint first: neither may change the answer, bit for bit, in any id order, near or far from
   // the surface (ties: points on the sphere's axis are equidistant to a fan of faces).
-  const Scene s = vorotet_test::uv_sphere(Vec3(0.1, -0.2, 0.3), 1.0, 7, 11);
+  const Scene s = vorotet_shapes::uv_sphere(Vec3(0.1, -0.2, 0.3), 1.0, 7, 11);
   const SiteSet sites(s);
   std::vector<SiteId> ids(sites.size());
   for (SiteId i = 0; i < sites.size(); ++i) ids[i] = i;

@@ -3,12 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/solid_union.h"
 
 using namespace voronoi;
-using vorotet_test::box;
-using vorotet_test::combine;
+using vorotet_shapes::box;
+using vorotet_shapes::combine;
 
 namespace {
 
@@ -94,7 +95,7 @@ TEST(SolidUnion, VoidsOpenSurfacesAndOtherShellsAreKept) {
   ASSERT_TRUE(r.error.ok()) << r.error.describe();
   EXPECT_EQ(r.merged_objects, 0u);
 
-  Scene grid = vorotet_test::open_grid(3, 2.0);  // z = 0, crossing the box below
+  Scene grid = vorotet_shapes::open_grid(3, 2.0);  // z = 0, crossing the box below
   const Scene crossed = combine({box(Vec3(0.5, 0.5, -0.5), Vec3(1.5, 1.5, 0.5)), grid});
   r = solid_union(crossed);
   ASSERT_TRUE(r.error.ok()) << r.error.describe();

@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/nearest.h"
 #include "voronoi/tet_grid.h"
 #include "voronoi/wavefront.h"
@@ -87,11 +88,11 @@ TEST(TetGrid, DefaultRefinementIsSoundAndConforming) {
       vorotet_test::seed_for("TetGrid.DefaultRefinementIsSoundAndConforming");
   TetGridOptions opt;
   opt.max_depth = 12;
-  check_grid(vorotet_test::box(Vec3(0, 0, 0), Vec3(1, 2, 3)), opt, seed, 20000, "box");
-  check_grid(vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10), opt, seed, 20000, "sphere");
-  check_grid(vorotet_test::open_grid(3, 1.0), opt, seed, 20000, "open grid");
-  check_grid(vorotet_test::combine({vorotet_test::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
-                                    vorotet_test::box(Vec3(1, 1, 1), Vec3(3, 3, 3))}),
+  check_grid(vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 2, 3)), opt, seed, 20000, "box");
+  check_grid(vorotet_shapes::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10), opt, seed, 20000, "sphere");
+  check_grid(vorotet_shapes::open_grid(3, 1.0), opt, seed, 20000, "open grid");
+  check_grid(vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(2, 2, 2)),
+                                      vorotet_shapes::box(Vec3(1, 1, 1), Vec3(3, 3, 3))}),
              opt, seed, 20000, "interpenetrating");
 }
 
@@ -107,7 +108,7 @@ TEST(TetGrid, LocalRefinementStaysConforming) {
     }
     return (v.corners[0]->position - target).norm() < 0.3 && v.cell.depth < 9;
   };
-  check_grid(vorotet_test::tetrahedron(), opt, 7, 20000, "graded");
+  check_grid(vorotet_shapes::tetrahedron(), opt, 7, 20000, "graded");
 }
 
 TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
@@ -138,7 +139,7 @@ TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
     }
     return v.labels.size() > 1 && v.cell.depth < 6;
   };
-  const Scene s = vorotet_test::tetrahedron();
+  const Scene s = vorotet_shapes::tetrahedron();
   check_grid(s, opt, 11, 20000, "culled");
   EXPECT_EQ(culled_asked.load(), 0);
   const SiteSet sites(s);
@@ -192,7 +193,7 @@ TEST(TetGrid, OneThreadMeansOneThroughout) {
     note();
     return v.labels.size() > 1 && v.cell.depth < 6;
   };
-  const Scene s = vorotet_test::tetrahedron();
+  const Scene s = vorotet_shapes::tetrahedron();
   const SiteSet sites(s);
   const TetGrid g(sites, opt);
   EXPECT_GT(asked.load(), 48);  // the 48 roots' culls and more
@@ -200,7 +201,7 @@ TEST(TetGrid, OneThreadMeansOneThroughout) {
 }
 
 TEST(TetGrid, SameGridForOneAndTwoThreads) {
-  const Scene s = vorotet_test::uv_sphere(Vec3(0.1, 0, 0), 1.0, 6, 12);
+  const Scene s = vorotet_shapes::uv_sphere(Vec3(0.1, 0, 0), 1.0, 6, 12);
   const SiteSet sites(s);
   TetGridOptions opt;
   opt.max_depth = 12;
@@ -225,11 +226,12 @@ TEST(TetGrid, SameGridForOneAndTwoThreads) {
 TEST(Wavefront, AgreesWithHierarchicalBitForBit) {
   const std::uint64_t seed = vorotet_test::seed_for("Wavefront.AgreesWithHierarchicalBitForBit");
   const std::vector<std::pair<const char*, Scene>> shapes = {
-      {"box", vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2)},
-      {"sphere", vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10)},
-      {"open grid", vorotet_test::open_grid(3, 1.0)},
-      {"two objects", vorotet_test::combine({vorotet_test::tetrahedron(),
-                                             vorotet_test::box(Vec3(1.5, 0, 0), Vec3(2, 1, 1))})},
+      {"box", vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 2)},
+      {"sphere", vorotet_shapes::uv_sphere(Vec3(0, 0, 0), 1.0, 6, 10)},
+      {"open grid", vorotet_shapes::open_grid(3, 1.0)},
+      {"two objects",
+       vorotet_shapes::combine(
+           {vorotet_shapes::tetrahedron(), vorotet_shapes::box(Vec3(1.5, 0, 0), Vec3(2, 1, 1))})},
   };
   for (const auto& [name, s] : shapes) {
     SCOPED_TRACE(name);

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include "common/fixtures.h"
+#include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/nearest.h"
 #include "voronoi/winding_number.h"
@@ -43,7 +44,7 @@ Scene without_triangles(const Scene& s, std::size_t first, std::size_t count) {
     }
     t.push_back(tri);
   }
-  return vorotet_test::make_scene(std::move(v), std::move(t), "open");
+  return vorotet_shapes::make_scene(std::move(v), std::move(t), "open");
 }
 
 // Random points in the grown bbox, plus (a fifth as many) points just off the surface: a random
@@ -144,13 +145,14 @@ void expect_good(const Report& r) {
 }
 
 Scene two_boxes() {
-  return vorotet_test::combine({vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(2, 1, 1), 3),
-                                vorotet_test::subdivided_box(Vec3(1, 0.5, 0.5), Vec3(3, 2, 2), 3)});
+  return vorotet_shapes::combine(
+      {vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(2, 1, 1), 3),
+       vorotet_shapes::subdivided_box(Vec3(1, 0.5, 0.5), Vec3(3, 2, 2), 3)});
 }
 
 // A subdivided unit box with all 2 n^2 triangles of its x = 0 side removed.
 Scene box_without_side(int n) {
-  return without_triangles(vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), n), 0,
+  return without_triangles(vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1, 1), n), 0,
                            2 * n * n);
 }
 
@@ -161,7 +163,7 @@ TEST(WindingNumber, EmptyAndInvalidOptions) {
   EXPECT_EQ(empty(Vec3(1, 2, 3)), 0.0);
   EXPECT_FALSE(empty.inside(Vec3(1, 2, 3)));
 
-  const Scene s = vorotet_test::tetrahedron();
+  const Scene s = vorotet_shapes::tetrahedron();
   const SiteSet sites(s);
   for (const WindingNumberOptions bad :
        {WindingNumberOptions{.beta = 1.0}, WindingNumberOptions{.beta = std::nan("")},
@@ -175,7 +177,7 @@ TEST(WindingNumber, EmptyAndInvalidOptions) {
 }
 
 TEST(WindingNumber, TetrahedronInsideOutside) {
-  const Scene s = vorotet_test::tetrahedron();
+  const Scene s = vorotet_shapes::tetrahedron();
   const SiteSet sites(s);
   const WindingNumber wn(sites, {.leaf_size = 1});
   EXPECT_NEAR(wn(Vec3(0, 0, 0)), 1.0, 1e-12);
@@ -189,7 +191,7 @@ TEST(WindingNumber, TetrahedronInsideOutside) {
 // A flat square [0,2]^2 seen from (1, 1, h): solid angle 4 asin(1 / (1 + h^2)); the grid's
 // normal is +z, so w = -sign(h) asin(1 / (1 + h^2)) / pi.
 TEST(WindingNumber, SquareAnalytic) {
-  const Scene s = vorotet_test::open_grid(16, 2.0);
+  const Scene s = vorotet_shapes::open_grid(16, 2.0);
   const SiteSet sites(s);
   const WindingNumber wn(sites);
   for (double h : {1e-3, 0.01, 0.1, 0.5, 1.0, 3.0, 10.0, 100.0, 1e4}) {
@@ -211,7 +213,7 @@ TEST(WindingNumber, SquareAnalytic) {
 // Higher order and larger beta must reduce the error; every order's bound must hold.
 TEST(WindingNumber, OrderAndBetaConverge) {
   const std::uint64_t seed = vorotet_test::seed_for("WindingNumber.OrderAndBetaConverge");
-  const Scene s = vorotet_test::uv_sphere(Vec3(0.2, -0.1, 0.3), 1.0, 24, 48);
+  const Scene s = vorotet_shapes::uv_sphere(Vec3(0.2, -0.1, 0.3), 1.0, 24, 48);
   const SiteSet sites(s);
   std::mt19937_64 rng(seed);
   const std::vector<Vec3> pts = test_points(s, 2000, rng);
@@ -243,12 +245,12 @@ TEST(WindingNumber, OrderAndBetaConverge) {
 TEST(WindingNumber, AgreesWithBruteForceOnGeneratedShapes) {
   const std::uint64_t seed =
       vorotet_test::seed_for("WindingNumber.AgreesWithBruteForceOnGeneratedShapes");
-  const Scene closed_box = vorotet_test::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 6);
+  const Scene closed_box = vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 2, 3), 6);
   expect_good(check_shape("box 6x6", closed_box, 10000, seed));
   expect_good(
       check_shape("box minus 1 triangle", without_triangles(closed_box, 7, 1), 10000, seed + 1));
   expect_good(check_shape("box minus a side", box_without_side(6), 10000, seed + 2));
-  expect_good(check_shape("uv sphere 32x64", vorotet_test::uv_sphere(Vec3(0, 0, 0), 1.0, 32, 64),
+  expect_good(check_shape("uv sphere 32x64", vorotet_shapes::uv_sphere(Vec3(0, 0, 0), 1.0, 32, 64),
                           10000, seed + 3));
   expect_good(check_shape("two boxes overlapping", two_boxes(), 10000, seed + 4));
 }
@@ -272,7 +274,7 @@ TEST(WindingNumberSlow, DemoMeshBunny00) { check_demo_mesh("bunny00"); }
 // order k falls like rho^-(k+3), so doubling rho divides it by about 2^(k+3).
 TEST(WindingNumber, ExpansionErrorDecaysWithOrder) {
   // The top five stacks of a sphere: an open, curved cap with a nonzero normal sum.
-  const Scene sphere = vorotet_test::uv_sphere(Vec3(0.1, 0.2, -0.3), 1.0, 12, 16);
+  const Scene sphere = vorotet_shapes::uv_sphere(Vec3(0.1, 0.2, -0.3), 1.0, 12, 16);
   const std::size_t cap_triangles = 16 + 2 * 16 * 4;
   const Scene cap =
       without_triangles(sphere, cap_triangles, sphere.triangles.size() - cap_triangles);

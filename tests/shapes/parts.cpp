@@ -1,28 +1,24 @@
-// Two CAD-like parts generated in code for the benchmarks: an L-shaped bracket with cylindrical
+// CAD-like parts generated in code (tests/shapes/shapes.h): an L-shaped bracket with cylindrical
 // through-holes in both legs, and a flange (plate with a hub and a central bore) with a bolt
-// circle. Both are closed, manifold, outward oriented and free of self-intersections, and are
-// faceted the way CAD exports are: every flat face triangulated (fans and rings inside planar
-// facets), holes as faceted cylinders. verify_part() checks all of it with analyze_defects.
-#pragma once
+// circle, and the check that a part is a valid solid.
+#include "shapes/shapes.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <map>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "voronoi/defects.h"
-#include "voronoi/scene.h"
 #include "voronoi/sites.h"
 
-namespace vorotet_bench {
+namespace vorotet_shapes {
 
-namespace parts_internal {
-
-using voronoi::Vec3;
+namespace {
 
 /// Collects triangles over vertices welded by exact coordinates (every generator computes a
 /// shared point with the same expression, so equal points are bitwise equal).
@@ -43,28 +39,17 @@ class MeshBuilder {
     triangle(a, b, c);
     triangle(a, c, d);
   }
-  voronoi::Scene scene(const std::string& name) const {
-    voronoi::Scene s;
-    s.files = {name + ".generated"};
-    s.vertices = v_;
-    s.triangles = t_;
-    s.objects = {{name, 0, 0, static_cast<std::uint32_t>(t_.size())}};
-    s.triangle_object.assign(t_.size(), 0);
-    for (std::size_t t = 0; t < t_.size(); ++t) {
-      s.triangle_source.push_back({0, static_cast<std::int64_t>(t), 0});
-    }
-    return s;
-  }
+  Scene scene(const std::string& name) const { return make_scene(v_, t_, name); }
 
  private:
   std::map<std::array<double, 3>, std::uint32_t> index_;
   std::vector<Vec3> v_;
-  std::vector<voronoi::Tri> t_;
+  std::vector<Tri> t_;
 };
 
 /// A planar face given by its boundary loop (counter-clockwise seen from outside): fan from
 /// the centroid of the loop (the loop must be star-shaped from it).
-inline void fan(MeshBuilder& m, const std::vector<Vec3>& loop) {
+void fan(MeshBuilder& m, const std::vector<Vec3>& loop) {
   if (loop.size() == 4) {
     m.quad(loop[0], loop[1], loop[2], loop[3]);
     return;
@@ -78,7 +63,7 @@ inline void fan(MeshBuilder& m, const std::vector<Vec3>& loop) {
 /// Point of the hole circle (centre `c`, radius `r`, in the plane of the face) on the ray from
 /// c through the boundary point p. Depends only on p's coordinates, so both ends of a hole get
 /// the same in-plane coordinates.
-inline Vec3 on_circle(const Vec3& c, double r, const Vec3& p, int axis) {
+Vec3 on_circle(const Vec3& c, double r, const Vec3& p, int axis) {
   Vec3 d = p - c;
   d[axis] = 0.0;
   Vec3 q = c + (r / d.norm()) * d;
@@ -90,8 +75,7 @@ inline Vec3 on_circle(const Vec3& c, double r, const Vec3& p, int axis) {
 /// from outside, star-shaped from the centre) and the hole circle, one quad per loop segment.
 /// Because every circle point lies on the ray from the centre through its loop point, both
 /// triangles of every quad are positively oriented. `axis` is the face normal's axis.
-inline void ring(MeshBuilder& m, const std::vector<Vec3>& loop, const Vec3& centre, double r,
-                 int axis) {
+void ring(MeshBuilder& m, const std::vector<Vec3>& loop, const Vec3& centre, double r, int axis) {
   const std::size_t n = loop.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& a = loop[i];
@@ -102,8 +86,8 @@ inline void ring(MeshBuilder& m, const std::vector<Vec3>& loop, const Vec3& cent
 
 /// The wall of a round through-hole between the faces at loop_top (outward normal +axis, loop
 /// counter-clockwise seen from +axis) and the face at coordinate `bottom` along axis.
-inline void hole_wall(MeshBuilder& m, const std::vector<Vec3>& loop_top, const Vec3& centre_top,
-                      double r, int axis, double bottom) {
+void hole_wall(MeshBuilder& m, const std::vector<Vec3>& loop_top, const Vec3& centre_top, double r,
+               int axis, double bottom) {
   const std::size_t n = loop_top.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 a1 = on_circle(centre_top, r, loop_top[i], axis);
@@ -151,7 +135,7 @@ struct LatticeSolid {
     return nullptr;
   }
 
-  voronoi::Scene build(const std::string& name) const {
+  Scene build(const std::string& name) const {
     MeshBuilder m;
     for (const auto& cell : cells) {
       for (int a = 0; a < 3; ++a) {
@@ -194,13 +178,10 @@ struct LatticeSolid {
   }
 };
 
-}  // namespace parts_internal
+}  // namespace
 
-/// An L-shaped angle bracket (units: mm): a base plate 66 x 40 x 6 on z = 0 and an upright
-/// 6 x 40 x 46 at x = 0, with four 10 mm holes through the base (along z) and two through the
-/// upright (along x); hole circles have `segments_per_quarter` * 4 facets.
-inline voronoi::Scene make_bracket(int segments_per_quarter = 12) {
-  parts_internal::LatticeSolid s;
+Scene bracket(int segments_per_quarter) {
+  LatticeSolid s;
   const int q = segments_per_quarter;
   s.coord = {std::vector<double>{0, 6, 26, 46, 66}, std::vector<double>{0, 20, 40},
              std::vector<double>{0, 6, 26, 46}};
@@ -219,12 +200,8 @@ inline voronoi::Scene make_bracket(int segments_per_quarter = 12) {
   return s.build("bracket");
 }
 
-/// A flange (units: mm): plate of radius 50 and thickness 8 on z = 0, hub of radius 20 up to
-/// z = 23, bore of radius 10 through both, and `bolts` holes of radius 5 on the bolt circle of
-/// radius 35. Circles have bolts * segments facets; each bolt hole has 4 * segments.
-inline voronoi::Scene make_flange(int bolts = 6, int segments = 8) {
-  using parts_internal::Vec3;
-  parts_internal::MeshBuilder m;
+Scene flange(int bolts, int segments) {
+  MeshBuilder m;
   const double r_bore = 10, r_hub = 20, r_bolt_circle = 35, r_out = 50, r_hole = 5;
   const double z_plate = 8, z_hub = 23;
   const int n = bolts * segments;  // angular samples around
@@ -264,17 +241,14 @@ inline voronoi::Scene make_flange(int bolts = 6, int segments = 8) {
       const double th = 2.0 * std::numbers::pi * (double(b) + 0.5) / double(bolts);
       const Vec3 centre(r_bolt_circle * std::cos(th), r_bolt_circle * std::sin(th), z);
       if (!top) std::reverse(loop.begin(), loop.end());  // counter-clockwise seen from -z
-      parts_internal::ring(m, loop, centre, r_hole, 2);
-      if (top) parts_internal::hole_wall(m, loop, centre, r_hole, 2, 0.0);
+      ring(m, loop, centre, r_hole, 2);
+      if (top) hole_wall(m, loop, centre, r_hole, 2, 0.0);
     }
   }
   return m.scene("flange");
 }
 
-/// Checks that a generated part is a valid solid: closed, manifold, consistently and outward
-/// oriented (positive volume), one component, no degenerate faces and no self-intersections.
-/// Returns an empty string or what is wrong.
-inline std::string verify_part(const voronoi::Scene& scene) {
+std::string check_solid(const Scene& scene) {
   const voronoi::SiteSet sites(scene);
   const voronoi::DefectReport r = voronoi::analyze_defects(scene, sites);
   std::string bad;
@@ -297,45 +271,4 @@ inline std::string verify_part(const voronoi::Scene& scene) {
   return bad;
 }
 
-/// True for the names of the parts generated here ("bracket", "flange").
-inline bool is_generated(const std::string& name) { return name == "bracket" || name == "flange"; }
-
-/// The scene of a benchmark mesh name: "bracket" and "flange" are generated; anything else is
-/// DATA_DIR/NAME.off (or a path to a mesh file). False with `error` set when reading fails.
-inline bool load_named_scene(const std::string& data_dir, const std::string& name,
-                             voronoi::Scene& scene, std::string& error) {
-  if (name == "bracket") {
-    scene = make_bracket();
-    return true;
-  }
-  if (name == "flange") {
-    scene = make_flange();
-    return true;
-  }
-  std::string path = name;
-  if (!std::filesystem::exists(path)) path = data_dir + "/" + name + ".off";
-  const std::vector<std::string> paths{path};
-  voronoi::ReadResult r = voronoi::read_scene(paths);
-  if (!r.error.ok()) {
-    error = r.error.describe();
-    return false;
-  }
-  scene = std::move(r.scene);
-  return true;
-}
-
-/// Where a benchmark mesh comes from, for the reports' mesh tables; a generated part is
-/// verified first (false with `error` set when it is not a valid solid).
-inline bool describe_source(const std::string& name, const voronoi::Scene& scene,
-                            std::string& source, std::string& error) {
-  if (!is_generated(name)) {
-    source = "CGAL demo (data/cgal/" + name + ".off)";
-    return true;
-  }
-  error = verify_part(scene);
-  if (!error.empty()) return false;
-  source = "generated (apps/bench_parts.h); closed, manifold, oriented, no self-intersections";
-  return true;
-}
-
-}  // namespace vorotet_bench
+}  // namespace vorotet_shapes
