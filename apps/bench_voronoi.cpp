@@ -171,8 +171,13 @@ int run_child(const Options& o) {
     if (r > 0 && budget.seconds() + total.back() > o.cap) break;
     surface = voronoi::VoronoiSurface{};  // release the previous run's output first
     Stopwatch w;
-    stats = voronoi::PolygonizeStats{};
-    surface = voronoi::voronoi_diagram(sites, v, &stats);
+    voronoi::VoronoiResult result = voronoi::voronoi_diagram(sites, v);
+    if (!result.error.ok()) {
+      std::fprintf(stderr, "bench_voronoi: %s\n", result.error.describe().c_str());
+      return 1;
+    }
+    surface = std::move(result.surface);
+    stats = result.stats;
     total.push_back(w.seconds());
     grid.push_back(stats.seconds_grid);
     extract.push_back(stats.seconds_extract);

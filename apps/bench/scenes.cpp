@@ -4,6 +4,7 @@
 
 #include "bench/harness.h"
 #include "shapes/shapes.h"
+#include "voronoi/read_scene.h"
 
 namespace vorotet_bench {
 

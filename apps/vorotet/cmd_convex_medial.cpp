@@ -10,6 +10,7 @@
 #include "cli.h"
 #include "medial/convex_medial_axis.h"
 #include "voronoi/ply_writer.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
 
 namespace vorotet_cli {

@@ -5,6 +5,7 @@
 #include "cli.h"
 #include "scene_loading.h"
 #include "voronoi/defects.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/sites.h"
 
 namespace vorotet_cli {

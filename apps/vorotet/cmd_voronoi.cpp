@@ -25,12 +25,8 @@ namespace {
 struct VoronoiArgs {
   SceneInput input;
   std::string filter = "all";
-  int resolution = 16;
-  int max_depth = 12;
-  double margin = 0.05;
-  std::vector<double> domain;  // xmin ymin zmin xmax ymax zmax, or empty
-  bool uniform = false;
-  int threads = 0;
+  voronoi::VoronoiOptions options;  // the library's defaults; the flags below set its fields
+  std::vector<double> domain;       // xmin ymin zmin xmax ymax zmax, or empty
   std::string output;
   std::string edges;
 };
@@ -49,23 +45,6 @@ Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
                              Eigen::Vector3d(a.domain[3], a.domain[4], a.domain[5]));
 }
 
-/// Cells a grid of these options starts with (6 Kuhn tetrahedra per base cube), times the
-/// 2^max_depth leaves per root of a uniform grid: what the options ask the memory to hold.
-double planned_cells(const voronoi::Scene& scene, const VoronoiArgs& a) {
-  Eigen::AlignedBox3d box = domain_of(a);
-  if (box.isEmpty()) {
-    box = scene.bbox();
-    const double pad = a.margin * scene.diagonal();
-    box.min() -= Eigen::Vector3d::Constant(pad);
-    box.max() += Eigen::Vector3d::Constant(pad);
-  }
-  const Eigen::Vector3d ext = box.max() - box.min();
-  const double h0 = ext.maxCoeff() / a.resolution;
-  double roots = 6.0;
-  for (int k = 0; k < 3; ++k) roots *= std::max(1.0, std::ceil(ext[k] / h0 - 1e-9));
-  return a.uniform ? roots * std::ldexp(2.0, a.max_depth) : roots;  // leaves + interior cells
-}
-
 std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
                        const voronoi::SiteSet& sites, const voronoi::VoronoiSurface& surface,
                        const voronoi::PolygonizeStats& s, double seconds_read,
@@ -78,16 +57,15 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
   for (const auto& f : a.input.files) j.value("", f);
   j.end_array();
   j.value("filter", a.filter)
-      .value("resolution", a.resolution)
-      .value("max_depth", a.max_depth)
-      .value("margin", a.margin);
+      .value("resolution", a.options.resolution)
+      .value("max_depth", a.options.max_depth)
+      .value("margin", a.options.margin);
   if (!a.domain.empty()) {
     j.begin_array("domain");
     for (double x : a.domain) j.value("", x);
     j.end_array();
   }
-  j.value("uniform", a.uniform)
-      .value("threads", a.threads);
+  j.value("uniform", a.options.uniform).value("threads", a.options.polygonize.threads);
   if (closed) j.value("closed", *closed);
   j.value("input_triangles", scene.triangles.size())
       .value("sites", sites.size())
@@ -121,21 +99,6 @@ void run(VoronoiArgs& a, Global& g) {
                                "': use all, faces, non-incident, medial or objects"));
     return;
   }
-  if (a.resolution < 1) {
-    g.exit_code = report(usage("--resolution must be >= 1 (base cubes along the longest domain "
-                               "axis), got " + std::to_string(a.resolution)));
-    return;
-  }
-  if (a.max_depth < 0 || a.max_depth > 60) {
-    g.exit_code = report(usage("--max-depth must be in [0, 60] (bisections below a base cube's "
-                               "tetrahedra, 3 per halving), got " + std::to_string(a.max_depth)));
-    return;
-  }
-  if (!(a.margin >= 0.0) || !std::isfinite(a.margin)) {
-    g.exit_code = report(usage("--margin must be a finite number >= 0 (relative to the bbox "
-                               "diagonal L)"));
-    return;
-  }
   if (!a.domain.empty()) {
     bool ok = a.domain.size() == 6;
     for (double x : a.domain) ok = ok && std::isfinite(x);
@@ -146,9 +109,12 @@ void run(VoronoiArgs& a, Global& g) {
       return;
     }
   }
-  if (a.threads < 0) {
-    g.exit_code = report(usage("--threads must be >= 0 (0: all cores), got " +
-                               std::to_string(a.threads)));
+  voronoi::VoronoiOptions opt = a.options;
+  opt.filter = *filter;
+  opt.domain = domain_of(a);
+  // The library checks its options; asked before the input is read, so a typo costs no load.
+  if (const voronoi::Error e = voronoi::check_options(opt); !e.ok()) {
+    g.exit_code = report(e);
     return;
   }
   if (!a.edges.empty() && a.edges == a.output) {
@@ -173,27 +139,8 @@ void run(VoronoiArgs& a, Global& g) {
   if (!rr) return;
   const double seconds_read = since(t_start);
   const voronoi::Scene& scene = rr->scene;
-  const double cells = planned_cells(scene, a);
-  if (cells > 2.0e9) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3g", cells);
-    g.exit_code = report(usage(std::string("the grid would need about ") + buf +
-                               " cells (more than 2e9): lower --resolution" +
-                               (a.uniform ? " or --max-depth" : "")));
-    return;
-  }
   const voronoi::SiteSet sites(scene);
 
-  voronoi::VoronoiOptions opt;
-  opt.filter = *filter;
-  opt.resolution = a.resolution;
-  opt.max_depth = a.max_depth;
-  opt.margin = a.margin;
-  opt.domain = domain_of(a);
-  opt.uniform = a.uniform;
-  opt.polygonize.threads = a.threads;
-
-  voronoi::PolygonizeStats stats;
   std::optional<bool> closed;
   if (*filter == voronoi::VoronoiFilter::kMedial) {
     voronoi::DefectOptions dopt;
@@ -213,7 +160,13 @@ void run(VoronoiArgs& a, Global& g) {
   }
   // voronoi_diagram builds the medial filter's inside test itself (the certified generalized
   // winding number of the face sites, voronoi/winding_number.h); its time is in seconds.grid.
-  const voronoi::VoronoiSurface surface = voronoi::voronoi_diagram(sites, opt, &stats);
+  const voronoi::VoronoiResult result = voronoi::voronoi_diagram(sites, opt);
+  if (!result.error.ok()) {
+    g.exit_code = report(result.error);
+    return;
+  }
+  const voronoi::VoronoiSurface& surface = result.surface;
+  const voronoi::PolygonizeStats& stats = result.stats;
 
   const auto t_write = Clock::now();
   if (voronoi::Error e = voronoi::write_ply(a.output, voronoi::sheets_to_ply(surface, sites));
@@ -259,20 +212,24 @@ void register_voronoi(CLI::App& app, Global& g) {
                   "Which sheets: all, faces (face-face pairs only), non-incident (no pair where "
                   "one site bounds the other), medial (non-incident, inside the solid), objects "
                   "(between different objects: equidistant surfaces); default all");
-  sub->add_option("--resolution", args->resolution,
-                  "Base cubes along the longest domain axis (>= 1, default 16)");
-  sub->add_option("--max-depth", args->max_depth,
-                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60, default 12): "
-                  "the finest cell is domain / (resolution * 2^(D/3))");
-  sub->add_option("--margin", args->margin,
-                  "Domain = bbox grown by M * L on every side, L = bbox diagonal (default 0.05)");
+  voronoi::VoronoiOptions& o = args->options;
+  sub->add_option("--resolution", o.resolution, "Base cubes along the longest domain axis (>= 1)")
+      ->capture_default_str();
+  sub->add_option("--max-depth", o.max_depth,
+                  "Bisections below a base cube's tetrahedra, 3 per halving (0..60): the finest "
+                  "cell is domain / (resolution * 2^(D/3))")
+      ->capture_default_str();
+  sub->add_option("--margin", o.margin,
+                  "Domain = bbox grown by M * L on every side, L = bbox diagonal")
+      ->capture_default_str();
   sub->add_option("--domain", args->domain,
                   "Domain box XMIN YMIN ZMIN XMAX YMAX ZMAX (overrides --margin); base cubes of "
                   "side (longest domain side) / N cover it from its min corner")
       ->expected(6);
-  sub->add_flag("--uniform", args->uniform,
+  sub->add_flag("--uniform", o.uniform,
                 "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
-  sub->add_option("--threads", args->threads, "Worker threads (0: all cores); same output");
+  sub->add_option("--threads", o.polygonize.threads, "Worker threads (0: all cores); same output")
+      ->capture_default_str();
   sub->add_option("-o,--output", args->output,
                   "Sheets: binary PLY triangles with site_a/site_b, kinds, objects, fallback per "
                   "face; distance and exact per vertex")

@@ -1,6 +1,7 @@
 #include "scene_loading.h"
 
 #include "voronoi/orient.h"
+#include "voronoi/read_scene.h"
 
 namespace vorotet_cli {
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
 
 namespace vorotet_cli {

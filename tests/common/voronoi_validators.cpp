@@ -474,7 +474,7 @@ DeterminismReport check_determinism(const voronoi::SiteSet& sites,
   bool ok = true;
   for (int k = 0; k < 2; ++k) {
     options.polygonize.threads = k + 1;
-    const VoronoiSurface s = voronoi::voronoi_diagram(sites, options);
+    const VoronoiSurface s = voronoi::voronoi_diagram(sites, options).surface;
     ok = ok && voronoi::encode_ply(voronoi::sheets_to_ply(s, sites), sheets[k]).ok();
     ok = ok && voronoi::encode_ply(voronoi::edges_to_ply(s, sites), edges[k]).ok();
   }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "medial/version.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/sites.h"
 
 int main(int argc, char** argv) {

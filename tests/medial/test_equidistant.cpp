@@ -38,7 +38,7 @@ struct TwoBoxes {
     o.filter = VoronoiFilter::kObjects;
     o.resolution = resolution;
     o.max_depth = max_depth;
-    return voronoi_diagram(sites, o);
+    return voronoi_diagram(sites, o).surface;
   }
 };
 

@@ -20,6 +20,7 @@
 #include "voronoi/defects.h"
 #include "voronoi/geometry.h"
 #include "voronoi/nearest.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
 #include "voronoi/sites.h"
 #include "voronoi/solid_union.h"

@@ -8,6 +8,7 @@
 #include "shapes/shapes.h"
 #include "voronoi/labeler.h"
 #include "voronoi/nearest.h"
+#include "voronoi/read_scene.h"
 
 using namespace voronoi;
 using vorotet_shapes::make_scene;

@@ -11,6 +11,7 @@
 #include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/nearest.h"
+#include "voronoi/read_scene.h"
 
 using namespace voronoi;
 

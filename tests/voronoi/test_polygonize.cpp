@@ -25,6 +25,7 @@
 #include "shapes/shapes.h"
 #include "voronoi/nearest.h"
 #include "voronoi/polygonize.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/winding_number.h"
 
 using namespace voronoi;
@@ -38,7 +39,10 @@ struct Diagram {
   Diagram(Scene s, const VoronoiOptions& o, bool bvh = false)
       : scene(std::move(s)), sites(scene), options(o) {
     const auto t0 = std::chrono::steady_clock::now();
-    surface = voronoi_diagram(sites, options, &stats);
+    voronoi::VoronoiResult r = voronoi_diagram(sites, options);
+    EXPECT_TRUE(r.error.ok()) << r.error.describe();
+    surface = std::move(r.surface);
+    stats = r.stats;
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     oracle = std::make_unique<DiagramOracle>(sites, vorotet_test::grid_domain(sites, options),
                                              1e-9, bvh);

@@ -24,6 +24,7 @@
 
 #include "common/fixtures.h"
 #include "voronoi/detail/no_throw.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
 
 namespace {

@@ -11,6 +11,7 @@
 #include "common/fixtures.h"
 #include "shapes/shapes.h"
 #include "voronoi/nearest.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/tet_grid.h"
 #include "voronoi/wavefront.h"
 

@@ -16,6 +16,7 @@
 #include "shapes/shapes.h"
 #include "voronoi/defects.h"
 #include "voronoi/nearest.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/winding_number.h"
 
 using namespace voronoi;

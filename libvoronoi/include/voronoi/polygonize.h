@@ -168,11 +168,17 @@ struct PolygonizeOptions {
   int threads = 0;  ///< 0: TBB's default; the output never depends on it
 };
 
+struct VoronoiResult {
+  Error error;  ///< kInvalidArgument for options out of range; then the rest is empty
+  VoronoiSurface surface;
+  PolygonizeStats stats;
+};
+
 /// Extracts the kept sheets of `filter` from every leaf of `grid`. Canonical leaves give exact
 /// points; other leaves are polygonized by their corner labels (fall-back, counted). Points are
 /// welded by global lattice keys: same output bytes for any thread count, no cracks.
-VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
-                          const PolygonizeOptions& options = {}, PolygonizeStats* stats = nullptr);
+VoronoiResult polygonize(const TetGrid& grid, const PairFilter& filter,
+                         const PolygonizeOptions& options = {});
 
 /// The whole job: grid refined by voronoi_refinement(filter), then polygonize.
 struct VoronoiOptions {
@@ -186,8 +192,13 @@ struct VoronoiOptions {
   double facet_angle_tolerance = 1e-6;
   PolygonizeOptions polygonize;
 };
-VoronoiSurface voronoi_diagram(const SiteSet& sites, const VoronoiOptions& options,
-                               PolygonizeStats* stats = nullptr);
+/// kInvalidArgument naming the first option out of its range (by its field name), else kOk:
+/// resolution >= 1, max_depth in [0, 60], margin >= 0, domain empty or finite with min < max,
+/// threads >= 0, facet_angle_tolerance >= 0, tolerances.residual > 0 (all finite).
+Error check_options(const VoronoiOptions& options);
+/// check_options, then refuses a grid that would start with more than 2e9 cells (the root
+/// tetrahedra, or every leaf of a uniform grid), then the grid and polygonize.
+VoronoiResult voronoi_diagram(const SiteSet& sites, const VoronoiOptions& options);
 
 /// PLY soup of the sheets: per-vertex `distance` (double) and `exact` (uint 0/1), per-face
 /// `site_a site_b kind_a kind_b object_a object_b fallback` (uint).

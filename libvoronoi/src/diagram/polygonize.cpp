@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
 
 #include "diagram/cell_analysis.h"
+#include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
 #include "voronoi/detail/union_find.h"
 #include "voronoi/winding_number.h"
@@ -124,8 +126,10 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
   };
 }
 
-VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
-                          const PolygonizeOptions& options, PolygonizeStats* stats) {
+namespace {
+
+VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
+                      const PolygonizeOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Solver solver(filter.sites(), options.tolerances.residual * scene_diagonal(filter.sites()));
   const auto leaves = grid.leaves();
@@ -233,22 +237,54 @@ VoronoiSurface polygonize(const TetGrid& grid, const PairFilter& filter,
     st.failed_cell_solves += b.failed_cells;
   }
   if (filter.kind() == VoronoiFilter::kMedial) keep_inside_sheets(surface, filter, solver.tol());
-  if (stats) {
-    st.cells = grid.cells().size();
-    st.leaves = leaves.size();
-    st.triangles = surface.triangles.size();
-    st.segments = surface.segments.size();
-    st.vertices = surface.vertices.size();
-    st.seconds_extract = elapsed(t0);
-    st.seconds_total = st.seconds_extract;
-    *stats = st;
-  }
-  return surface;
+  st.cells = grid.cells().size();
+  st.leaves = leaves.size();
+  st.triangles = surface.triangles.size();
+  st.segments = surface.segments.size();
+  st.vertices = surface.vertices.size();
+  st.seconds_extract = elapsed(t0);
+  st.seconds_total = st.seconds_extract;
+  VoronoiResult result;
+  result.surface = std::move(surface);
+  result.stats = st;
+  return result;
 }
 
-VoronoiSurface voronoi_diagram(const SiteSet& sites, const VoronoiOptions& options,
-                               PolygonizeStats* stats) {
+/// Cells a grid of these options starts with (6 Kuhn tetrahedra per base cube), times the
+/// 2^max_depth leaves per root of a uniform grid: what the options ask the memory to hold.
+double planned_cells(const SiteSet& sites, const VoronoiOptions& o) {
+  Eigen::AlignedBox3d box = o.domain;
+  if (box.isEmpty()) {
+    for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
+    if (box.isEmpty()) box.extend(Vec3::Zero());
+    const double pad = o.margin * (box.max() - box.min()).norm();
+    box.min() -= Vec3::Constant(pad);
+    box.max() += Vec3::Constant(pad);
+  }
+  const Vec3 ext = box.max() - box.min();
+  const double h0 = ext.maxCoeff() / o.resolution;
+  double roots = 6.0;
+  for (int k = 0; k < 3; ++k) roots *= std::max(1.0, std::ceil(ext[k] / h0 - 1e-9));
+  return o.uniform ? roots * std::ldexp(2.0, o.max_depth) : roots;  // leaves + interior cells
+}
+
+VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (Error e = check_options(options); !e.ok()) {
+    VoronoiResult failed;
+    failed.error = std::move(e);
+    return failed;
+  }
+  if (const double cells = planned_cells(sites, options); cells > 2.0e9) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", cells);
+    VoronoiResult failed;
+    failed.error =
+        make_error(Status::kInvalidArgument, std::string("the grid would need about ") + buf +
+                                                 " cells (more than 2e9): lower the resolution" +
+                                                 (options.uniform ? " or max-depth" : ""));
+    return failed;
+  }
   // The medial filter's inside test: the certified generalized winding number.
   std::unique_ptr<WindingNumber> wn;
   if (options.filter == VoronoiFilter::kMedial) wn = std::make_unique<WindingNumber>(sites);
@@ -266,12 +302,61 @@ VoronoiSurface voronoi_diagram(const SiteSet& sites, const VoronoiOptions& optio
   }
   const TetGrid grid(sites, g);
   const double seconds_grid = elapsed(t0);
-  VoronoiSurface surface = polygonize(grid, filter, options.polygonize, stats);
-  if (stats) {
-    stats->seconds_grid = seconds_grid;
-    stats->seconds_total = elapsed(t0);
+  VoronoiResult result = extract(grid, filter, options.polygonize);
+  result.stats.seconds_grid = seconds_grid;
+  result.stats.seconds_total = elapsed(t0);
+  return result;
+}
+
+}  // namespace
+
+Error check_options(const VoronoiOptions& o) {
+  auto bad = [](std::string message) {
+    return make_error(Status::kInvalidArgument, std::move(message));
+  };
+  auto got = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return std::string(", got ") + buf;
+  };
+  if (o.resolution < 1) {
+    return bad("resolution must be >= 1 (base cubes along the longest domain axis)" +
+               got(o.resolution));
   }
-  return surface;
+  if (o.max_depth < 0 || o.max_depth > 60) {
+    return bad(
+        "max-depth must be in [0, 60] (bisections below a base cube's tetrahedra, 3 per "
+        "halving)" +
+        got(o.max_depth));
+  }
+  if (!(o.margin >= 0.0) || !std::isfinite(o.margin)) {
+    return bad("margin must be a finite number >= 0 (relative to the bbox diagonal L)" +
+               got(o.margin));
+  }
+  if (!o.domain.isEmpty() && (!o.domain.min().allFinite() || !o.domain.max().allFinite() ||
+                              !(o.domain.min().array() < o.domain.max().array()).all())) {
+    return bad("the domain must be finite with each min < max");
+  }
+  if (o.polygonize.threads < 0) {
+    return bad("threads must be >= 0 (0: all cores)" + got(o.polygonize.threads));
+  }
+  if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
+    return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
+  }
+  const double r = o.polygonize.tolerances.residual;
+  if (!(r > 0.0) || !std::isfinite(r)) {
+    return bad("the residual tolerance must be a finite number > 0" + got(r));
+  }
+  return {};
+}
+
+VoronoiResult polygonize(const TetGrid& grid, const PairFilter& filter,
+                         const PolygonizeOptions& options) {
+  return no_throw<VoronoiResult>([&] { return extract(grid, filter, options); });
+}
+
+VoronoiResult voronoi_diagram(const SiteSet& sites, const VoronoiOptions& options) {
+  return no_throw<VoronoiResult>([&] { return diagram_of(sites, options); });
 }
 
 }  // namespace voronoi

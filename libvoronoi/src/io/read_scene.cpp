@@ -10,6 +10,7 @@
 #include "detail/io_formats.h"
 #include "detail/io_mesh.h"
 #include "voronoi/detail/no_throw.h"
+#include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
 
 namespace voronoi {
