@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "voronoi/output.h"
@@ -12,7 +13,23 @@ namespace vorotet_cli {
 
 int report(const voronoi::Error& error) {
   std::cerr << "vorotet: " << error.describe() << "\n";
+  if (error.status == voronoi::Status::kIoError) return kExitCannotWrite;
   return voronoi::is_input_error(error.status) ? kExitBadInput : kExitInternal;
+}
+
+bool outputs_writable(std::initializer_list<std::string_view> paths, Global& g) {
+  for (std::string_view out : paths) {
+    if (out.empty()) continue;
+    const std::filesystem::path dir = std::filesystem::path(out).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+      g.exit_code =
+          report(voronoi::make_error(voronoi::Status::kIoError, out, 0,
+                                     "output directory '" + dir.string() + "' does not exist"));
+      return false;
+    }
+  }
+  return true;
 }
 
 bool show_progress(const Global& g) { return !g.quiet && ::isatty(STDERR_FILENO); }

@@ -3,7 +3,9 @@
 // write. Exit codes: 0 ok, 1 internal error, 2 bad input or usage.
 #pragma once
 
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +17,7 @@ namespace vorotet_cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitCannotWrite = 3;  ///< an output cannot be written (kIoError)
 
 /// Options every subcommand has.
 struct Global {
@@ -25,6 +28,10 @@ struct Global {
 
 /// Prints one line naming the file and place to stderr; returns the exit code for it.
 int report(const voronoi::Error& error);
+
+/// Before a long computation: false (reported, g.exit_code set) when the directory of one of
+/// the output paths does not exist. Empty paths are skipped.
+bool outputs_writable(std::initializer_list<std::string_view> paths, Global& g);
 
 /// True when stderr is a terminal and --quiet is off (progress is shown then).
 bool show_progress(const Global& g);

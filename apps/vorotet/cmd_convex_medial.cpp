@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,8 +53,13 @@ std::string stats_json(const std::string& input, const medial::ConvexMedialAxisR
   return j.str();
 }
 
-int run(const ConvexMedialArgs& args, const Global& g) {
+int run(const ConvexMedialArgs& args, Global& g) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!args.seams.empty() && args.seams == args.output) {
+    return report(voronoi::make_error(voronoi::Status::kInvalidArgument,
+                                      "--seams must name another file than -o"));
+  }
+  if (!outputs_writable({args.output, args.seams}, g)) return g.exit_code;
   const std::vector<std::string> paths{args.input};
   const voronoi::ReadResult rr = voronoi::read_scene(paths);
   if (!rr.error.ok()) return report(rr.error);
@@ -78,6 +84,8 @@ int run(const ConvexMedialArgs& args, const Global& g) {
   }
   if (!args.seams.empty()) {
     if (voronoi::Error e = voronoi::write_ply(args.seams, medial::seams_to_ply(r)); !e.ok()) {
+      std::error_code ec;
+      std::filesystem::remove(args.output, ec);  // never leave half of the output
       return report(e);
     }
   }

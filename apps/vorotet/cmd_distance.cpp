@@ -39,6 +39,7 @@ void run(const DistanceArgs& a, Global& g) {
                             "give exactly one of --resolution N (>= 2) or --spacing H (> 0)"));
     return;
   }
+  if (!outputs_writable({a.output}, g)) return;
   auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
   if (!rr) return;
   const voronoi::Scene& scene = rr->scene;

@@ -33,6 +33,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void run(const NearestArgs& a, Global& g) {
   const auto t0 = std::chrono::steady_clock::now();
+  if (!outputs_writable({a.output}, g)) return;
   auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
   if (!rr) return;
   const voronoi::PointsResult pts = voronoi::read_points(a.points);

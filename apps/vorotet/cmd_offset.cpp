@@ -68,15 +68,8 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
                                a.distance + "'"));
     return;
   }
+  if (!outputs_writable({a.output}, g)) return;
   {
-    const std::filesystem::path dir = std::filesystem::path(a.output).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      g.exit_code =
-          report(voronoi::make_error(voronoi::Status::kIoError, a.output, 0,
-                                     "output directory '" + dir.string() + "' does not exist"));
-      return;
-    }
     std::string ext = std::filesystem::path(a.output).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".stl") {

@@ -123,17 +123,7 @@ void run(VoronoiArgs& a, Global& g) {
   }
 
   // Fail before the (possibly long) computation when an output cannot be written.
-  for (const std::string* out : {&a.output, &a.edges}) {
-    if (out->empty()) continue;
-    const std::filesystem::path dir = std::filesystem::path(*out).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      g.exit_code =
-          report(voronoi::make_error(voronoi::Status::kIoError, *out, 0,
-                                     "output directory '" + dir.string() + "' does not exist"));
-      return;
-    }
-  }
+  if (!outputs_writable({a.output, a.edges}, g)) return;
 
   auto rr = load_scene(a.input, g);
   if (!rr) return;

@@ -80,8 +80,24 @@ err="$("$vorotet" shell "$tmp/open.off" --thickness 0.1 -o "$tmp/o.ply" 2>&1)"
 [[ $? -eq 2 && ! -e "$tmp/o.ply" ]] || { echo "FAIL: shell of an open surface: $err"; fail=1; }
 err="$("$vorotet" shell "$cube" --thickness=-0.1 -o "$tmp/o.ply" 2>&1)"
 [[ $? -eq 2 && ! -e "$tmp/o.ply" ]] || { echo "FAIL: shell with negative thickness: $err"; fail=1; }
-"$vorotet" offset "$cube" --distance 0.1 -o /nonexistent/dir/o.ply >/dev/null 2>&1
-[[ $? -ne 0 ]] || { echo "FAIL: offset into a missing directory"; fail=1; }
+# An output that cannot be written exits 3 (the user's, not an internal error), before any work.
+for sub in "offset $cube --distance 0.1" "voronoi $cube --resolution 2 --max-depth 3" \
+           "distance $cube --resolution 8" "convex-medial $cube"; do
+  # shellcheck disable=SC2086
+  "$vorotet" $sub -o /nonexistent/dir/o.ply >/dev/null 2>&1
+  code=$?
+  [[ $code -eq 3 ]] || { echo "FAIL: $sub into a missing directory: exit $code"; fail=1; }
+done
+# convex-medial: a --seams that cannot be written leaves no sheets file either.
+"$vorotet" convex-medial "$cube" -o "$tmp/cm.ply" --seams /nonexistent/dir/s.ply >/dev/null 2>&1
+code=$?
+[[ $code -eq 3 && ! -e "$tmp/cm.ply" ]] || { echo "FAIL: convex-medial unwritable --seams: exit $code"; fail=1; }
+"$vorotet" convex-medial "$cube" -o "$tmp/cm.ply" --seams "$tmp/cm.ply" >/dev/null 2>&1
+[[ $? -eq 2 && ! -e "$tmp/cm.ply" ]] || { echo "FAIL: convex-medial --seams equal to -o"; fail=1; }
+# distance: a negative --threads is a usage error.
+"$vorotet" distance "$cube" --resolution 8 --threads -1 -o "$tmp/d.nrrd" >/dev/null 2>&1
+code=$?
+[[ $code -eq 2 && ! -e "$tmp/d.nrrd" ]] || { echo "FAIL: distance --threads -1: exit $code"; fail=1; }
 if ! "$vorotet" offset "$cube" --distance=-5% -o "$tmp/o.off" --stats "$tmp/o.json" --quiet ||
    ! grep -q '"triangles"' "$tmp/o.json" || [[ ! -s "$tmp/o.off" ]]; then
   echo "FAIL: offset good run"

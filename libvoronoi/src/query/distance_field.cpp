@@ -239,6 +239,10 @@ DistanceFieldResult sample_field(const Scene& scene, const SiteSet& sites,
                          "sample grid of " + std::to_string(g.size()) + " samples is too large");
     return r;
   }
+  if (options.threads < 0) {
+    r.error = make_error(Status::kInvalidArgument, "threads must be >= 0 (0: all cores)");
+    return r;
+  }
   if (options.band < 0.0 || !std::isfinite(options.band)) {
     r.error = make_error(Status::kInvalidArgument, "band must be >= 0");
     return r;
