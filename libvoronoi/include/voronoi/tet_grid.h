@@ -80,6 +80,16 @@ struct TetGridOptions {
   int threads = 0;  ///< 0: TBB's default; the grid never depends on it
 };
 
+/// Where a TetGrid of these options lies, before it allocates anything: base cubes of side h0
+/// covering the given domain box (or the sites' bbox grown by margin * L) from its min corner,
+/// `cubes` along each axis, 6 root tetrahedra per cube.
+struct GridLayout {
+  Vec3 origin = Vec3::Zero();
+  double h0 = 1.0;
+  std::array<std::uint32_t, 3> cubes{1, 1, 1};
+};
+GridLayout grid_layout(const SiteSet& sites, const TetGridOptions& options);
+
 /// The adaptive grid. Built once by refining from the root Kuhn tetrahedra of the base cubes;
 /// conforming (no hanging vertices) after every round. Label sets come from the hierarchical
 /// labeler (each child's set filtered from its parent's, or from its nearest labeled ancestor's

@@ -250,24 +250,6 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   return result;
 }
 
-/// Cells a grid of these options starts with (6 Kuhn tetrahedra per base cube), times the
-/// 2^max_depth leaves per root of a uniform grid: what the options ask the memory to hold.
-double planned_cells(const SiteSet& sites, const VoronoiOptions& o) {
-  Eigen::AlignedBox3d box = o.domain;
-  if (box.isEmpty()) {
-    for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
-    if (box.isEmpty()) box.extend(Vec3::Zero());
-    const double pad = o.margin * (box.max() - box.min()).norm();
-    box.min() -= Vec3::Constant(pad);
-    box.max() += Vec3::Constant(pad);
-  }
-  const Vec3 ext = box.max() - box.min();
-  const double h0 = ext.maxCoeff() / o.resolution;
-  double roots = 6.0;
-  for (int k = 0; k < 3; ++k) roots *= std::max(1.0, std::ceil(ext[k] / h0 - 1e-9));
-  return o.uniform ? roots * std::ldexp(2.0, o.max_depth) : roots;  // leaves + interior cells
-}
-
 VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (Error e = check_options(options); !e.ok()) {
@@ -275,7 +257,18 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
     failed.error = std::move(e);
     return failed;
   }
-  if (const double cells = planned_cells(sites, options); cells > 2.0e9) {
+  TetGridOptions g;
+  g.domain = options.domain;
+  g.margin = options.margin;
+  g.base_cubes = std::max(1, options.resolution);
+  g.max_depth = options.max_depth;
+  g.threads = options.polygonize.threads;
+  // What the options ask the memory to hold: the root tetrahedra, 6 per base cube, times the
+  // 2^max_depth leaves per root of a uniform grid.
+  const GridLayout layout = grid_layout(sites, g);
+  const double roots = 6.0 * layout.cubes[0] * layout.cubes[1] * layout.cubes[2];
+  if (const double cells = options.uniform ? roots * std::ldexp(2.0, options.max_depth) : roots;
+      cells > 2.0e9) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.3g", cells);
     VoronoiResult failed;
@@ -289,12 +282,6 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   std::unique_ptr<WindingNumber> wn;
   if (options.filter == VoronoiFilter::kMedial) wn = std::make_unique<WindingNumber>(sites);
   const PairFilter filter(sites, options.filter, wn.get(), options.facet_angle_tolerance);
-  TetGridOptions g;
-  g.domain = options.domain;
-  g.margin = options.margin;
-  g.base_cubes = std::max(1, options.resolution);
-  g.max_depth = options.max_depth;
-  g.threads = options.polygonize.threads;
   if (options.uniform) {
     g.refine = [](const CellView&) { return true; };
   } else {

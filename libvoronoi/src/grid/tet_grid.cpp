@@ -32,9 +32,7 @@ double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 }
 }  // namespace
 
-TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
-    : sites_(&sites), labeler_(sites) {
-  // Domain: cubes of side h0 covering the (given or grown) box from its min corner.
+GridLayout grid_layout(const SiteSet& sites, const TetGridOptions& options) {
   Eigen::AlignedBox3d box = options.domain;
   if (box.isEmpty()) {
     for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
@@ -45,12 +43,22 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
     box.max() += Vec3::Constant(pad);
   }
   const Vec3 ext = box.max() - box.min();
-  const int base = std::max(1, options.base_cubes);
-  const double h0 = ext.maxCoeff() / base;
+  GridLayout layout;
+  layout.origin = box.min();
+  layout.h0 = ext.maxCoeff() / std::max(1, options.base_cubes);
   for (int k = 0; k < 3; ++k) {
-    cubes_[k] =
-        std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::ceil(ext[k] / h0 - 1e-9)));
+    layout.cubes[k] = std::max<std::uint32_t>(
+        1, static_cast<std::uint32_t>(std::ceil(ext[k] / layout.h0 - 1e-9)));
   }
+  return layout;
+}
+
+TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
+    : sites_(&sites), labeler_(sites) {
+  // Domain: cubes of side h0 covering the (given or grown) box from its min corner.
+  const GridLayout layout = grid_layout(sites, options);
+  cubes_ = layout.cubes;
+  const double h0 = layout.h0;
   // Lattice: 2^C units per base cube, C = ceil(max_depth / 3), all coordinates < 2^21.
   int max_depth = std::clamp(options.max_depth, 0, 60);
   int C = (max_depth + 2) / 3;
@@ -59,7 +67,7 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   max_depth = std::min(max_depth, 3 * C);
   cube_side_ = 1u << C;
   unit_ = h0 / cube_side_;
-  origin_ = box.min();
+  origin_ = layout.origin;
   domain_ = Eigen::AlignedBox3d(origin_, origin_ + h0 * Vec3(cubes_[0], cubes_[1], cubes_[2]));
 
   // Root cells: the 6 Kuhn tetrahedra of every base cube; their parent set is every site.
