@@ -5,14 +5,25 @@
 
 #include <Eigen/Dense>
 
-#include "diagram/cell_model.h"
-
 namespace voronoi::diagram {
+
+bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels,
+                        const std::array<const Corner*, 4>& corners) {
+  const SiteSet& sites = filter.sites();
+  for (SiteId s : labels) {
+    bool corner = false;
+    for (const Corner* c : corners) corner = corner || c->site == s;
+    if (!corner && (sites.kind(s) == SiteKind::kFace || !filter.carriers().in_facet(s))) {
+      return false;
+    }
+  }
+  return true;
+}
 
 CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
                            const std::array<const Corner*, 4>& corners,
                            std::span<const SiteId> labels, ElementCache* cache)
-    : solver_(solver), filter_(filter), cache_(cache), labels_(labels) {
+    : solver_(solver), filter_(filter), cache_(cache) {
   // Canonical corner order: ascending keys, so shared elements compute the same bits.
   std::array<int, 4> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(),
@@ -22,53 +33,12 @@ CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
     lab_[i] = c_[i]->site;
     if (std::find(V_.begin(), V_.begin() + nV_, lab_[i]) == V_.begin() + nV_) V_[nV_++] = lab_[i];
   }
-}
-
-void CellAnalysis::consult_model(bool& surface, bool& canonical) const {
-  std::array<Vec3, 4> corners;
-  for (int i = 0; i < 4; ++i) corners[i] = c_[i]->position;
-  const CellModel model(filter_, corners, labels_);
-  if (!model.complete()) {
-    surface = filter_.keeps_any(labels_);
-    canonical = false;
-    return;
-  }
-  // Sheets between a site and one on its boundary lie on the site's domain planes, between
-  // pieces, where the model does not look; only the filters that drop every incident pair can
-  // read "no kept sheet" from it.
-  switch (filter_.kind()) {
-    case VoronoiFilter::kNonIncident:
-    case VoronoiFilter::kMedial:
-    case VoronoiFilter::kObjects:
-      surface = !model.kept_sheets().empty();
-      break;
-    case VoronoiFilter::kAll:
-    case VoronoiFilter::kFaces:
-      surface = filter_.keeps_any(model.winners());
-      break;
-  }
-  std::array<SiteId, 4> v = V_;
-  std::sort(v.begin(), v.end());  // unused slots hold kNoSite, the largest id
-  canonical = model.winners().size() == static_cast<std::size_t>(nV_) &&
-              std::equal(v.begin(), v.begin() + nV_, model.winners().begin());
+  corners_complete_ = labels_are_corners(filter, labels, corners);
 }
 
 CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {
-  hidden_ = false;
-  bool ok = labels_.size() == static_cast<std::size_t>(nV_);
-  if (!ok) {
-    bool surface = true;
-    consult_model(surface, ok);
-    if (nV_ < 2 || !any_kept_pair()) {
-      hidden_ = surface;
-      return CellStatus::kNoSurface;
-    }
-    // The corner labels call for a sheet the model does not see: a neighbour polygonized from
-    // the same face's corners draws it up to this cell, so dropping it here would tear a hole.
-    // The cell is not canonical; refinement decides.
-    if (!surface) ok = false;
-  }
   if (nV_ < 2 || !any_kept_pair()) return CellStatus::kNoSurface;
+  bool ok = corners_complete_;
   for (int i = 0; i < 4; ++i) {
     CellPoint& p = pt_[kCornerBase + i];
     p.key.dim = 0;
@@ -114,9 +84,9 @@ bool CellAnalysis::on_diagram(const std::array<SiteId, N>& g, const Vec3& x, dou
   for (SiteId s : g) {
     if (solver_.foot_gap(s, x) > solver_.tol()) return false;
   }
-  for (SiteId s : labels_) {
-    if (std::find(g.begin(), g.end(), s) != g.end()) continue;
-    if (solver_.dist(s, x) < d - solver_.tol()) return false;
+  for (int i = 0; i < nV_; ++i) {
+    if (std::find(g.begin(), g.end(), V_[i]) != g.end()) continue;
+    if (solver_.dist(V_[i], x) < d - solver_.tol()) return false;
   }
   return true;
 }

@@ -44,6 +44,12 @@ struct LocalTriangle {
   SiteId a, b;
 };
 
+/// True when the corner labels are all the sites of the label set that can own a region of the
+/// cell: |L| = |V| once the sites inside a flat facet (a diagonal, a fan centre: regions without
+/// volume) that label no corner are left out.
+bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels,
+                        const std::array<const Corner*, 4>& corners);
+
 /// Everything about one cell: its points and, when asked, its triangles, segments, vertex.
 class CellAnalysis {
  public:
@@ -65,15 +71,8 @@ class CellAnalysis {
     return false;
   }
 
-  /// Computes every point the cell's corner labels call for; returns the cell's status. A cell
-  /// whose label set is larger than its corner labels is canonical when the in-cell model
-  /// (diagram/cell_model.h) finds no other site owning a region of it; it has no surface when
-  /// the model finds no kept sheet in it.
+  /// Computes every point the cell's corner labels call for; returns the cell's status.
   CellStatus solve(int* failed_faces = nullptr, int* failed_cells = nullptr);
-
-  /// After solve(): true when the corner labels show no kept pair but the model (or, where it
-  /// gave up, the label set) says a kept sheet may lie inside: refinement must go on.
-  bool hidden_surface() const { return hidden_; }
 
   const CellPoint& point(int i) const { return pt_[i]; }
 
@@ -115,7 +114,7 @@ class CellAnalysis {
   }
 
   // A point is valid when exact, the feet of its generators lie in their closed sites (so it is
-  // on their true bisector, not in a tie region), and no other site of the label set is nearer.
+  // on their true bisector, not in a tie region), and no other corner label is nearer.
   template <std::size_t N>
   bool on_diagram(const std::array<SiteId, N>& g, const Vec3& x, double d) const;
 
@@ -132,10 +131,6 @@ class CellAnalysis {
   // equations: the element's point is put there.
   template <std::size_t N>
   bool try_snap(const std::array<SiteId, N>& g, std::initializer_list<int> boundary, CellPoint& p);
-
-  // The model's verdict for a cell whose label set is larger than its corner labels: whether
-  // any kept sheet lies in the cell, and whether the corner labels are all its regions.
-  void consult_model(bool& surface, bool& canonical) const;
 
   // True when site s is nearer to the point than the point's own generators.
   bool nearer(SiteId s, const CellPoint& p) const;
@@ -157,12 +152,11 @@ class CellAnalysis {
   const Solver& solver_;
   const PairFilter& filter_;
   ElementCache* cache_;
-  std::span<const SiteId> labels_;
-  bool hidden_ = false;
   std::array<const Corner*, 4> c_;
   std::array<SiteId, 4> lab_{};
   std::array<SiteId, 4> V_{kNoSite, kNoSite, kNoSite, kNoSite};
   int nV_ = 0;
+  bool corners_complete_ = false;
   std::array<CellPoint, 15> pt_{};
 };
 

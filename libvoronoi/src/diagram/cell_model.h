@@ -10,7 +10,9 @@
 // envelope of the affine models active there. The model names the sites that may own a region of
 // T (winners: a site wins where its lower bound is below every active site's upper bound, so a
 // site that truly owns a region thicker than 1e-7 h is never missed) and the kept pairs whose
-// model regions share a face (sheets) inside T.
+// model regions share a face (sheets) inside T. Not yet used by the polygonizer: as a canonicity
+// test alone it cost 2-3x on CAD parts without removing their fallback (docs/polygonize.md, "The
+// in-cell model"); the in-cell complex builds its sheets on it.
 #pragma once
 
 #include <array>
