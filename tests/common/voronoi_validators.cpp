@@ -107,7 +107,9 @@ double affine_distance(const voronoi::SiteSet& sites, SiteId id, const Vec3& p) 
 }
 
 double foot_gap(const DiagramOracle& o, SiteId s, const Vec3& p) {
-  return std::abs(o.distance(s, p) - affine_distance(o.sites(), s, p)) / o.L();
+  // For a face: the plane of the facet's face nearest to p (a facet's faces are coplanar only
+  // within the facet tolerance).
+  return std::abs(o.distance(s, p) - affine_distance(o.sites(), o.nearest_part(s, p), p)) / o.L();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -145,6 +147,7 @@ DiagramOracle::DiagramOracle(const voronoi::SiteSet& sites, const Eigen::Aligned
                              double tol, bool use_bvh)
     : sites_(&sites), domain_(domain), L_(site_diagonal(sites)), tol_(tol) {
   if (!(L_ > 0)) L_ = 1.0;
+  carriers_ = std::make_unique<voronoi::Carriers>(sites);
   if (use_bvh) {
     bvh_ = std::make_unique<voronoi::NearestQuery>(sites, voronoi::SignMethod::kPseudonormal);
   }
@@ -152,8 +155,25 @@ DiagramOracle::DiagramOracle(const voronoi::SiteSet& sites, const Eigen::Aligned
 
 DiagramOracle::~DiagramOracle() = default;
 
+SiteId DiagramOracle::nearest_part(SiteId id, const Vec3& p) const {
+  if (sites_->kind(id) != voronoi::SiteKind::kFace) return id;
+  SiteId best = id;
+  double sq = std::numeric_limits<double>::infinity();
+  for (SiteId f : carriers_->facet_of(id)) {
+    const double d = sites_->squared_distance(f, p);
+    if (d < sq) sq = d, best = f;
+  }
+  return best;
+}
+
+SiteId DiagramOracle::representative(SiteId id) const { return carriers_->representative(id); }
+
 double DiagramOracle::distance(SiteId id, const Vec3& p) const {
-  return std::sqrt(sites_->squared_distance(id, p));
+  if (sites_->kind(id) != voronoi::SiteKind::kFace)
+    return std::sqrt(sites_->squared_distance(id, p));
+  double best = std::numeric_limits<double>::infinity();
+  for (SiteId f : carriers_->facet_of(id)) best = std::min(best, sites_->squared_distance(f, p));
+  return std::sqrt(best);
 }
 
 double DiagramOracle::nearest_distance(const Vec3& p, double upper) const {
@@ -348,7 +368,10 @@ WatertightReport check_watertight(const DiagramOracle& o, const VoronoiSurface& 
     const double da = o.distance(a, p);
     std::vector<SiteId> out;
     for (SiteId c : o.sites_within(p, da + tol)) {
-      if (c != a && c != b && std::abs(o.distance(c, p) - da) <= tol) out.push_back(c);
+      // The other faces, diagonals and fan centres of a generator's facet are that generator.
+      const SiteId rc = o.representative(c);
+      if (rc == o.representative(a) || rc == o.representative(b)) continue;
+      if (std::abs(o.distance(c, p) - da) <= tol) out.push_back(c);
     }
     return out;
   };

@@ -43,8 +43,14 @@ class DiagramOracle {
   double abs_tol() const { return tol_ * L_; }
   const Eigen::AlignedBox3d& domain() const { return domain_; }
 
-  /// Distance from p to the closure of site `id`.
+  /// Distance from p to the closure of site `id`; for a face, to its flat facet (the union of
+  /// the closed faces of the facet it lies in, voronoi::Carriers with the default tolerance): a
+  /// sheet's face site stands for its facet (docs/polygonize.md, "Filters and carriers").
   double distance(voronoi::SiteId id, const voronoi::Vec3& p) const;
+  /// The site itself, or for a face the face of its facet nearest to p.
+  voronoi::SiteId nearest_part(voronoi::SiteId id, const voronoi::Vec3& p) const;
+  /// voronoi::Carriers::representative: the lowest face of the facet a site lies in, else itself.
+  voronoi::SiteId representative(voronoi::SiteId id) const;
   /// Distance from p to the union of all sites: brute force, or (BVH mode) the minimum over
   /// the sites within `upper` of p, capped at `upper` (exact whenever the answer is < upper).
   double nearest_distance(const voronoi::Vec3& p, double upper) const;
@@ -59,6 +65,7 @@ class DiagramOracle {
   double L_ = 1.0;
   double tol_ = 1e-9;
   std::unique_ptr<voronoi::NearestQuery> bvh_;
+  std::unique_ptr<voronoi::Carriers> carriers_;
 };
 
 /// Bbox diagonal of the sites' vertices (== Scene::diagonal()).

@@ -56,6 +56,15 @@ class Carriers {
             facet_faces_.data() + facet_first_[facet + 1]};
   }
 
+  /// The site that stands for `id` in the diagram: the lowest face of its facet when `id` lies
+  /// in one (a face, or an edge or vertex inside the facet), else `id` itself. The regions of a
+  /// facet's faces, diagonals and fan centres are one region: the facet's.
+  SiteId representative(SiteId id) const {
+    return in_facet(id) ? facet_faces_[facet_first_[carrier_[id] & ~kFacetBit]] : id;
+  }
+  /// The faces of the facet `face` lies in (just `face` for a facet of one face).
+  std::span<const SiteId> facet_of(SiteId face) const { return facet_faces(facet_of_face(face)); }
+
   static constexpr std::uint32_t kFacetBit = 0x80000000u;
 
  private:

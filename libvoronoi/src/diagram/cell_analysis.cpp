@@ -9,11 +9,12 @@ namespace voronoi::diagram {
 
 bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels,
                         const std::array<const Corner*, 4>& corners) {
-  const SiteSet& sites = filter.sites();
+  const Carriers& carriers = filter.carriers();
+  std::array<SiteId, 4> reps;
+  for (int i = 0; i < 4; ++i) reps[i] = carriers.representative(corners[i]->site);
   for (SiteId s : labels) {
-    bool corner = false;
-    for (const Corner* c : corners) corner = corner || c->site == s;
-    if (!corner && (sites.kind(s) == SiteKind::kFace || !filter.carriers().in_facet(s))) {
+    if (std::find(reps.begin(), reps.end(), carriers.representative(s)) == reps.end() &&
+        !filter.flat(s)) {
       return false;
     }
   }
@@ -30,7 +31,7 @@ CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
             [&](int a, int b) { return corners[a]->key < corners[b]->key; });
   for (int i = 0; i < 4; ++i) c_[i] = corners[order[i]];
   for (int i = 0; i < 4; ++i) {
-    lab_[i] = c_[i]->site;
+    lab_[i] = filter.carriers().representative(c_[i]->site);
     if (std::find(V_.begin(), V_.begin() + nV_, lab_[i]) == V_.begin() + nV_) V_[nV_++] = lab_[i];
   }
   corners_complete_ = labels_are_corners(filter, labels, corners);

@@ -12,7 +12,38 @@ double scene_diagonal(const SiteSet& sites) {
   return box.isEmpty() ? 1.0 : std::max((box.max() - box.min()).norm(), 1e-300);
 }
 
+std::span<const SiteId> Solver::facet(SiteId s) const {
+  if (carriers_ == nullptr || sites_.kind(s) != SiteKind::kFace) return {};
+  const auto faces = carriers_->facet_of(s);
+  return faces.size() > 1 ? faces : std::span<const SiteId>{};
+}
+
+double Solver::dist(SiteId s, const Vec3& x) const {
+  const auto faces = facet(s);
+  if (faces.empty()) return (x - sites_.closest_point(s, x)).norm();
+  double best = INFINITY;
+  for (SiteId f : faces) best = std::min(best, sites_.squared_distance(f, x));
+  return std::sqrt(best);
+}
+
 double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
+  const auto faces = facet(s);
+  if (faces.empty()) return site_phi(s, x, grad, gap);
+  double best = INFINITY;
+  for (SiteId f : faces) {
+    Vec3 g;
+    double gp;
+    const double v = site_phi(f, x, &g, &gp);
+    if (v < best) {
+      best = v;
+      if (grad) *grad = g;
+      if (gap) *gap = gp;
+    }
+  }
+  return best;
+}
+
+double Solver::site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
   const Site& site = sites_.site(s);
   const Vec3 c = sites_.closest_point(s, x);
   const Vec3& a = sites_.point(site.v[0]);

@@ -11,6 +11,7 @@
 #include <Eigen/Dense>
 
 #include "voronoi/detail/root_finding.h"
+#include "voronoi/polygonize.h"
 #include "voronoi/sites.h"
 #include "voronoi/tet_grid.h"
 
@@ -45,14 +46,17 @@ struct PointKeyHash {
   }
 };
 
-/// Distances to site closures and the solves on edges, faces and cells.
+/// Distances to site closures and the solves on edges, faces and cells. With `carriers`, a face
+/// that lies in a flat facet of several faces stands for the whole facet (the union of its
+/// closed faces): its distance, phi and foot are the facet's.
 class Solver {
  public:
-  Solver(const SiteSet& sites, double tol) : sites_(sites), tol_(tol) {}
+  Solver(const SiteSet& sites, double tol, const Carriers* carriers = nullptr)
+      : sites_(sites), tol_(tol), carriers_(carriers) {}
 
   double tol() const { return tol_; }
-  /// Distance to the site's closure.
-  double dist(SiteId s, const Vec3& x) const { return (x - sites_.closest_point(s, x)).norm(); }
+  /// Distance to the site's closure (the facet's, for a face of a facet).
+  double dist(SiteId s, const Vec3& x) const;
 
   /// The region-aware distance phi_S = d_S + |f_S - c_S|: d_S the distance to the closed site,
   /// c_S its closest point, f_S the foot of x on the site's affine carrier (its point, line or
@@ -61,6 +65,8 @@ class Solver {
   /// (beyond an edge both its faces are as far as the edge); phi breaks those ties towards the
   /// site whose region it is, and keeps every true bisector (both feet in their closed sites)
   /// in its zero set. The penalty is linear in the foot's offset, so roots stay well posed.
+  /// For a face of a facet: the least phi over the facet's faces (the one whose prism holds the
+  /// foot gives the plane distance, which no other face's phi undercuts).
   double phi(SiteId s, const Vec3& x, Vec3* grad = nullptr, double* gap = nullptr) const;
   /// How far the foot of x on the site's carrier lies outside the closed site.
   double foot_gap(SiteId s, const Vec3& x) const {
@@ -115,8 +121,13 @@ class Solver {
   const SiteSet& sites() const { return sites_; }
 
  private:
+  // The faces a face site stands for: its facet when that has more than one face, else empty.
+  std::span<const SiteId> facet(SiteId s) const;
+  double site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const;
+
   const SiteSet& sites_;
   double tol_;
+  const Carriers* carriers_;
 };
 
 }  // namespace voronoi::diagram

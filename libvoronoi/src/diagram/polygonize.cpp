@@ -120,7 +120,7 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
     if (v.labels.size() < 2 || !filter.keeps_any(v.labels)) return false;
     if (!filter.cell_may_hold(v)) return false;
     if (!diagram::labels_are_corners(filter, v.labels, v.corners)) return true;
-    Solver solver(filter.sites(), abs_tol);
+    Solver solver(filter.sites(), abs_tol, &filter.carriers());
     CellAnalysis cell(solver, filter, v.corners, v.labels);
     return cell.solve() == CellStatus::kNotCanonical;
   };
@@ -131,7 +131,8 @@ namespace {
 VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
                       const PolygonizeOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Solver solver(filter.sites(), options.tolerances.residual * scene_diagonal(filter.sites()));
+  const Solver solver(filter.sites(), options.tolerances.residual * scene_diagonal(filter.sites()),
+                      &filter.carriers());
   const auto leaves = grid.leaves();
   constexpr std::size_t kBlock = 512;
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
