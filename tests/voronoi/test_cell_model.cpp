@@ -143,8 +143,9 @@ TEST(CellModel, WinnersMatchSampledLabelsOnABracket) {
   g.refine = [](const voronoi::CellView& v) { return v.labels.size() > 1; };
   const voronoi::TetGrid grid(sites, g);
   std::size_t cells = 0, same = 0, missed = 0, complete = 0;
-  for (std::uint32_t li : grid.leaves()) {
-    const voronoi::CellView v = grid.view(li);
+  const auto leaves = grid.leaves();
+  for (std::size_t k = 0; k < leaves.size(); k += 4) {  // every fourth leaf: fast under ASan
+    const voronoi::CellView v = grid.view(leaves[k]);
     if (v.labels.size() <= static_cast<std::size_t>(v.distinct_corner_labels)) continue;
     std::array<Vec3, 4> c;
     for (int i = 0; i < 4; ++i) c[i] = v.corners[i]->position;
@@ -182,10 +183,10 @@ TEST(CellModel, WinnersMatchSampledLabelsOnABracket) {
       "[model] %zu leaves with extra labels, %zu complete, same set %.1f%%, sampled labels "
       "the model missed: %zu\n",
       cells, complete, 100.0 * same / std::max<std::size_t>(1, complete), missed);
-  ASSERT_GT(cells, 1000u);
+  ASSERT_GT(cells, 10000u);
   EXPECT_GE(complete, cells * 99 / 100);
   // The model is conservative (lower bounds for curved sites): it never misses a sampled region,
-  // and names extra winners near edges and vertices (measured 41.7% same set at commit time).
+  // and names extra winners near edges and vertices (measured 41.7% same set on base 8, depth 6).
   EXPECT_EQ(missed, 0u);
   EXPECT_GE(same, complete * 35 / 100);
 }

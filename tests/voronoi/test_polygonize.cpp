@@ -684,6 +684,36 @@ TEST(PolygonizeSlow, FandiskNonIncident) {
   EXPECT_EQ(w.duplicate_triangles, 0u) << why;
 }
 
+// A flat facet is one site: on the bundled L bracket (10 rectangles, each two triangles), every
+// sheet generator that is a face is its facet's lowest face, the exact triangles pass the
+// validators against the facets, and the fallback share stays below what per-triangle sites gave
+// (12.8% of surface cells before, 7.1% at commit time: the diagonals' prisms no longer cut sheets).
+TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
+  auto rr = read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok()) << rr.error.message;
+  VoronoiOptions o;
+  o.filter = VoronoiFilter::kMedial;
+  o.polygonize.threads = 2;
+  Diagram d(std::move(rr.scene), o);
+  const voronoi::Carriers carriers(d.sites);
+  ASSERT_GT(d.surface.triangles.size(), 0u);
+  for (const auto& t : d.surface.triangles) {
+    for (SiteId s : {t.a, t.b}) {
+      if (d.sites.kind(s) == voronoi::SiteKind::kFace) ASSERT_EQ(carriers.representative(s), s);
+    }
+  }
+  EXPECT_LE(d.stats.fallback_cells, d.stats.surface_cells * 8 / 100) << stats_line(d);
+  const DiagramReport r = d.check();
+  const std::string why = stats_line(d) + "\n" + vorotet_test::summary(r);
+  EXPECT_EQ(r.bisectors.violations, 0u) << why;
+  EXPECT_LE(r.bisectors.max_gap, 1e-9) << why;
+  EXPECT_LE(r.bisectors.max_nearer, 1e-9) << why;
+  EXPECT_LE(r.bisectors.max_foot, 1e-9) << why;
+  EXPECT_EQ(r.watertight.violations, 0u) << why;
+  EXPECT_EQ(r.watertight.nonmanifold_edges, 0u) << why;
+  EXPECT_EQ(r.orientation.inconsistent_edges, 0u) << why;
+}
+
 // CGAL demo meshes (libcgal-demo, unpacked by scripts/setup.sh), small enough for every run:
 // a CAD-like part, a pipe, a knob, a star, under the non-incident and medial filters. Every
 // exact vertex on its bisector with no site nearer, feet in their sites, sheets watertight in

@@ -24,7 +24,7 @@ bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels
 CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
                            const std::array<const Corner*, 4>& corners,
                            std::span<const SiteId> labels, ElementCache* cache)
-    : solver_(solver), filter_(filter), cache_(cache) {
+    : solver_(solver.scoped(labels)), filter_(filter), cache_(cache) {
   // Canonical corner order: ascending keys, so shared elements compute the same bits.
   std::array<int, 4> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(),

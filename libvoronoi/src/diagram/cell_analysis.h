@@ -149,7 +149,7 @@ class CellAnalysis {
   // The polygon of sheet (A, B) in this cell: segments on the faces, closed through the cell.
   void sheet(SiteId A, SiteId B, std::vector<LocalTriangle>& out) const;
 
-  const Solver& solver_;
+  const Solver solver_;  // scoped to the cell's labels
   const PairFilter& filter_;
   ElementCache* cache_;
   std::array<const Corner*, 4> c_;

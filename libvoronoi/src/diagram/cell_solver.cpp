@@ -12,10 +12,34 @@ double scene_diagonal(const SiteSet& sites) {
   return box.isEmpty() ? 1.0 : std::max((box.max() - box.min()).norm(), 1e-300);
 }
 
+Solver Solver::scoped(std::span<const SiteId> labels) const {
+  Solver s(sites_, tol_, carriers_);
+  if (carriers_ == nullptr) return s;
+  std::array<std::pair<SiteId, SiteId>, kScope> pairs;
+  int n = 0;
+  for (SiteId l : labels) {
+    if (sites_.kind(l) != SiteKind::kFace || carriers_->facet_of(l).size() < 2) continue;
+    if (n == kScope) return s;  // too many: whole facets
+    pairs[n++] = {carriers_->representative(l), l};
+  }
+  std::sort(pairs.begin(), pairs.begin() + n);
+  for (int i = 0; i < n; ++i) {
+    s.scope_rep_[i] = pairs[i].first;
+    s.scope_face_[i] = pairs[i].second;
+  }
+  s.scope_size_ = n;
+  return s;
+}
+
 std::span<const SiteId> Solver::facet(SiteId s) const {
   if (carriers_ == nullptr || sites_.kind(s) != SiteKind::kFace) return {};
   const auto faces = carriers_->facet_of(s);
-  return faces.size() > 1 ? faces : std::span<const SiteId>{};
+  if (faces.size() < 2) return {};
+  if (scope_size_ < 0) return faces;
+  const auto first = std::lower_bound(scope_rep_.begin(), scope_rep_.begin() + scope_size_, s);
+  const auto last = std::upper_bound(first, scope_rep_.begin() + scope_size_, s);
+  if (first == last) return faces;  // none of the facet's faces in the cell's labels
+  return {scope_face_.data() + (first - scope_rep_.begin()), std::size_t(last - first)};
 }
 
 double Solver::dist(SiteId s, const Vec3& x) const {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 
 #include <Eigen/Dense>
 
@@ -53,6 +54,12 @@ class Solver {
  public:
   Solver(const SiteSet& sites, double tol, const Carriers* carriers = nullptr)
       : sites_(sites), tol_(tol), carriers_(carriers) {}
+
+  /// A copy for one cell: a facet stands for its faces among `labels` only. The cell's sound set
+  /// holds the part of a facet nearest to any point of the cell the facet is nearest to, so the
+  /// bisectors in the cell are the same, at the cost of the cell's faces instead of the facet's.
+  /// (More than kScope faces of facets in `labels`: whole facets.)
+  Solver scoped(std::span<const SiteId> labels) const;
 
   double tol() const { return tol_; }
   /// Distance to the site's closure (the facet's, for a face of a facet).
@@ -125,9 +132,16 @@ class Solver {
   std::span<const SiteId> facet(SiteId s) const;
   double site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const;
 
+  static constexpr int kScope = 48;
+
   const SiteSet& sites_;
   double tol_;
   const Carriers* carriers_;
+  // Scoped copies: faces of multi-face facets among the cell's labels, sorted by (facet
+  // representative, face); scope_size_ < 0 when not scoped.
+  int scope_size_ = -1;
+  std::array<SiteId, kScope> scope_rep_{};
+  std::array<SiteId, kScope> scope_face_{};
 };
 
 }  // namespace voronoi::diagram
