@@ -53,6 +53,23 @@ double Solver::dist(SiteId s, const Vec3& x) const {
 double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
   const auto faces = facet(s);
   if (faces.empty()) return site_phi(s, x, grad, gap);
+  // Most evaluations have the foot inside one of the faces: then phi is that face's plane
+  // distance, found by a containment test per face instead of a closest-point search.
+  for (SiteId f : faces) {
+    const Site& t = sites_.site(f);
+    const Vec3& a = sites_.point(t.v[0]);
+    const Vec3& b = sites_.point(t.v[1]);
+    const Vec3& c = sites_.point(t.v[2]);
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    const double h = n.dot(x - a);
+    const Vec3 foot = x - h * n;
+    if (n.dot((b - a).cross(foot - a)) >= 0.0 && n.dot((c - b).cross(foot - b)) >= 0.0 &&
+        n.dot((a - c).cross(foot - c)) >= 0.0) {
+      if (grad) *grad = h >= 0.0 ? n : Vec3(-n);
+      if (gap) *gap = 0.0;
+      return std::abs(h);
+    }
+  }
   double best = INFINITY;
   for (SiteId f : faces) {
     Vec3 g;
