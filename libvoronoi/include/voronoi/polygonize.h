@@ -114,8 +114,9 @@ struct PolygonizeTolerances {
 };
 
 /// Refinement predicate for TetGridOptions::refine: refine while the cell holds a kept pair and
-/// is not canonical (|L| != |V|, or an edge, face or cell point is missing, leaves its element
-/// or has another site of L nearer). Pure function of the cell view. `filter` must outlive it.
+/// is not canonical (|L| != |V|, a flat facet's parts counted as one site, or an edge, face or
+/// cell point is missing, leaves its element or has another site of L nearer). Pure function of
+/// the cell view. `filter` must outlive it.
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol = {});
 
