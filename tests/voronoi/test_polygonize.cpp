@@ -699,7 +699,9 @@ TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
   ASSERT_GT(d.surface.triangles.size(), 0u);
   for (const auto& t : d.surface.triangles) {
     for (SiteId s : {t.a, t.b}) {
-      if (d.sites.kind(s) == voronoi::SiteKind::kFace) ASSERT_EQ(carriers.representative(s), s);
+      if (d.sites.kind(s) == voronoi::SiteKind::kFace) {
+        ASSERT_EQ(carriers.representative(s), s);
+      }
     }
   }
   EXPECT_LE(d.stats.fallback_cells, d.stats.surface_cells * 8 / 100) << stats_line(d);
