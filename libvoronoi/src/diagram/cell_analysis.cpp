@@ -7,20 +7,6 @@
 
 namespace voronoi::diagram {
 
-bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels,
-                        const std::array<const Corner*, 4>& corners) {
-  const Carriers& carriers = filter.carriers();
-  std::array<SiteId, 4> reps;
-  for (int i = 0; i < 4; ++i) reps[i] = carriers.representative(corners[i]->site);
-  for (SiteId s : labels) {
-    if (std::find(reps.begin(), reps.end(), carriers.representative(s)) == reps.end() &&
-        !filter.flat(s)) {
-      return false;
-    }
-  }
-  return true;
-}
-
 CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
                            const std::array<const Corner*, 4>& corners,
                            std::span<const SiteId> labels, ElementCache* cache)
@@ -34,7 +20,14 @@ CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
     lab_[i] = filter.carriers().representative(c_[i]->site);
     if (std::find(V_.begin(), V_.begin() + nV_, lab_[i]) == V_.begin() + nV_) V_[nV_++] = lab_[i];
   }
-  corners_complete_ = labels_are_corners(filter, labels, corners);
+  corners_complete_ = true;
+  for (SiteId s : labels) {
+    const SiteId r = filter.carriers().representative(s);
+    if (!filter.flat(s) && std::find(V_.begin(), V_.begin() + nV_, r) == V_.begin() + nV_) {
+      corners_complete_ = false;
+      break;
+    }
+  }
 }
 
 CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {

@@ -44,12 +44,6 @@ struct LocalTriangle {
   SiteId a, b;
 };
 
-/// True when the corner labels are all the sites of the label set that can own a region of the
-/// cell: |L| = |V| once the sites inside a flat facet (a diagonal, a fan centre: regions without
-/// volume) that label no corner are left out.
-bool labels_are_corners(const PairFilter& filter, std::span<const SiteId> labels,
-                        const std::array<const Corner*, 4>& corners);
-
 /// Everything about one cell: its points and, when asked, its triangles, segments, vertex.
 class CellAnalysis {
  public:
@@ -60,6 +54,10 @@ class CellAnalysis {
                ElementCache* cache = nullptr);
 
   int distinct() const { return nV_; }
+  /// True when the corner labels are all the sites of the label set that can own a region of
+  /// the cell: |L| = |V| with a flat facet's faces, diagonals and fan centres counted as one site
+  /// and the diagonals and fan centres of facets no corner carries left out (no volume).
+  bool corners_complete() const { return corners_complete_; }
   SiteId corner_label(int i) const { return lab_[i]; }
 
   bool any_kept_pair() const {

@@ -140,8 +140,8 @@ Halfspace CellModel::reach(int r, int m, double shift) const {
 void CellModel::split(const ConvexPolytope& piece, std::vector<int> candidates) {
   if (!complete_ || piece.empty()) return;
   // Each candidate's domain against the piece: wholly inside, wholly outside, or cut.
-  std::vector<int> active, cut;
-  int cut_site = -1, cut_plane = -1;
+  std::vector<int> active;
+  std::vector<std::pair<int, int>> cut;  // (candidate, its first domain plane that crosses)
   for (int m : candidates) {
     const ModelSite& s = sites_[m];
     bool outside = false;
@@ -156,7 +156,7 @@ void CellModel::split(const ConvexPolytope& piece, std::vector<int> candidates) 
     if (straddles < 0) {
       active.push_back(m);
     } else {
-      cut.push_back(m);
+      cut.emplace_back(m, straddles);
     }
   }
   // A candidate whose lower bound is above some wholly active site's upper bound everywhere
@@ -170,12 +170,13 @@ void CellModel::split(const ConvexPolytope& piece, std::vector<int> candidates) 
     }
     return false;
   };
-  std::vector<int> live_active, live_cut;
+  std::vector<int> live_active;
+  std::vector<std::pair<int, int>> live_cut;
   for (int m : active) {
     if (!dominated(m)) live_active.push_back(m);
   }
-  for (int m : cut) {
-    if (!dominated(m)) live_cut.push_back(m);
+  for (const auto& mk : cut) {
+    if (!dominated(mk.first)) live_cut.push_back(mk);
   }
   if (live_cut.empty()) {
     leaf(piece, live_active);
@@ -186,16 +187,10 @@ void CellModel::split(const ConvexPolytope& piece, std::vector<int> candidates) 
     return;
   }
   // Split by the first cut site's first domain plane that crosses the piece.
-  cut_site = live_cut.front();
-  const ModelSite& s = sites_[cut_site];
-  for (int k = 0; k < s.domain_size && cut_plane < 0; ++k) {
-    double lo, hi;
-    piece.range(s.domain[k], lo, hi);
-    if (lo < -eps_) cut_plane = k;
-  }
-  const Halfspace& h = s.domain[cut_plane];
+  const auto [cut_site, cut_plane] = live_cut.front();
+  const Halfspace& h = sites_[cut_site].domain[cut_plane];
   std::vector<int> inner(live_active);
-  inner.insert(inner.end(), live_cut.begin(), live_cut.end());
+  for (const auto& mk : live_cut) inner.push_back(mk.first);
   std::vector<int> outer;
   for (int m : inner) {
     if (m != cut_site) outer.push_back(m);

@@ -119,10 +119,9 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
   return [&filter, abs_tol](const CellView& v) {
     if (v.labels.size() < 2 || !filter.keeps_any(v.labels)) return false;
     if (!filter.cell_may_hold(v)) return false;
-    if (!diagram::labels_are_corners(filter, v.labels, v.corners)) return true;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
     CellAnalysis cell(solver, filter, v.corners, v.labels);
-    return cell.solve() == CellStatus::kNotCanonical;
+    return !cell.corners_complete() || cell.solve() == CellStatus::kNotCanonical;
   };
 }
 
