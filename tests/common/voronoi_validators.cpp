@@ -169,11 +169,7 @@ SiteId DiagramOracle::nearest_part(SiteId id, const Vec3& p) const {
 SiteId DiagramOracle::representative(SiteId id) const { return carriers_->representative(id); }
 
 double DiagramOracle::distance(SiteId id, const Vec3& p) const {
-  if (sites_->kind(id) != voronoi::SiteKind::kFace)
-    return std::sqrt(sites_->squared_distance(id, p));
-  double best = std::numeric_limits<double>::infinity();
-  for (SiteId f : carriers_->facet_of(id)) best = std::min(best, sites_->squared_distance(f, p));
-  return std::sqrt(best);
+  return std::sqrt(sites_->squared_distance(nearest_part(id, p), p));
 }
 
 double DiagramOracle::nearest_distance(const Vec3& p, double upper) const {
