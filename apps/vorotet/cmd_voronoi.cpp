@@ -65,7 +65,9 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
     for (double x : a.domain) j.value("", x);
     j.end_array();
   }
-  j.value("uniform", a.options.uniform).value("threads", a.options.polygonize.threads);
+  j.value("uniform", a.options.uniform)
+      .value("threads", a.options.polygonize.threads)
+      .value("merge_planar_sheets", a.options.polygonize.merge_planar_sheets);
   if (closed) j.value("closed", *closed);
   j.value("input_triangles", scene.triangles.size())
       .value("sites", sites.size())
@@ -78,6 +80,8 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
       .value("failed_cell_solves", s.failed_cell_solves)
       .value("points", surface.points.size())
       .value("triangles", s.triangles)
+      .value("grid_triangles", s.grid_triangles)
+      .value("planar_sheets", s.planar_sheets)
       .value("segments", s.segments)
       .value("vertices", s.vertices);
   j.begin_object("seconds")
@@ -220,6 +224,9 @@ void register_voronoi(CLI::App& app, Global& g) {
                 "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
   sub->add_option("--threads", o.polygonize.threads, "Worker threads (0: all cores); same output")
       ->capture_default_str();
+  sub->add_flag("!--no-merge", o.polygonize.merge_planar_sheets,
+                "Keep the grid's triangles of planar sheets (by default each planar sheet is "
+                "retriangulated from its boundary, on the same exact vertices)");
   sub->add_option("-o,--output", args->output,
                   "Sheets: binary PLY triangles with site_a/site_b, kinds, objects, fallback per "
                   "face; distance and exact per vertex")

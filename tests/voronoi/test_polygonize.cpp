@@ -748,6 +748,116 @@ TEST(PolygonizeDemo, SmallMeshes) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Planar sheets merged (PolygonizeOptions::merge_planar_sheets, diagram/planar_sheets.h).
+
+// Samples inside the non-fallback triangles of planar pairs (two faces or two vertices): the
+// centroid and three points near the corners. Each must be on its bisector and have no site
+// nearer (brute force): a merged triangle covers what the grid's triangles covered, so its
+// inside is on the sheet too. Returns the worst gap and nearer, relative to L.
+std::pair<double, double> planar_interior_errors(const Diagram& d, std::size_t* samples) {
+  double gap = 0, nearer = 0;
+  for (const auto& t : d.surface.triangles) {
+    if (t.fallback || d.sites.kind(t.a) != d.sites.kind(t.b) ||
+        d.sites.kind(t.a) == SiteKind::kEdge) {
+      continue;
+    }
+    const Vec3& p0 = d.surface.points[t.v[0]].position;
+    const Vec3& p1 = d.surface.points[t.v[1]].position;
+    const Vec3& p2 = d.surface.points[t.v[2]].position;
+    for (const Vec3& w : {Vec3(1 / 3.0, 1 / 3.0, 1 / 3.0), Vec3(0.8, 0.1, 0.1), Vec3(0.1, 0.8, 0.1),
+                          Vec3(0.1, 0.1, 0.8)}) {
+      const Vec3 p = w[0] * p0 + w[1] * p1 + w[2] * p2;
+      const double da = d.oracle->distance(t.a, p), db = d.oracle->distance(t.b, p);
+      const double dn = d.oracle->nearest_distance(p, std::min(da, db) + 1.0);
+      gap = std::max(gap, std::abs(da - db) / d.L());
+      nearer = std::max(nearer, (std::min(da, db) - dn) / d.L());
+      if (samples) ++*samples;
+    }
+  }
+  return {gap, nearer};
+}
+
+// Merging keeps each sheet's region (the area of every pair, fallback triangles included, is
+// the grid's to 1e-9), every validator passes, the insides of the merged triangles are on their
+// bisectors with no site nearer, no point is left unused, and planar sheets need far fewer
+// triangles (the L bracket's medial axis is planar sheets: 263,005 triangles unmerged at
+// commit time). Fails if a region is retriangulated past its boundary, a boundary run is
+// simplified in one sheet and not in its neighbour (a crack the watertightness check sees), or a
+// kept point is moved.
+TEST(PolygonizePlanar, MergedSheetsKeepTheRegion) {
+  auto rr = read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok()) << rr.error.message;
+  struct Case {
+    std::string name;
+    Scene scene;
+    VoronoiOptions options;
+  };
+  std::vector<Case> cases;
+  cases.push_back(
+      {"parallel triangles all",
+       vorotet_shapes::make_scene(parallel_triangle_vertices(0.83), {{0, 1, 2}, {3, 5, 4}}),
+       opts(VoronoiFilter::kAll, 8, 9)});
+  cases.push_back({"box medial", vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1.3, 0.7, 0.45)),
+                   opts(VoronoiFilter::kMedial, 8, 9)});
+  cases.push_back({"bracket non-incident", vorotet_shapes::bracket(4),
+                   opts(VoronoiFilter::kNonIncident, 8, 6)});
+  VoronoiOptions lb;
+  lb.filter = VoronoiFilter::kMedial;
+  lb.polygonize.threads = 2;
+  cases.push_back({"l_bracket medial", std::move(rr.scene), lb});
+  for (auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    VoronoiOptions off = c.options;
+    off.polygonize.merge_planar_sheets = false;
+    const Diagram grid(c.scene, off);
+    const Diagram d(std::move(c.scene), c.options);
+    expect_valid(d, d.check(), true);
+    EXPECT_EQ(d.stats.grid_triangles, grid.surface.triangles.size());
+    // Same region per pair.
+    std::map<std::pair<SiteId, SiteId>, double> area_grid, area_merged;
+    for (const auto& t : grid.surface.triangles) {
+      area_grid[{t.a, t.b}] += vorotet_test::triangle_area(grid.surface, t);
+    }
+    for (const auto& t : d.surface.triangles) {
+      area_merged[{t.a, t.b}] += vorotet_test::triangle_area(d.surface, t);
+    }
+    for (const auto& [pair, area] : area_grid) {
+      EXPECT_NEAR(area_merged[pair], area, 1e-9 * area + 1e-15 * d.L() * d.L())
+          << pair.first << " " << pair.second;
+    }
+    EXPECT_EQ(area_merged.size(), area_grid.size());
+    std::size_t samples = 0;
+    const auto [gap, nearer] = planar_interior_errors(d, &samples);
+    EXPECT_GT(samples, 0u);
+    EXPECT_LE(gap, 1e-9);
+    EXPECT_LE(nearer, 1e-9);
+    std::vector<char> used(d.surface.points.size(), 0);
+    for (const auto& t : d.surface.triangles)
+      for (auto v : t.v) used[v] = 1;
+    for (const auto& g : d.surface.segments)
+      for (auto v : g.v) used[v] = 1;
+    for (const auto& x : d.surface.vertices) used[x.v] = 1;
+    EXPECT_EQ(std::count(used.begin(), used.end(), 0), 0);
+    EXPECT_GT(d.stats.planar_sheets, 0u);
+    // Planar sheets' exact triangles: at least halved.
+    auto planar = [](const Diagram& x) {
+      std::size_t n = 0;
+      for (const auto& t : x.surface.triangles) {
+        n += !t.fallback && x.sites.kind(t.a) == x.sites.kind(t.b) &&
+             x.sites.kind(t.a) != SiteKind::kEdge;
+      }
+      return n;
+    };
+    EXPECT_LT(planar(d), planar(grid) / 2) << stats_line(d);
+    std::cout << "[planar] " << c.name << ": " << grid.surface.triangles.size() << " -> "
+              << d.surface.triangles.size() << " triangles (planar sheets' exact ones "
+              << planar(grid) << " -> " << planar(d) << "), " << d.stats.planar_sheets
+              << " planar sheets, interior gap " << gap << " nearer " << nearer << " (" << samples
+              << " samples)\n";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // The validators themselves must be able to fail: corrupt a good diagram and see each one react.
 // Fallback cells lie along Voronoi edges (1D) while canonical cells stop refining: one more
 // halving of the finest cells (3 bisections) must shrink the area of the fallback triangles

@@ -168,6 +168,8 @@ struct PolygonizeStats {
   std::uint64_t triangles = 0;
   std::uint64_t segments = 0;
   std::uint64_t vertices = 0;
+  std::uint64_t grid_triangles = 0;  ///< triangles before planar sheets were merged
+  std::uint64_t planar_sheets = 0;   ///< planar regions retriangulated (merge_planar_sheets)
   double seconds_grid = 0.0;
   double seconds_extract = 0.0;
   double seconds_total = 0.0;
@@ -176,6 +178,10 @@ struct PolygonizeStats {
 struct PolygonizeOptions {
   PolygonizeTolerances tolerances;
   int threads = 0;  ///< 0: TBB's default; the output never depends on it
+  /// Retriangulate each planar sheet (two face sites, or two vertex sites: their bisector is a
+  /// plane) from its boundary: no vertices inside it, straight boundary runs as one edge. The
+  /// kept vertices are the grid's exact points; fallback and curved sheets are left as they are.
+  bool merge_planar_sheets = true;
 };
 
 struct VoronoiResult {

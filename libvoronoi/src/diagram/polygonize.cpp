@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include "diagram/cell_analysis.h"
+#include "diagram/planar_sheets.h"
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
 #include "voronoi/detail/union_find.h"
@@ -89,26 +90,7 @@ void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol)
     if (inside[root(t)]) kept.push_back(s.triangles[t]);
   }
   s.triangles = std::move(kept);
-  // Drop the points nothing uses any more (keeping their order).
-  std::vector<std::uint32_t> index(s.points.size(), 0xFFFFFFFFu);
-  for (const auto& t : s.triangles)
-    for (auto v : t.v) index[v] = 0;
-  for (const auto& g : s.segments)
-    for (auto v : g.v) index[v] = 0;
-  for (const auto& x : s.vertices) index[x.v] = 0;
-  std::vector<VoronoiSurface::Point> points;
-  for (std::size_t i = 0; i < s.points.size(); ++i) {
-    if (index[i] == 0) {
-      index[i] = static_cast<std::uint32_t>(points.size());
-      points.push_back(s.points[i]);
-    }
-  }
-  s.points = std::move(points);
-  for (auto& t : s.triangles)
-    for (auto& v : t.v) v = index[v];
-  for (auto& g : s.segments)
-    for (auto& v : g.v) v = index[v];
-  for (auto& x : s.vertices) x.v = index[x.v];
+  diagram::drop_unused_points(s);
 }
 
 }  // namespace
@@ -237,6 +219,14 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
     st.failed_cell_solves += b.failed_cells;
   }
   if (filter.kind() == VoronoiFilter::kMedial) keep_inside_sheets(surface, filter, solver.tol());
+  st.grid_triangles = surface.triangles.size();
+  if (options.merge_planar_sheets) {
+    // Boundary runs straight within 1e-6 L: far below any tolerance a user asks, and above the
+    // facet angle tolerance's kinks (a facet's faces are coplanar within 1e-6).
+    const auto merged = diagram::merge_planar_sheets(surface, filter.sites(),
+                                                     1e-6 * scene_diagonal(filter.sites()));
+    st.planar_sheets = merged.sheets;
+  }
   st.cells = grid.cells().size();
   st.leaves = leaves.size();
   st.triangles = surface.triangles.size();
