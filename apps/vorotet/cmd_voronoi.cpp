@@ -59,6 +59,7 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
   j.value("filter", a.filter)
       .value("resolution", a.options.resolution)
       .value("max_depth", a.options.max_depth)
+      .value("tolerance", a.options.tolerance)
       .value("margin", a.options.margin);
   if (!a.domain.empty()) {
     j.begin_array("domain");
@@ -220,6 +221,10 @@ void register_voronoi(CLI::App& app, Global& g) {
                   "Domain box XMIN YMIN ZMIN XMAX YMAX ZMAX (overrides --margin); base cubes of "
                   "side (longest domain side) / N cover it from its min corner")
       ->expected(6);
+  sub->add_option("--tolerance", o.tolerance,
+                  "Sheets within T L of their bisectors, L = bbox diagonal: a canonical cell "
+                  "refines while a sheet triangle is farther (planar sheets never do)")
+      ->capture_default_str();
   sub->add_flag("--uniform", o.uniform,
                 "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
   sub->add_option("--threads", o.polygonize.threads, "Worker threads (0: all cores); same output")

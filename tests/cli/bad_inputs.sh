@@ -33,7 +33,8 @@ fi
 # vorotet voronoi: bad options exit 2 before any work and leave no output.
 cube="$data/good/cube.off"
 for args in "--filter bogus" "--resolution 0" "--resolution abc" "--max-depth 61" \
-            "--max-depth -1" "--margin -1" "--domain 1 2 3 0 0 0"; do
+            "--max-depth -1" "--margin -1" "--domain 1 2 3 0 0 0" "--tolerance 0" \
+            "--tolerance -1e-3" "--tolerance nan"; do
   # shellcheck disable=SC2086
   err="$("$vorotet" voronoi "$cube" $args -o "$tmp/v.ply" 2>&1)"
   code=$?

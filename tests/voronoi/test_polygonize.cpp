@@ -273,6 +273,53 @@ TEST(PolygonizeAnalytic, PointPlaneParaboloid) {
   EXPECT_LE(min_z, 0.57 / 2 + 0.05);
 }
 
+// The tolerance bounds a curved sheet's triangles, not only their corners: on a coarse grid
+// (resolution 3) the vertex-face paraboloid |x - v| = z of PointPlaneParaboloid is sampled at the
+// triangles' edge midpoints and centroids, and its first-order distance |f| / |grad f| (closed
+// form, f = |x - v| - z) must stay within the tolerance (1.5x: the estimate is first order;
+// tolerances are reachable only above the finest cells, here depth 12, about 4e-4 L).
+// With the tolerance off (1e9) the same grid is canonical on chords far off the sheet, so the
+// check can fail; planar sheets of the same scene gain no triangles from it.
+TEST(PolygonizeTolerance, CurvedSheetWithinTolerance) {
+  const std::vector<Vec3> V = {{-1.3, -1.1, 0},    {1.7, -0.9, 0},    {0.1, 1.9, 0},
+                               {0.13, 0.21, 0.57}, {0.45, 0.33, 1.1}, {0.02, 0.52, 1.05}};
+  auto deviation = [&](const Diagram& d) {
+    const SiteId v = 3, face = d.sites.triangle_sites(0)[6];
+    double worst = 0;
+    std::size_t n = 0;
+    for (const auto& t : d.surface.triangles) {
+      if (t.fallback || t.a != v || t.b != face) continue;
+      const Vec3& p0 = d.surface.points[t.v[0]].position;
+      const Vec3& p1 = d.surface.points[t.v[1]].position;
+      const Vec3& p2 = d.surface.points[t.v[2]].position;
+      for (const Vec3& x : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
+                            Vec3((p0 + p1 + p2) / 3.0)}) {
+        const Vec3 g = (x - V[3]).normalized() - Vec3(0, 0, 1);
+        worst = std::max(worst, std::abs((x - V[3]).norm() - x.z()) / g.norm());
+        ++n;
+      }
+    }
+    EXPECT_GT(n, 0u);
+    return worst / d.L();
+  };
+  double loose = 0;
+  for (double tol : {1e9, 1e-3, 5e-4}) {
+    SCOPED_TRACE("tolerance " + std::to_string(tol));
+    VoronoiOptions o = opts(VoronoiFilter::kAll, 3, 12);
+    o.tolerance = tol;
+    Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 4, 5}}), o);
+    expect_valid(d, d.check(), true);
+    const double dev = deviation(d);
+    std::cout << "[tolerance] " << tol << ": deviation " << dev << " L, " << stats_line(d) << "\n";
+    if (tol > 1) {
+      loose = dev;
+    } else {
+      EXPECT_LE(dev, 1.5 * tol);
+    }
+  }
+  EXPECT_GT(loose, 1e-3) << "the coarse grid's chords are within the tolerance already";
+}
+
 // Two thin triangles whose relevant edges lie on skew lines (the x axis and the line x = 0,
 // z = 1 in local coordinates, then rigidly moved). The edge-edge sheet is the hyperbolic
 // paraboloid z = (x^2 - y^2 + 1) / 2: every corner has equal distances to the two lines and

@@ -113,12 +113,18 @@ struct PolygonizeTolerances {
                             ///< distance to an element's boundary point that already solves it
 };
 
+/// Default of VoronoiOptions::tolerance, relative to L.
+inline constexpr double kDefaultSheetTolerance = 1e-3;
+
 /// Refinement predicate for TetGridOptions::refine: refine while the cell holds a kept pair and
 /// is not canonical (|L| != |V|, a flat facet's parts counted as one site, or an edge, face or
-/// cell point is missing, leaves its element or has another site of L nearer). Pure function of
-/// the cell view. `filter` must outlive it.
+/// cell point is missing, leaves its element or has another site of L nearer), or is canonical
+/// with a sheet triangle farther than `tolerance` L from its bisector (at its edge midpoints and
+/// centroid; planar sheets never refine for it). Pure function of the cell view. `filter` must
+/// outlive it.
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
-                                                        const PolygonizeTolerances& tol = {});
+                                                        const PolygonizeTolerances& tol = {},
+                                                        double tolerance = kDefaultSheetTolerance);
 
 /// Where a welded output point came from.
 enum class PointOrigin : std::uint8_t {
@@ -201,6 +207,9 @@ struct VoronoiOptions {
   VoronoiFilter filter = VoronoiFilter::kAll;
   int resolution = 16;         ///< base cubes along the longest domain axis
   int max_depth = 12;          ///< bisections below a base cube's Kuhn tetrahedra (3 per halving)
+  /// Relative to L: a canonical leaf refines while its sheet triangles are farther than this from
+  /// their bisectors (below max_depth); curved sheets follow it, planar ones never refine for it.
+  double tolerance = kDefaultSheetTolerance;
   double margin = 0.05;        ///< domain = bbox grown by margin * L (ignored when `domain` is set)
   Eigen::AlignedBox3d domain;  ///< empty: from margin
   /// Refine to max_depth everywhere (a uniform grid, the paper's non-adaptive setting).
@@ -210,7 +219,7 @@ struct VoronoiOptions {
 };
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk:
 /// resolution >= 1, max_depth in [0, 60], margin >= 0, domain empty or finite with min < max,
-/// threads >= 0, facet_angle_tolerance >= 0, tolerances.residual > 0 (all finite).
+/// threads >= 0, facet_angle_tolerance >= 0, tolerance > 0, tolerances.residual > 0 (all finite).
 Error check_options(const VoronoiOptions& options);
 /// check_options, then refuses a grid that would start with more than 2e9 cells (the root
 /// tetrahedra, or every leaf of a uniform grid), then the grid and polygonize.

@@ -95,15 +95,49 @@ void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol)
 
 }  // namespace
 
+namespace {
+
+// Largest distance from a canonical cell's sheet triangles to their bisectors, estimated at each
+// triangle's edge midpoints and centroid as |phi_a - phi_b| / |grad phi_a - grad phi_b| (the
+// first-order distance to the zero set; the triangles' corners are on it). Zero on planar
+// sheets up to rounding.
+double sheet_deviation(const CellAnalysis& cell, const Solver& solver) {
+  static thread_local std::vector<LocalTriangle> tris;
+  tris.clear();
+  cell.triangles(tris);
+  double worst = 0.0;
+  for (const LocalTriangle& t : tris) {
+    const Vec3& p0 = cell.point(t.v[0]).position;
+    const Vec3& p1 = cell.point(t.v[1]).position;
+    const Vec3& p2 = cell.point(t.v[2]).position;
+    for (const Vec3& x : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
+                          Vec3((p0 + p1 + p2) / 3.0)}) {
+      Vec3 ga, gb;
+      const double f = solver.phi(t.a, x, &ga) - solver.phi(t.b, x, &gb);
+      const double g = (ga - gb).norm();
+      worst = std::max(worst, g > 1e-3 ? std::abs(f) / g : std::abs(f) * 1e3);
+    }
+  }
+  return worst;
+}
+
+}  // namespace
+
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
-                                                        const PolygonizeTolerances& tol) {
-  const double abs_tol = tol.residual * scene_diagonal(filter.sites());
-  return [&filter, abs_tol](const CellView& v) {
+                                                        const PolygonizeTolerances& tol,
+                                                        double tolerance) {
+  const double L = scene_diagonal(filter.sites());
+  const double abs_tol = tol.residual * L;
+  const double sheet_tol = tolerance * L;
+  return [&filter, abs_tol, sheet_tol](const CellView& v) {
     if (v.labels.size() < 2 || !filter.keeps_any(v.labels)) return false;
     if (!filter.cell_may_hold(v)) return false;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
     CellAnalysis cell(solver, filter, v.corners, v.labels);
-    return !cell.corners_complete() || cell.solve() == CellStatus::kNotCanonical;
+    if (!cell.corners_complete()) return true;
+    const CellStatus status = cell.solve();
+    if (status == CellStatus::kNotCanonical) return true;
+    return status == CellStatus::kCanonical && sheet_deviation(cell, solver) > sheet_tol;
   };
 }
 
@@ -275,7 +309,7 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   if (options.uniform) {
     g.refine = [](const CellView&) { return true; };
   } else {
-    g.refine = voronoi_refinement(filter, options.polygonize.tolerances);
+    g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance);
   }
   const TetGrid grid(sites, g);
   const double seconds_grid = elapsed(t0);
@@ -319,6 +353,10 @@ Error check_options(const VoronoiOptions& o) {
   }
   if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
     return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
+  }
+  if (!(o.tolerance > 0.0) || !std::isfinite(o.tolerance)) {
+    return bad("tolerance must be a finite number > 0 (relative to the bbox diagonal L)" +
+               got(o.tolerance));
   }
   const double r = o.polygonize.tolerances.residual;
   if (!(r > 0.0) || !std::isfinite(r)) {
