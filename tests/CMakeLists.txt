@@ -53,6 +53,8 @@ vorotet_test(test_polygonize LABEL unit SOURCES voronoi/test_polygonize.cpp)
 # The in-cell model is internal to libvoronoi: its test reads the library's private headers.
 vorotet_test(test_cell_model LABEL unit SOURCES voronoi/test_cell_model.cpp)
 target_include_directories(test_cell_model PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
+vorotet_test(test_cell_analysis LABEL unit SOURCES voronoi/test_cell_analysis.cpp)
+target_include_directories(test_cell_analysis PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
 vorotet_test(test_equidistant LABEL unit SOURCES medial/test_equidistant.cpp)
 vorotet_test(test_mesh_validators LABEL unit SOURCES medial/test_mesh_validators.cpp LIBS CGAL::CGAL)
 vorotet_test(test_offset LABEL unit SOURCES medial/test_offset.cpp)

@@ -827,7 +827,7 @@ std::pair<double, double> planar_interior_errors(const Diagram& d, std::size_t* 
 // Merging keeps each sheet's region (the area of every pair, fallback triangles included, is
 // the grid's to 1e-9), every validator passes, the insides of the merged triangles are on their
 // bisectors with no site nearer, no point is left unused, and planar sheets need far fewer
-// triangles (the L bracket's medial axis is planar sheets: 263,005 triangles unmerged at
+// triangles (the L bracket's medial axis is planar sheets: 248,098 triangles unmerged at
 // commit time). Fails if a region is retriangulated past its boundary, a boundary run is
 // simplified in one sheet and not in its neighbour (a crack the watertightness check sees), or a
 // kept point is moved.

@@ -10,7 +10,7 @@ namespace voronoi::diagram {
 CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
                            const std::array<const Corner*, 4>& corners,
                            std::span<const SiteId> labels, ElementCache* cache)
-    : solver_(solver.scoped(labels)), filter_(filter), cache_(cache) {
+    : solver_(solver.scoped(labels)), filter_(filter), labels_(labels), cache_(cache) {
   // Canonical corner order: ascending keys, so shared elements compute the same bits.
   std::array<int, 4> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(),
@@ -20,19 +20,23 @@ CellAnalysis::CellAnalysis(const Solver& solver, const PairFilter& filter,
     lab_[i] = filter.carriers().representative(c_[i]->site);
     if (std::find(V_.begin(), V_.begin() + nV_, lab_[i]) == V_.begin() + nV_) V_[nV_++] = lab_[i];
   }
-  corners_complete_ = true;
+  // The extra sites (up to one past kMaxExtras: then extras_dominated gives up).
   for (SiteId s : labels) {
     const SiteId r = filter.carriers().representative(s);
     if (!filter.flat(s) && std::find(V_.begin(), V_.begin() + nV_, r) == V_.begin() + nV_) {
-      corners_complete_ = false;
-      break;
+      if (ne_ == kMaxExtras) {
+        ++ne_;
+        break;
+      }
+      extras_[ne_++] = s;
     }
   }
+  corners_complete_ = ne_ == 0;
 }
 
 CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {
   if (nV_ < 2 || !any_kept_pair()) return CellStatus::kNoSurface;
-  bool ok = corners_complete_;
+  bool ok = true;
   for (int i = 0; i < 4; ++i) {
     CellPoint& p = pt_[kCornerBase + i];
     p.key.dim = 0;
@@ -62,7 +66,105 @@ CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {
     if (!pt_[kCellIndex].exact && failed_cells) ++*failed_cells;
     ok = ok && pt_[kCellIndex].valid;
   }
+  if (ok && !corners_complete_) ok = extras_dominated();
   return ok ? CellStatus::kCanonical : CellStatus::kNotCanonical;
+}
+
+bool CellAnalysis::extras_may_be_dominated() const {
+  if (corners_complete_) return true;
+  if (ne_ > kMaxExtras) return false;
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) centre += 0.25 * c_[i]->position;
+  for (int x = 0; x < ne_; ++x) {
+    const Vec3 foot = solver_.sites().closest_point(extras_[x], centre);
+    const double d0 = (centre - foot).norm();
+    if (!(d0 > solver_.tol())) return false;
+    const Vec3 g = (centre - foot) / d0;
+    for (int i = 0; i < 4; ++i) {
+      const double lower = d0 + g.dot(c_[i]->position - centre);
+      if (!(std::sqrt(c_[i]->sq_distance) < lower - solver_.tol())) return false;
+    }
+  }
+  return true;
+}
+
+bool CellAnalysis::extras_dominated() const {
+  if (corners_complete_) return true;
+  const SiteSet& sites = solver_.sites();
+  const Carriers& carriers = filter_.carriers();
+  if (ne_ > kMaxExtras) return false;
+  auto pos = [&](int idx) -> const Vec3& {
+    return idx < 4 ? c_[idx]->position : pt_[idx].position;
+  };
+  // The vertices of each corner label's piece.
+  std::array<std::array<int, 15>, 4> piece;
+  std::array<int, 4> np{};
+  for (int k = 0; k < nV_; ++k) {
+    const SiteId S = V_[k];
+    for (int i = 0; i < 4; ++i) {
+      if (lab_[i] == S) piece[k][np[k]++] = kCornerBase + i;
+    }
+    if (nV_ < 2) continue;
+    for (int e = 0; e < 6; ++e) {
+      const int i = kEdges[e][0], j = kEdges[e][1];
+      if (lab_[i] != lab_[j] && (lab_[i] == S || lab_[j] == S)) piece[k][np[k]++] = kEdgeBase + e;
+    }
+    for (int f = 0; f < 4; ++f) {
+      const int* fc = kFaces[f];
+      const SiteId a = lab_[fc[0]], b = lab_[fc[1]], c = lab_[fc[2]];
+      if (a != b && a != c && b != c && (a == S || b == S || c == S)) {
+        piece[k][np[k]++] = kFaceBase + f;
+      }
+    }
+    if (nV_ == 4) piece[k][np[k]++] = kCellIndex;
+  }
+  // Per corner label, the closed sites whose distance bounds d_S from above and is convex: S,
+  // or for a facet of several faces each of its faces among the labels.
+  std::array<std::array<double, 15>, 48> upper;  // [candidate][vertex of its piece]
+  std::array<int, 48> owner;
+  int nc = 0;
+  auto add_candidate = [&](int k, SiteId f) {
+    if (nc == 48) return;
+    owner[nc] = k;
+    for (int v = 0; v < np[k]; ++v)
+      upper[nc][v] = std::sqrt(sites.squared_distance(f, pos(piece[k][v])));
+    ++nc;
+  };
+  for (int k = 0; k < nV_; ++k) {
+    const SiteId S = V_[k];
+    if (sites.kind(S) == SiteKind::kFace && carriers.facet_of(S).size() > 1) {
+      for (SiteId s : labels_) {
+        if (sites.kind(s) == SiteKind::kFace && carriers.representative(s) == S)
+          add_candidate(k, s);
+      }
+    } else {
+      add_candidate(k, S);
+    }
+  }
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) centre += 0.25 * c_[i]->position;
+  const double tol = solver_.tol();
+  for (int x = 0; x < ne_; ++x) {
+    const SiteId t = extras_[x];
+    // Tangent plane of d_t at the centre: d_t(x) >= d0 + g.(x - centre).
+    const Vec3 foot = sites.closest_point(t, centre);
+    const double d0 = (centre - foot).norm();
+    if (!(d0 > tol)) return false;
+    const Vec3 g = (centre - foot) / d0;
+    for (int k = 0; k < nV_; ++k) {
+      bool out = false;
+      for (int q = 0; q < nc && !out; ++q) {
+        if (owner[q] != k) continue;
+        out = true;
+        for (int v = 0; v < np[k] && out; ++v) {
+          const double lower = d0 + g.dot(pos(piece[k][v]) - centre);
+          out = upper[q][v] < lower - tol;
+        }
+      }
+      if (!out) return false;
+    }
+  }
+  return true;
 }
 
 void CellAnalysis::triangles(std::vector<LocalTriangle>& out) const {

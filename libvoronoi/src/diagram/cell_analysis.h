@@ -60,6 +60,21 @@ class CellAnalysis {
   bool corners_complete() const { return corners_complete_; }
   SiteId corner_label(int i) const { return lab_[i]; }
 
+  /// True when no site of the label set beyond the corner labels (counted as in
+  /// corners_complete) is nearest anywhere in the cell, proved piece by piece: the cell is cut
+  /// by the points the corner labels call for into one piece per corner label S (marching
+  /// tetrahedra), each inside the convex hull of its vertices; an extra site t is out when, at
+  /// every vertex of every piece, the distance to S (to one closed face of S's facet: convex) is
+  /// below the tangent plane of t's distance at the cell's centre (a lower bound of it, by
+  /// convexity). Needs the cell's points (after solve) when there are two or more corner labels.
+  bool extras_dominated() const;
+  /// A necessary condition for extras_dominated that needs only the corners: at most
+  /// kMaxExtras extra sites, each above the distance of every corner by its tangent bound. False
+  /// means the cell cannot become canonical however its points come out, so the refinement
+  /// predicate need not solve them (solving such cells only to refine them cost the CAD parts
+  /// 14% of their time for 0.4% fewer fallback cells).
+  bool extras_may_be_dominated() const;
+
   bool any_kept_pair() const {
     for (int i = 0; i < nV_; ++i) {
       for (int j = i + 1; j < nV_; ++j) {
@@ -149,12 +164,16 @@ class CellAnalysis {
 
   const Solver solver_;  // scoped to the cell's labels
   const PairFilter& filter_;
+  std::span<const SiteId> labels_;
   ElementCache* cache_;
   std::array<const Corner*, 4> c_;
   std::array<SiteId, 4> lab_{};
   std::array<SiteId, 4> V_{kNoSite, kNoSite, kNoSite, kNoSite};
   int nV_ = 0;
   bool corners_complete_ = false;
+  static constexpr int kMaxExtras = 2;
+  std::array<SiteId, kMaxExtras> extras_{};
+  int ne_ = 0;  // kMaxExtras + 1: more
   std::array<CellPoint, 15> pt_{};
 };
 

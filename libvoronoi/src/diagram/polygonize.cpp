@@ -134,10 +134,15 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
     if (!filter.cell_may_hold(v)) return false;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
     CellAnalysis cell(solver, filter, v.corners, v.labels);
-    if (!cell.corners_complete()) return true;
+    if (!cell.extras_may_be_dominated()) return true;
     const CellStatus status = cell.solve();
     if (status == CellStatus::kNotCanonical) return true;
-    return status == CellStatus::kCanonical && sheet_deviation(cell, solver) > sheet_tol;
+    if (status == CellStatus::kNoSurface) {
+      // No kept pair among the corner labels: a hidden one refines, unless one label is all
+      // the cell holds (extras_dominated needs the points of two or more).
+      return !cell.corners_complete() && !(cell.distinct() == 1 && cell.extras_dominated());
+    }
+    return sheet_deviation(cell, solver) > sheet_tol;
   };
 }
 
