@@ -5,6 +5,7 @@ option(VOROTET_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOROTET_BUILD_BENCH "Build the benchmark programs (need OpenVDB, Embree)" ON)
 option(VOROTET_BUILD_APPS "Build the vorotet command-line program" ON)
 option(VOROTET_SANITIZE "Build every Vorotet target with ASan+UBSan" OFF)
+option(VOROTET_BUILD_PYTHON "Build the Python module vorotet (pybind11, python3-numpy)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -30,8 +31,12 @@ if(VOROTET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Exported package: find_package(vorotet) gives vorotet::voronoi and vorotet::medial.
 include(GNUInstallDirs)
+if(VOROTET_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
+# Exported package: find_package(vorotet) gives vorotet::voronoi and vorotet::medial.
 include(CMakePackageConfigHelpers)
 install(TARGETS voronoi medial EXPORT vorotetTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -11,6 +11,7 @@ packages=(
   libopenmesh-dev libtet1.5-dev libtbb-dev libeigen3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-dev libembree-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -21,11 +21,15 @@ cmake -S tests/install -B "$prefix/consumer" -DCMAKE_PREFIX_PATH="$prefix/instal
   -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$prefix/consumer" -j"$(nproc)" >/dev/null
 "$prefix/consumer/consumer" data/l_bracket.off
+# The Python module, imported from the prefix alone (docs/python.md).
+(cd "$prefix" && PYTHONPATH="$prefix/install/lib/python3/dist-packages" /usr/bin/python3 -c \
+  "import vorotet; V, F, name = vorotet.load('$here/data/l_bracket.off')[0]
+print('python: vorotet', vorotet.__version__, name, vorotet.info(V, F)['triangles'], 'triangles')")
 
 echo "== ASan+UBSan build and tests"
 # -g1 (line tables only: file and line in every report) builds the CGAL-heavy translation units
 # 17% faster than -g (solid_union.cpp: 229 -> 190 s here); the code is the same -O2 code.
-bash scripts/build.sh build-asan -DVOROTET_SANITIZE=ON -DVOROTET_BUILD_TESTS=ON -DVOROTET_BUILD_BENCH=OFF -DVOROTET_BUILD_APPS=OFF \
+bash scripts/build.sh build-asan -DVOROTET_SANITIZE=ON -DVOROTET_BUILD_TESTS=ON -DVOROTET_BUILD_BENCH=OFF -DVOROTET_BUILD_APPS=OFF -DVOROTET_BUILD_PYTHON=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan -L 'unit|regression' --output-on-failure -j"$(nproc)" --timeout 1800

@@ -16,7 +16,7 @@ struct DistanceArgs {
   SceneInput input;
   int resolution = 0;
   double spacing = 0.0;
-  double margin = 0.05;
+  double margin = voronoi::kDefaultGridMargin;
   bool signed_field = false;
   double band = 0.0;
   bool closest_site = false;

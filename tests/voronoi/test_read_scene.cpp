@@ -1107,6 +1107,102 @@ TEST(Status, MakeErrorPlacesTheError) {
   EXPECT_FALSE(voronoi::is_input_error(plain.status));
 }
 
+// ---------------------------------------------------------------------------------------------
+// read_scene_from_arrays: the Python module's (V, F) pairs.
+
+// The arrays of one object of a scene: its vertices (a contiguous range) and local triangles.
+struct ObjectArrays {
+  std::vector<double> xyz;
+  std::vector<std::int64_t> tri;
+};
+ObjectArrays object_arrays(const Scene& s, std::size_t o) {
+  const voronoi::Object& obj = s.objects[o];
+  std::uint32_t lo = UINT32_MAX, hi = 0;
+  for (std::uint32_t t = obj.first_triangle; t < obj.first_triangle + obj.triangle_count; ++t) {
+    for (std::uint32_t v : s.triangles[t]) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  ObjectArrays a;
+  for (std::uint32_t v = lo; v <= hi; ++v) {
+    for (int k = 0; k < 3; ++k) a.xyz.push_back(s.vertices[v][k]);
+  }
+  for (std::uint32_t t = obj.first_triangle; t < obj.first_triangle + obj.triangle_count; ++t) {
+    for (std::uint32_t v : s.triangles[t]) a.tri.push_back(std::int64_t(v) - lo);
+  }
+  return a;
+}
+
+TEST(ReadSceneArrays, ObjectsOfAFileGiveBackTheSameScene) {
+  // Two OBJ groups (two objects), welded duplicates and an unused vertex in the file.
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 1 0 0\nv 5 5 5\ng a\nf 1 2 3\nf 1 3 4\n"
+      "f 1 4 5\nf 2 4 3\ng b\nf 1 2 3 4\n";
+  const ReadResult file = read_mem("two.obj", obj);
+  ASSERT_TRUE(file.error.ok()) << file.error.describe();
+  ASSERT_EQ(file.scene.objects.size(), 2u);
+  std::vector<ObjectArrays> arrays;
+  std::vector<voronoi::MeshArrays> meshes;
+  for (std::size_t o = 0; o < 2; ++o) arrays.push_back(object_arrays(file.scene, o));
+  for (std::size_t o = 0; o < 2; ++o) {
+    meshes.push_back({file.scene.objects[o].name, arrays[o].xyz, arrays[o].tri});
+  }
+  const ReadResult back = voronoi::read_scene_from_arrays(meshes);
+  ASSERT_TRUE(back.error.ok()) << back.error.describe();
+  expect_valid_scene(back.scene);
+  EXPECT_TRUE(same_scene(back.scene, file.scene));
+  EXPECT_EQ(back.scene.triangle_object, file.scene.triangle_object);
+  ASSERT_EQ(back.scene.objects.size(), 2u);
+  EXPECT_EQ(back.scene.objects[1].name, "b");
+  EXPECT_EQ(back.scene.files, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(back.scene.describe_triangle(5), "b: face 1");
+  EXPECT_EQ(back.stats.welded_vertices, 0u);
+
+  // Arrays weld and drop unused vertices as a file does: the same soup as an OFF file and as
+  // arrays gives one scene.
+  const std::vector<double> xyz{0, 0, 0, 1, 0, 0, 0, 1, 0, -0.0, 0, 0, 9, 9, 9, 0, 0, 1};
+  const std::vector<std::int64_t> tri{0, 1, 2, 3, 2, 5, 1, 5, 2, 0, 5, 1};
+  const ReadResult off = read_mem("s.off",
+                                  "OFF\n6 4 0\n0 0 0\n1 0 0\n0 1 0\n-0.0 0 0\n9 9 9\n0 0 1\n"
+                                  "3 0 1 2\n3 3 2 5\n3 1 5 2\n3 0 5 1\n");
+  const voronoi::MeshArrays soup[1] = {{"s", xyz, tri}};
+  const ReadResult arr = voronoi::read_scene_from_arrays(soup);
+  ASSERT_TRUE(off.error.ok() && arr.error.ok()) << arr.error.describe();
+  EXPECT_TRUE(same_scene(arr.scene, off.scene));
+  EXPECT_EQ(arr.stats.welded_vertices, 1u);
+  EXPECT_EQ(arr.stats.unreferenced_vertices, 1u);
+  EXPECT_EQ(arr.scene.vertices.size(), 4u);
+}
+
+TEST(ReadSceneArrays, BadArraysNameTheVertexOrTriangle) {
+  const std::vector<double> xyz{0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::vector<std::int64_t> tri{0, 1, 2, 2, 1, 0};
+  auto read = [](std::vector<double> v, std::vector<std::int64_t> t) {
+    const voronoi::MeshArrays m[1] = {{"m", v, t}};
+    return voronoi::read_scene_from_arrays(m).error;
+  };
+  EXPECT_TRUE(read(xyz, tri).ok());
+  std::vector<double> nan = xyz;
+  nan[7] = std::numeric_limits<double>::quiet_NaN();
+  voronoi::Error e = read(nan, tri);
+  EXPECT_EQ(e.status, Status::kNonFiniteCoordinate);
+  EXPECT_EQ(e.describe(), "m: vertex 2: non-finite coordinate nan (non-finite-coordinate)");
+  std::vector<std::int64_t> out = tri;
+  out[4] = 3;
+  e = read(xyz, out);
+  EXPECT_EQ(e.describe(), "m: face 1: index 3 out of range [0, 3) (bad-index)");
+  out[4] = -1;
+  EXPECT_EQ(read(xyz, out).status, Status::kBadIndex);
+  EXPECT_EQ(read(xyz, {0, 1}).status, Status::kBadCount);
+  EXPECT_EQ(read({0, 0}, tri).status, Status::kBadCount);
+  EXPECT_EQ(read(xyz, {}).status, Status::kNoTriangles);
+  EXPECT_EQ(read({}, tri).status, Status::kBadIndex);
+  EXPECT_EQ(voronoi::read_scene_from_arrays({}).error.status, Status::kInvalidArgument);
+  // Any mesh without triangles fails the whole read, even when another has some.
+  const voronoi::MeshArrays two[2] = {{"a", xyz, tri}, {"b", xyz, {}}};
+  e = voronoi::read_scene_from_arrays(two).error;
+  EXPECT_EQ(e.status, Status::kNoTriangles);
+  EXPECT_EQ(e.file, "b");
+}
+
 // No exception leaves an entry point: no_throw turns it into kInternal naming it.
 TEST(Status, NoThrowTurnsExceptionsIntoInternalErrors) {
   struct Result {

@@ -21,6 +21,9 @@ struct GridSpec {
   Vec3 point(int i, int j, int k) const { return origin + spacing * Vec3(i, j, k); }
 };
 
+/// The usual margin of grid_for (relative to L): `vorotet distance`'s and the Python module's.
+inline constexpr double kDefaultGridMargin = 0.05;
+
 /// Grid over the scene bbox grown by margin * L on every side, with `resolution` samples along
 /// its longest axis (>= 2) or, when spacing > 0, that spacing. Returns dims {0,0,0} on bad input.
 GridSpec grid_for(const Scene& scene, int resolution, double spacing, double margin);

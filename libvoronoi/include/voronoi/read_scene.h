@@ -51,4 +51,22 @@ ReadResult read_scene(std::span<const std::string> paths, const ReadOptions& opt
 ReadResult read_scene_from_memory(const std::string& name, std::string_view bytes,
                                   const ReadOptions& options = {});
 
+/// One triangle mesh held in arrays (the Python module's (V, F) pair), for read_scene_from_arrays.
+struct MeshArrays {
+  std::string name;                         ///< the object's name, and its "file" in messages
+  std::span<const double> vertices;         ///< #V * 3 coordinates: x, y, z of each vertex
+  std::span<const std::int64_t> triangles;  ///< #T * 3 0-based vertex indices, 3 per triangle
+};
+
+/// Same as read_scene for meshes already in memory: each mesh is one object (and one entry of
+/// Scene::files, named after it), checked as strictly as a file (every coordinate finite, every
+/// index in [0, #V), at least one triangle per mesh), then welded per object and stripped of
+/// unreferenced vertices exactly as read_scene does. So the arrays of a scene's objects give
+/// back the same vertices and triangles. Triangles are "face K" of their mesh in messages.
+/// Returns kInvalidArgument (no mesh, bad options), kBadCount (an array size not a multiple of
+/// 3, or more than 2^32 - 1 elements), kNonFiniteCoordinate (naming the vertex), kBadIndex
+/// (naming the triangle), kNoTriangles (naming the mesh), or kOk. Cost: linear in the sizes.
+ReadResult read_scene_from_arrays(std::span<const MeshArrays> meshes,
+                                  const ReadOptions& options = {});
+
 }  // namespace voronoi

@@ -2,6 +2,7 @@
 // and assembles the Scene. See docs/input-formats.md.
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -227,22 +228,17 @@ ReadResult fail(Error e, ReadStats stats = {}) {
   return r;
 }
 
-// The shared back end: `load` gives the bytes of file i.
-template <typename Load>
-ReadResult read_all(std::span<const std::string> names, const ReadOptions& options, Load load) {
+// The shared back end: `to_raw(i, raw)` parses input i into `raw`.
+template <typename ToRaw>
+ReadResult read_all(std::span<const std::string> names, const ReadOptions& options, ToRaw to_raw) {
   if (Error e = validate(options); !e.ok()) return fail(std::move(e));
   if (names.empty()) return fail(make_error(Status::kInvalidArgument, "", 0, "no input files"));
   ReadResult result;
   SceneBuilder builder(result.scene, result.stats, options.weld_tolerance);
-  std::string storage;
   for (std::size_t i = 0; i < names.size(); ++i) {
     const std::string& name = names[i];
-    std::string_view bytes;
-    if (format_of(name) != Format::kUnknown) {
-      if (Error e = load(i, storage, bytes); !e.ok()) return fail(std::move(e), result.stats);
-    }
     RawFile raw;
-    if (Error e = parse(name, bytes, raw); !e.ok()) return fail(std::move(e), result.stats);
+    if (Error e = to_raw(i, raw); !e.ok()) return fail(std::move(e), result.stats);
     result.scene.files.push_back(name);
     if (Error e = builder.add_file(static_cast<std::uint32_t>(i), name, raw); !e.ok()) {
       return fail(std::move(e), result.stats);
@@ -258,16 +254,76 @@ ReadResult read_all(std::span<const std::string> names, const ReadOptions& optio
   return result;
 }
 
+// A file's bytes from `load(i, storage, bytes)`, then its parser.
+template <typename Load>
+ReadResult read_files(std::span<const std::string> names, const ReadOptions& options, Load load) {
+  std::string storage;
+  return read_all(names, options, [&](std::size_t i, RawFile& raw) {
+    std::string_view bytes;
+    if (format_of(names[i]) != Format::kUnknown) {
+      if (Error e = load(i, storage, bytes); !e.ok()) return e;
+    }
+    return parse(names[i], bytes, raw);
+  });
+}
+
+// One mesh of arrays as a parsed file, checked as a parser checks its file.
+Error raw_from_arrays(const MeshArrays& mesh, RawFile& raw) {
+  const std::string& name = mesh.name;
+  if (mesh.vertices.size() % 3 != 0 || mesh.triangles.size() % 3 != 0) {
+    return make_error(Status::kBadCount, name, 0,
+                      "the vertex and triangle arrays must hold 3 numbers per element, got " +
+                          std::to_string(mesh.vertices.size()) + " and " +
+                          std::to_string(mesh.triangles.size()));
+  }
+  const std::size_t nv = mesh.vertices.size() / 3;
+  const std::size_t nt = mesh.triangles.size() / 3;
+  if (nv >= UINT32_MAX || nt >= UINT32_MAX) {
+    return make_error(Status::kBadCount, name, 0, "more than 2^32 - 1 vertices or triangles");
+  }
+  if (nt == 0) return make_error(Status::kNoTriangles, name, 0, "the mesh has no triangles");
+  raw.vertices.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = mesh.vertices[3 * i + k];
+      if (!std::isfinite(x)) {
+        return make_error(Status::kNonFiniteCoordinate, name, 0,
+                          "non-finite coordinate " + std::to_string(x), std::int64_t(i), "vertex");
+      }
+      raw.vertices[i][k] = x;
+    }
+  }
+  RawObject object;
+  object.name = name;
+  object.corners.reserve(3 * nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t v = mesh.triangles[3 * t + k];
+      if (v < 0 || static_cast<std::uint64_t>(v) >= nv) {
+        return make_error(
+            Status::kBadIndex, name, 0,
+            "index " + std::to_string(v) + " out of range [0, " + std::to_string(nv) + ")",
+            std::int64_t(t), "face");
+      }
+      object.corners.push_back(static_cast<std::uint32_t>(v));
+    }
+    object.add_face_end(std::int64_t(t), 0);
+  }
+  raw.objects.push_back(std::move(object));
+  raw.raw_faces = nt;
+  return {};
+}
+
 }  // namespace
 
 ReadResult read_scene(std::span<const std::string> paths, const ReadOptions& options) {
   return no_throw<ReadResult>([&] {
-    return read_all(paths, options,
-                    [&](std::size_t i, std::string& storage, std::string_view& out) {
-                      Error e = load_file(paths[i], storage);
-                      out = storage;
-                      return e;
-                    });
+    return read_files(paths, options,
+                      [&](std::size_t i, std::string& storage, std::string_view& out) {
+                        Error e = load_file(paths[i], storage);
+                        out = storage;
+                        return e;
+                      });
   });
 }
 
@@ -275,11 +331,20 @@ ReadResult read_scene_from_memory(const std::string& name, std::string_view byte
                                   const ReadOptions& options) {
   return no_throw<ReadResult>([&] {
     const std::string names[1] = {name};
-    return read_all(std::span<const std::string>(names, 1), options,
-                    [&](std::size_t, std::string&, std::string_view& out) {
-                      out = bytes;
-                      return Error{};
-                    });
+    return read_files(std::span<const std::string>(names, 1), options,
+                      [&](std::size_t, std::string&, std::string_view& out) {
+                        out = bytes;
+                        return Error{};
+                      });
+  });
+}
+
+ReadResult read_scene_from_arrays(std::span<const MeshArrays> meshes, const ReadOptions& options) {
+  return no_throw<ReadResult>([&] {
+    std::vector<std::string> names;
+    for (const MeshArrays& m : meshes) names.push_back(m.name);
+    return read_all(names, options,
+                    [&](std::size_t i, RawFile& raw) { return raw_from_arrays(meshes[i], raw); });
   });
 }
 
