@@ -29,23 +29,22 @@ std::string shape_of(const py::array& a) {
 }
 
 // `h` as an array of `columns` columns of numbers (integers only when `integers`), converted to
-// a C-contiguous array of T.
+// a C-contiguous array of T. Errors name `where` (the mesh) and `what` (the argument).
 template <typename T>
 py::array_t<T, py::array::c_style | py::array::forcecast> table(py::handle h, py::ssize_t columns,
                                                                 bool integers,
+                                                                const std::string& where,
                                                                 const std::string& what) {
   const py::array a = py::array::ensure(h);
-  const std::string want = "(k, " + std::to_string(columns) + ") array of " +
+  const std::string want = what + " must be a (k, " + std::to_string(columns) + ") array of " +
                            (integers ? std::string("integers") : std::string("numbers"));
-  if (!a)
-    bad_argument(what, "must be an " + want + ", got a " + std::string(py::str(h.get_type())));
+  if (!a) bad_argument(where, want + ", got a " + std::string(py::str(h.get_type())));
   if (a.ndim() != 2 || a.shape(1) != columns) {
-    bad_argument(what, "must be an " + want + ", got shape " + shape_of(a));
+    bad_argument(where, want + ", got shape " + shape_of(a));
   }
   const char kind = a.dtype().kind();
-  const bool ok = kind == 'i' || kind == 'u' || (!integers && kind == 'f');
-  if (!ok) {
-    bad_argument(what, "must be an " + want + ", got dtype " + std::string(py::str(a.dtype())));
+  if (!(kind == 'i' || kind == 'u' || (!integers && kind == 'f'))) {
+    bad_argument(where, want + ", got dtype " + std::string(py::str(a.dtype())));
   }
   return py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
 }
@@ -53,8 +52,8 @@ py::array_t<T, py::array::c_style | py::array::forcecast> table(py::handle h, py
 }  // namespace
 
 voronoi::ReadResult scene_of(py::handle V, py::handle F, const std::string& name) {
-  const auto v = table<double>(V, 3, false, name + ": V");
-  const auto f = table<std::int64_t>(F, 3, true, name + ": F");
+  const auto v = table<double>(V, 3, false, name, "V");
+  const auto f = table<std::int64_t>(F, 3, true, name, "F");
   const voronoi::MeshArrays mesh{name,
                                  {v.data(), static_cast<std::size_t>(v.size())},
                                  {f.data(), static_cast<std::size_t>(f.size())}};
@@ -86,8 +85,8 @@ voronoi::ReadResult scene_of(py::handle objects) {
       if (!py::isinstance<py::str>(t[2])) bad_argument(where, "the name must be a str");
       name = t[2].cast<std::string>();
     }
-    vs.push_back(table<double>(t[0], 3, false, name + ": V"));
-    fs.push_back(table<std::int64_t>(t[1], 3, true, name + ": F"));
+    vs.push_back(table<double>(t[0], 3, false, name, "V"));
+    fs.push_back(table<std::int64_t>(t[1], 3, true, name, "F"));
     meshes.push_back({name,
                       {vs.back().data(), static_cast<std::size_t>(vs.back().size())},
                       {fs.back().data(), static_cast<std::size_t>(fs.back().size())}});
@@ -98,7 +97,7 @@ voronoi::ReadResult scene_of(py::handle objects) {
 }
 
 std::vector<voronoi::Vec3> points_of(py::handle points, const std::string& what) {
-  const auto p = table<double>(points, 3, false, what);
+  const auto p = table<double>(points, 3, false, what, what);
   std::vector<voronoi::Vec3> out(static_cast<std::size_t>(p.shape(0)));
   for (std::size_t i = 0; i < out.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
