@@ -4,13 +4,17 @@
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()
-find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 REQUIRED CONFIG)
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG)
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(FATAL_ERROR "The Python module needs python3-dev and pybind11-dev (scripts/setup.sh "
+                      "installs them); configure with -DVOROTET_BUILD_PYTHON=OFF to go without it")
+endif()
 
 # No CGAL header in any of these files (each would cost ~20 s to compile). NO_EXTRAS: no LTO
 # (pybind11's default, a serial link-time recompile of the whole module) and no strip.
-pybind11_add_module(vorotet_python MODULE NO_EXTRAS vorotet_module.cpp convert.cpp bind_queries.cpp
-                    bind_jobs.cpp)
+pybind11_add_module(vorotet_python MODULE NO_EXTRAS vorotet_module.cpp convert.cpp
+                    bind_queries.cpp bind_jobs.cpp)
 vorotet_target_defaults(vorotet_python)
 set_target_properties(vorotet_python PROPERTIES OUTPUT_NAME vorotet
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -29,6 +33,8 @@ if(VOROTET_BUILD_TESTS AND TARGET vorotet)
            COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES LABELS unit ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};VOROTET_CLI=$<TARGET_FILE:vorotet>;VOROTET_DATA=${PROJECT_SOURCE_DIR}/data;VOROTET_DOCS=${PROJECT_SOURCE_DIR}/docs")
+  set(environment PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR} PYTHONDONTWRITEBYTECODE=1
+      VOROTET_CLI=$<TARGET_FILE:vorotet> VOROTET_DATA=${PROJECT_SOURCE_DIR}/data
+      VOROTET_DOCS=${PROJECT_SOURCE_DIR}/docs)
+  set_tests_properties(python.pytest PROPERTIES LABELS unit ENVIRONMENT "${environment}")
 endif()

@@ -133,7 +133,11 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   opt.margin = margin;
   if (!domain.is_none()) {
     std::vector<double> box;
-    for (py::handle x : domain) box.push_back(x.cast<double>());
+    try {
+      for (py::handle x : domain) box.push_back(x.cast<double>());
+    } catch (const py::cast_error&) {
+      box.clear();
+    }
     if (box.size() != 6) bad_argument("domain", "wants six numbers XMIN YMIN ZMIN XMAX YMAX ZMAX");
     opt.domain = Eigen::AlignedBox3d(voronoi::Vec3(box[0], box[1], box[2]),
                                      voronoi::Vec3(box[3], box[4], box[5]));

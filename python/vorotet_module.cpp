@@ -27,7 +27,11 @@ void register_error(py::module_& m) {
       if (p) std::rethrow_exception(p);
     } catch (const vorotet_python::LibraryError& e) {
       const voronoi::Error& err = e.error;
-      py::object instance = py::handle(error_type)(err.describe());
+      // An error of the options names no input: no "<input>: " before the sentence.
+      std::string text = err.describe();
+      const std::string unnamed = "<input>: ";
+      if (err.file.empty() && text.starts_with(unnamed)) text.erase(0, unnamed.size());
+      py::object instance = py::handle(error_type)(text);
       instance.attr("status") = std::string(voronoi::to_string(err.status));
       instance.attr("file") = err.file;
       instance.attr("line") = err.line;

@@ -19,3 +19,4 @@ echo "  $here/out/l_bracket_offset_out.ply  (vorotet offset --distance 2%: outwa
 echo "  $here/out/l_bracket_offset_in.ply   (vorotet offset --distance=-2%: inward offset)"
 echo "  $here/out/offset_out.json, offset_in.json  (counts and timings)"
 echo "  $here/out/info.json  (vorotet info: counts, bbox, defects)"
+echo "python: PYTHONPATH=$here/build/python python3 -c 'import vorotet'  (docs/python.md)"

@@ -122,6 +122,9 @@ def test_distance_field_is_the_cli_nrrd(cli, bracket, tmp_path, signed):
     assert got.dtype == np.float32 and got.shape == values.shape
     assert np.array_equal(got, values)
     assert np.array_equal(got_origin, origin) and got_spacing == spacing
+    one_thread = vorotet.distance_field(vorotet.load(bracket), resolution=24, signed=signed,
+                                        threads=1)[0]
+    assert np.array_equal(one_thread, values)
 
 
 def test_distance_field_of_a_cube_is_the_analytic_one():
