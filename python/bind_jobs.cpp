@@ -1,5 +1,6 @@
 // vorotet.offset, shell, voronoi, convex_medial_axis: each does what its `vorotet` subcommand
-// does (apps/vorotet/cmd_*.cpp), returning the arrays the CLI writes.
+// does (apps/vorotet/cmd_*.cpp), returning the arrays the CLI writes; equidistant (no
+// subcommand yet) the mesh of medial::equidistant_mesh.
 #include <optional>
 #include <string>
 #include <vector>
@@ -7,6 +8,7 @@
 #include "bindings.h"
 #include "convert.h"
 #include "medial/convex_medial_axis.h"
+#include "medial/equidistant.h"
 #include "medial/mesh.h"
 #include "medial/offset.h"
 #include "voronoi/defects.h"
@@ -118,16 +120,12 @@ py::object offset_or_shell(ReadResult rr, double length, bool relative, double t
   return offset_job(std::move(rr), length, relative, kShell, o);
 }
 
-py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution, int max_depth,
-                       double margin, py::object domain, bool uniform, int threads,
-                       double facet_angle_tolerance) {
-  const std::optional<voronoi::VoronoiFilter> kind = voronoi::parse_voronoi_filter(filter);
-  if (!kind) {
-    bad_argument("filter", "unknown filter '" + filter +
-                               "': use all, faces, non-incident, medial or objects");
-  }
+// The options of voronoi and equidistant as keyword arguments, checked.
+voronoi::VoronoiOptions voronoi_options(voronoi::VoronoiFilter filter, int resolution,
+                                        int max_depth, double margin, py::object domain,
+                                        bool uniform, int threads, double facet_angle_tolerance) {
   voronoi::VoronoiOptions opt;
-  opt.filter = *kind;
+  opt.filter = filter;
   opt.resolution = resolution;
   opt.max_depth = max_depth;
   opt.margin = margin;
@@ -146,6 +144,19 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   opt.polygonize.threads = threads;
   opt.facet_angle_tolerance = facet_angle_tolerance;
   check(voronoi::check_options(opt));
+  return opt;
+}
+
+py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution, int max_depth,
+                       double margin, py::object domain, bool uniform, int threads,
+                       double facet_angle_tolerance) {
+  const std::optional<voronoi::VoronoiFilter> kind = voronoi::parse_voronoi_filter(filter);
+  if (!kind) {
+    bad_argument("filter", "unknown filter '" + filter +
+                               "': use all, faces, non-incident, medial or objects");
+  }
+  const voronoi::VoronoiOptions opt = voronoi_options(*kind, resolution, max_depth, margin, domain,
+                                                      uniform, threads, facet_angle_tolerance);
   const voronoi::Scene& scene = rr.scene;
   std::optional<voronoi::SiteSet> sites;
   std::optional<voronoi::Topology> topology;
@@ -195,6 +206,37 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   stats["seconds"] = seconds;
   return py::make_tuple(soup_dict(voronoi::sheets_to_ply(r.surface, *sites)),
                         soup_dict(voronoi::edges_to_ply(r.surface, *sites)), stats);
+}
+
+py::object equidistant(ReadResult rr, std::uint32_t a, std::uint32_t b, int resolution,
+                       int max_depth, double margin, py::object domain, bool uniform, int threads,
+                       double facet_angle_tolerance) {
+  const voronoi::VoronoiOptions opt =
+      voronoi_options(voronoi::VoronoiFilter::kObjects, resolution, max_depth, margin, domain,
+                      uniform, threads, facet_angle_tolerance);
+  medial::EquidistantResult r;
+  voronoi::PolygonizeStats diagram;
+  {
+    py::gil_scoped_release release;
+    const voronoi::SiteSet sites(rr.scene);
+    voronoi::VoronoiResult v = voronoi::voronoi_diagram(sites, opt);
+    if (v.error.ok()) {
+      diagram = v.stats;
+      r = medial::equidistant_mesh(v.surface, sites, a, b);
+    } else {
+      r.error = v.error;
+    }
+  }
+  check(r.error);
+  py::tuple mesh = mesh_arrays(r.mesh);
+  py::dict stats;
+  stats["triangles"] = r.triangles;
+  stats["rejected_triangles"] = r.rejected;
+  stats["boundary_edges"] = r.boundary_edges;
+  stats["cells"] = diagram.cells;
+  stats["fallback_cells"] = diagram.fallback_cells;
+  stats["seconds"] = diagram.seconds_total;
+  return py::make_tuple(mesh[0], mesh[1], stats);
 }
 
 py::object convex_medial_axis(ReadResult rr) {
@@ -275,6 +317,16 @@ void bind_jobs(py::module_& m) {
       py::kw_only(), py::arg("filter") = std::string(voronoi::to_string(v.filter)),
       py::arg("resolution") = v.resolution, py::arg("max_depth") = v.max_depth,
       py::arg("margin") = v.margin, py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
+      py::arg("threads") = v.polygonize.threads,
+      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance);
+  def_over_meshes(
+      m, "equidistant", &equidistant,
+      "Surface equidistant to objects a and b (indices into the objects), from the Voronoi\n"
+      "diagram with the `objects` filter (medial/equidistant.h): (V, F, stats), oriented\n"
+      "from a towards b, cut by the domain box. Options as for voronoi.",
+      py::kw_only(), py::arg("a") = 0u, py::arg("b") = 1u, py::arg("resolution") = v.resolution,
+      py::arg("max_depth") = v.max_depth, py::arg("margin") = v.margin,
+      py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
       py::arg("threads") = v.polygonize.threads,
       py::arg("facet_angle_tolerance") = v.facet_angle_tolerance);
   def_over_meshes(

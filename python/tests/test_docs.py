@@ -45,7 +45,7 @@ def keyword_defaults(text):
 
 
 @pytest.mark.parametrize("name", ["load", "info", "nearest", "distance_field", "offset",
-                                  "voronoi"])
+                                  "voronoi", "equidistant"])
 def test_the_table_gives_the_module_defaults(name):
     row = re.search(r"^\| `" + name + r"\((.*?)\)`", DOC, re.M)
     assert row, name

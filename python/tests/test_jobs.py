@@ -169,3 +169,28 @@ def test_convex_medial_axis_of_a_cube(cli, tmp_path):
     assert np.array_equal(radius[junction], [0.5]) and (radius[~junction] == 0).all()
     assert sorted(map(tuple, sheets["vertices"][~junction])) == sorted(map(tuple, V))
     assert (stats["facets"], stats["sheets"], stats["seams"]) == (6, 12, 8)
+
+
+def test_equidistant_between_two_boxes_is_their_mid_plane():
+    # The boxes of tests/medial/test_equidistant.cpp: facing sides x = 1 and x = 1.6.
+    V, F = cube()
+    A, B = V * [1.0, 1.2, 0.9], V * [0.9, 0.9, 1.0] + [1.6, 0.1, -0.2]
+    W, G, s = vorotet.equidistant([(A, F), (B, F)], resolution=8, max_depth=9)
+    assert s["rejected_triangles"] == 0 and s["boundary_edges"] > 0  # cut by the domain box
+    assert s["triangles"] == len(G) > 100
+    # Between the facing sides the surface is the plane x = 1.3, its normals along +x (a to b).
+    def mid_normals(W, G):
+        mid = (W[:, 1] > 0.2) & (W[:, 1] < 0.9) & (W[:, 2] > 0.1) & (W[:, 2] < 0.7)
+        assert mid.sum() > 20
+        assert np.abs(W[mid, 0] - 1.3).max() <= 1e-12
+        T = G[mid[G].all(axis=1)]
+        n = np.cross(W[T[:, 1]] - W[T[:, 0]], W[T[:, 2]] - W[T[:, 0]])
+        n = n[np.linalg.norm(n, axis=1) > 1e-12]
+        assert len(n) > 0
+        return n
+
+    assert (mid_normals(W, G)[:, 0] > 0).all()
+    W2, G2, _ = vorotet.equidistant([(A, F), (B, F)], a=1, b=0, resolution=8, max_depth=9)
+    assert (mid_normals(W2, G2)[:, 0] < 0).all()
+    assert "two different objects" in str(pytest.raises(vorotet.Error, vorotet.equidistant,
+                                                        [(A, F), (B, F)], b=0).value)
