@@ -243,8 +243,11 @@ py::object convex_medial_axis(ReadResult rr) {
   medial::ConvexMedialAxisResult r;
   {
     py::gil_scoped_release release;
-    r = medial::convex_medial_axis(rr.scene);
+    medial::ConvexMedialAxisOptions options;
+    options.progress = interruptible();
+    r = medial::convex_medial_axis(rr.scene, options);
   }
+  rethrow_interrupt(r.error);
   check_job(r.error, rr.scene);
   const medial::ConvexMedialAxisStats& s = r.stats;
   py::dict stats;

@@ -192,8 +192,10 @@ py::object distance_field(ReadResult rr, int resolution, double spacing, double 
     opt.closest_site = closest_site;
     opt.threads = threads;
     if (signed_field) opt.sign = voronoi::analyze_defects(scene, sites).sign_method;
+    opt.progress = interruptible();
     r = voronoi::distance_field(scene, sites, opt);
   }
+  rethrow_interrupt(r.error);
   check(r.error);
   const std::vector<py::ssize_t> shape{r.grid.dims[0], r.grid.dims[1], r.grid.dims[2]};
   py::array_t<float, py::array::f_style> values(shape);  // x fastest, as the NRRD's samples

@@ -17,6 +17,17 @@ void bad_argument(const std::string& what, const std::string& message) {
   throw LibraryError{voronoi::make_error(Status::kInvalidArgument, what, 0, message)};
 }
 
+std::function<bool(double)> interruptible() {
+  return [](double) {
+    py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() == 0;
+  };
+}
+
+void rethrow_interrupt(const Error& error) {
+  if (error.status == Status::kCancelled && PyErr_Occurred()) throw py::error_already_set();
+}
+
 namespace {
 
 std::string shape_of(const py::array& a) {

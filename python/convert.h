@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +31,13 @@ struct LibraryError {
 void check(const voronoi::Error& error);
 /// Throws LibraryError(kInvalidArgument) naming the argument `what`.
 [[noreturn]] void bad_argument(const std::string& what, const std::string& message);
+
+/// A progress callback for the library's long calls (run with the GIL released): false, which
+/// cancels the call, once a signal handler raised (Ctrl-C: KeyboardInterrupt). Signals are seen
+/// when the callback runs on the calling thread.
+std::function<bool(double)> interruptible();
+/// After a call given interruptible(): rethrows the handler's exception if it cancelled the call.
+void rethrow_interrupt(const voronoi::Error& error);
 
 /// The scene of one (V, F) pair: V an (n, 3) array of numbers, F an (m, 3) array of integers,
 /// both anything numpy.asarray takes. The object is named `name`.

@@ -2,6 +2,10 @@
 input, and against hand-computed answers on a unit cube."""
 import json
 import math
+import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -141,3 +145,25 @@ def test_distance_field_of_a_cube_is_the_analytic_one():
     v2, o2, h2, sites = vorotet.distance_field(V, F, spacing=0.25, closest_site=True)
     assert h2 == 0.25 and sites.dtype == np.uint32 and sites.shape == v2.shape
     assert (v2 >= 0).all()
+
+
+def test_ctrl_c_cancels_a_distance_field(bracket):
+    class Interrupted(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Interrupted()
+
+    objects = vorotet.load(bracket)
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+        start = time.perf_counter()
+        with pytest.raises(Interrupted):
+            timer.start()
+            vorotet.distance_field(objects, resolution=400)  # about 1 s uninterrupted
+            timer.join()  # had the call ended first, the handler would raise here, late
+        elapsed = time.perf_counter() - start
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert elapsed < 0.4, elapsed
