@@ -20,7 +20,10 @@ namespace {
 
 using voronoi::ReadResult;
 
-void warn(const std::string& message) { PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1); }
+// A UserWarning; raised instead when the warnings filter makes it an error.
+void warn(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) != 0) throw py::error_already_set();
+}
 
 // The errors of a job on one object name it, as the CLI names its one file.
 void check_job(voronoi::Error error, const voronoi::Scene& scene) {

@@ -74,6 +74,11 @@ voronoi::ReadResult scene_of(py::handle V, py::handle F, const std::string& name
 }
 
 voronoi::ReadResult scene_of(py::handle objects) {
+  if (py::isinstance<py::array>(objects)) {
+    bad_argument("objects",
+                 "must be a list of (V, F) or (V, F, name) tuples, got one array "
+                 "(V without F?)");
+  }
   if (!py::isinstance<py::sequence>(objects) || py::isinstance<py::str>(objects)) {
     bad_argument("objects", "must be a list of (V, F) or (V, F, name) tuples");
   }

@@ -1,5 +1,7 @@
 """Bad arrays, files and options raise vorotet.Error (a ValueError) with the library's message,
 naming the array or file and the vertex, triangle or line; nothing crashes the interpreter."""
+import warnings
+
 import numpy as np
 import pytest
 
@@ -66,6 +68,8 @@ def test_lists_work_and_bad_lists_raise():
     assert "objects[1]: must be a (V, F) or (V, F, name) tuple" in str(
         raises(vorotet.info, [(V, F), V]))
     assert "the name must be a str" in str(raises(vorotet.info, [(V, F, 3)]))
+    assert "got one array (V without F?)" in str(raises(vorotet.offset, V, 0.1))
+    assert "must be a list" in str(raises(vorotet.info, 7))
     e = raises(vorotet.info, [(V, F, "a"), (V, np.zeros((0, 3), int), "b")])
     assert (e.status, e.file) == ("no-triangles", "b")
 
@@ -109,3 +113,13 @@ def test_bad_options_name_the_option():
     assert raises(vorotet.convex_medial_axis, notch).status == "not-convex"
     with pytest.raises(TypeError):  # not a number: Python's own error
         vorotet.offset(V, F, "2%")
+
+
+def test_warnings_follow_the_warnings_filter():
+    V, F = cube()
+    with pytest.warns(UserWarning, match="not closed"):  # as the CLI warns on stderr
+        vorotet.voronoi(V, F[:-2], filter="medial", resolution=4, max_depth=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UserWarning, match="not closed"):
+            vorotet.voronoi(V, F[:-2], filter="medial", resolution=4, max_depth=3)
