@@ -155,15 +155,18 @@ def test_ctrl_c_cancels_a_distance_field(bracket):
         raise Interrupted()
 
     objects = vorotet.load(bracket)
+    start = time.perf_counter()
+    vorotet.distance_field(objects, resolution=400)  # about 1 s uninterrupted
+    full = time.perf_counter() - start
     previous = signal.signal(signal.SIGINT, handler)
     try:
         timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
         start = time.perf_counter()
         with pytest.raises(Interrupted):
             timer.start()
-            vorotet.distance_field(objects, resolution=400)  # about 1 s uninterrupted
+            vorotet.distance_field(objects, resolution=400)
             timer.join()  # had the call ended first, the handler would raise here, late
         elapsed = time.perf_counter() - start
     finally:
         signal.signal(signal.SIGINT, previous)
-    assert elapsed < 0.4, elapsed
+    assert elapsed < 0.5 * full, (elapsed, full)
