@@ -125,12 +125,15 @@ py::object offset_or_shell(ReadResult rr, double length, bool relative, double t
 
 // The options of voronoi and equidistant as keyword arguments, checked.
 voronoi::VoronoiOptions voronoi_options(voronoi::VoronoiFilter filter, int resolution,
-                                        int max_depth, double margin, py::object domain,
-                                        bool uniform, int threads, double facet_angle_tolerance) {
+                                        int max_depth, double tolerance, double margin,
+                                        py::object domain, bool uniform, int threads,
+                                        double facet_angle_tolerance, bool merge_planar_sheets) {
   voronoi::VoronoiOptions opt;
   opt.filter = filter;
   opt.resolution = resolution;
   opt.max_depth = max_depth;
+  opt.tolerance = tolerance;
+  opt.polygonize.merge_planar_sheets = merge_planar_sheets;
   opt.margin = margin;
   if (!domain.is_none()) {
     std::vector<double> box;
@@ -151,15 +154,16 @@ voronoi::VoronoiOptions voronoi_options(voronoi::VoronoiFilter filter, int resol
 }
 
 py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution, int max_depth,
-                       double margin, py::object domain, bool uniform, int threads,
-                       double facet_angle_tolerance) {
+                       double tolerance, double margin, py::object domain, bool uniform,
+                       int threads, double facet_angle_tolerance, bool merge_planar_sheets) {
   const std::optional<voronoi::VoronoiFilter> kind = voronoi::parse_voronoi_filter(filter);
   if (!kind) {
     bad_argument("filter", "unknown filter '" + filter +
                                "': use all, faces, non-incident, medial or objects");
   }
-  const voronoi::VoronoiOptions opt = voronoi_options(*kind, resolution, max_depth, margin, domain,
-                                                      uniform, threads, facet_angle_tolerance);
+  const voronoi::VoronoiOptions opt =
+      voronoi_options(*kind, resolution, max_depth, tolerance, margin, domain, uniform, threads,
+                      facet_angle_tolerance, merge_planar_sheets);
   const voronoi::Scene& scene = rr.scene;
   std::optional<voronoi::SiteSet> sites;
   std::optional<voronoi::Topology> topology;
@@ -186,8 +190,10 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   stats["filter"] = filter;
   stats["resolution"] = opt.resolution;
   stats["max_depth"] = opt.max_depth;
+  stats["tolerance"] = opt.tolerance;
   stats["margin"] = opt.margin;
   stats["uniform"] = opt.uniform;
+  stats["merge_planar_sheets"] = opt.polygonize.merge_planar_sheets;
   if (topology) stats["closed"] = topology->closed();
   stats["input_triangles"] = scene.triangles.size();
   stats["sites"] = sites->size();
@@ -200,6 +206,8 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   stats["failed_cell_solves"] = s.failed_cell_solves;
   stats["points"] = r.surface.points.size();
   stats["triangles"] = s.triangles;
+  stats["grid_triangles"] = s.grid_triangles;
+  stats["planar_sheets"] = s.planar_sheets;
   stats["segments"] = s.segments;
   stats["vertices"] = s.vertices;
   py::dict seconds;
@@ -212,11 +220,12 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
 }
 
 py::object equidistant(ReadResult rr, std::uint32_t a, std::uint32_t b, int resolution,
-                       int max_depth, double margin, py::object domain, bool uniform, int threads,
-                       double facet_angle_tolerance) {
+                       int max_depth, double tolerance, double margin, py::object domain,
+                       bool uniform, int threads, double facet_angle_tolerance,
+                       bool merge_planar_sheets) {
   const voronoi::VoronoiOptions opt =
-      voronoi_options(voronoi::VoronoiFilter::kObjects, resolution, max_depth, margin, domain,
-                      uniform, threads, facet_angle_tolerance);
+      voronoi_options(voronoi::VoronoiFilter::kObjects, resolution, max_depth, tolerance, margin,
+                      domain, uniform, threads, facet_angle_tolerance, merge_planar_sheets);
   medial::EquidistantResult r;
   voronoi::PolygonizeStats diagram;
   {
@@ -322,19 +331,22 @@ void bind_jobs(py::module_& m) {
       "domain: None or (xmin, ymin, zmin, xmax, ymax, zmax).",
       py::kw_only(), py::arg("filter") = std::string(voronoi::to_string(v.filter)),
       py::arg("resolution") = v.resolution, py::arg("max_depth") = v.max_depth,
-      py::arg("margin") = v.margin, py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
+      py::arg("tolerance") = v.tolerance, py::arg("margin") = v.margin,
+      py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
       py::arg("threads") = v.polygonize.threads,
-      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance);
+      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance,
+      py::arg("merge_planar_sheets") = v.polygonize.merge_planar_sheets);
   def_over_meshes(
       m, "equidistant", &equidistant,
       "Surface equidistant to objects a and b (indices into the objects), from the Voronoi\n"
       "diagram with the `objects` filter (medial/equidistant.h): (V, F, stats), oriented\n"
       "from a towards b, cut by the domain box. Options as for voronoi.",
       py::kw_only(), py::arg("a") = 0u, py::arg("b") = 1u, py::arg("resolution") = v.resolution,
-      py::arg("max_depth") = v.max_depth, py::arg("margin") = v.margin,
-      py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
+      py::arg("max_depth") = v.max_depth, py::arg("tolerance") = v.tolerance,
+      py::arg("margin") = v.margin, py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
       py::arg("threads") = v.polygonize.threads,
-      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance);
+      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance,
+      py::arg("merge_planar_sheets") = v.polygonize.merge_planar_sheets);
   def_over_meshes(
       m, "convex_medial_axis", &convex_medial_axis,
       "Exact medial axis of a convex polytope (closed, outward-oriented, convex), as\n"
