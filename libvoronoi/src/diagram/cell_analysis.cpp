@@ -175,6 +175,33 @@ void CellAnalysis::triangles(std::vector<LocalTriangle>& out) const {
   }
 }
 
+double CellAnalysis::sheet_deviation() const {
+  const SiteSet& sites = solver_.sites();
+  std::vector<LocalTriangle> tris;
+  double worst = 0.0;
+  for (int x = 0; x < nV_; ++x) {
+    for (int y = x + 1; y < nV_; ++y) {
+      const SiteKind kx = sites.kind(V_[x]), ky = sites.kind(V_[y]);
+      if (!filter_.keep(V_[x], V_[y]) || (kx == ky && kx != SiteKind::kEdge)) continue;
+      tris.clear();
+      sheet(V_[x], V_[y], tris);
+      for (const LocalTriangle& t : tris) {
+        const Vec3& p0 = pt_[t.v[0]].position;
+        const Vec3& p1 = pt_[t.v[1]].position;
+        const Vec3& p2 = pt_[t.v[2]].position;
+        for (const Vec3& q : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
+                              Vec3((p0 + p1 + p2) / 3.0)}) {
+          Vec3 ga, gb;
+          const double f = solver_.phi(t.a, q, &ga) - solver_.phi(t.b, q, &gb);
+          const double g = (ga - gb).norm();
+          worst = std::max(worst, g > 1e-3 ? std::abs(f) / g : std::abs(f) * 1e3);
+        }
+      }
+    }
+  }
+  return worst;
+}
+
 template <std::size_t N>
 bool CellAnalysis::on_diagram(const std::array<SiteId, N>& g, const Vec3& x, double d) const {
   for (SiteId s : g) {

@@ -92,6 +92,12 @@ class CellAnalysis {
   /// Sheets of the kept pairs, as triangles over point indices (degenerate ones dropped).
   void triangles(std::vector<LocalTriangle>& out) const;
 
+  /// Largest distance from the kept sheets' triangles to their bisectors, estimated at each
+  /// triangle's edge midpoints and centroid as |phi_a - phi_b| / |grad phi_a - grad phi_b| (the
+  /// first-order distance to the zero set; the corners are on it). Pairs whose bisector is a
+  /// plane (two faces or facets, two vertices) give 0 without evaluation. After solve().
+  double sheet_deviation() const;
+
   /// Voronoi-edge segments (point indices, generators) with at least one kept pair.
   template <typename Emit>
   void segments(Emit&& emit) const {

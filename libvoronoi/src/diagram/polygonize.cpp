@@ -95,34 +95,6 @@ void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol)
 
 }  // namespace
 
-namespace {
-
-// Largest distance from a canonical cell's sheet triangles to their bisectors, estimated at each
-// triangle's edge midpoints and centroid as |phi_a - phi_b| / |grad phi_a - grad phi_b| (the
-// first-order distance to the zero set; the triangles' corners are on it). Zero on planar
-// sheets up to rounding.
-double sheet_deviation(const CellAnalysis& cell, const Solver& solver) {
-  static thread_local std::vector<LocalTriangle> tris;
-  tris.clear();
-  cell.triangles(tris);
-  double worst = 0.0;
-  for (const LocalTriangle& t : tris) {
-    const Vec3& p0 = cell.point(t.v[0]).position;
-    const Vec3& p1 = cell.point(t.v[1]).position;
-    const Vec3& p2 = cell.point(t.v[2]).position;
-    for (const Vec3& x : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
-                          Vec3((p0 + p1 + p2) / 3.0)}) {
-      Vec3 ga, gb;
-      const double f = solver.phi(t.a, x, &ga) - solver.phi(t.b, x, &gb);
-      const double g = (ga - gb).norm();
-      worst = std::max(worst, g > 1e-3 ? std::abs(f) / g : std::abs(f) * 1e3);
-    }
-  }
-  return worst;
-}
-
-}  // namespace
-
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol,
                                                         double tolerance) {
@@ -142,7 +114,7 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
       // the cell holds (extras_dominated needs the points of two or more).
       return !cell.corners_complete() && !(cell.distinct() == 1 && cell.extras_dominated());
     }
-    return sheet_deviation(cell, solver) > sheet_tol;
+    return cell.sheet_deviation() > sheet_tol;
   };
 }
 
