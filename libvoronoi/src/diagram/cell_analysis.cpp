@@ -1,6 +1,8 @@
 // One leaf of the polygonizer: its points, the canonicity test, its sheet polygons.
 #include "diagram/cell_analysis.h"
 
+#include "diagram/planar_sheets.h"
+
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -70,19 +72,24 @@ CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {
   return ok ? CellStatus::kCanonical : CellStatus::kNotCanonical;
 }
 
+std::optional<CellAnalysis::Tangent> CellAnalysis::extra_tangent(int x) const {
+  Tangent t;
+  for (int i = 0; i < 4; ++i) t.centre += 0.25 * c_[i]->position;
+  const Vec3 foot = solver_.sites().closest_point(extras_[x], t.centre);
+  t.d0 = (t.centre - foot).norm();
+  if (!(t.d0 > solver_.tol())) return std::nullopt;
+  t.g = (t.centre - foot) / t.d0;
+  return t;
+}
+
 bool CellAnalysis::extras_may_be_dominated() const {
   if (corners_complete_) return true;
   if (ne_ > kMaxExtras) return false;
-  Vec3 centre = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) centre += 0.25 * c_[i]->position;
   for (int x = 0; x < ne_; ++x) {
-    const Vec3 foot = solver_.sites().closest_point(extras_[x], centre);
-    const double d0 = (centre - foot).norm();
-    if (!(d0 > solver_.tol())) return false;
-    const Vec3 g = (centre - foot) / d0;
+    const auto t = extra_tangent(x);
+    if (!t) return false;
     for (int i = 0; i < 4; ++i) {
-      const double lower = d0 + g.dot(c_[i]->position - centre);
-      if (!(std::sqrt(c_[i]->sq_distance) < lower - solver_.tol())) return false;
+      if (!(std::sqrt(c_[i]->sq_distance) < t->at(c_[i]->position) - solver_.tol())) return false;
     }
   }
   return true;
@@ -141,24 +148,17 @@ bool CellAnalysis::extras_dominated() const {
       add_candidate(k, S);
     }
   }
-  Vec3 centre = Vec3::Zero();
-  for (int i = 0; i < 4; ++i) centre += 0.25 * c_[i]->position;
   const double tol = solver_.tol();
   for (int x = 0; x < ne_; ++x) {
-    const SiteId t = extras_[x];
-    // Tangent plane of d_t at the centre: d_t(x) >= d0 + g.(x - centre).
-    const Vec3 foot = sites.closest_point(t, centre);
-    const double d0 = (centre - foot).norm();
-    if (!(d0 > tol)) return false;
-    const Vec3 g = (centre - foot) / d0;
+    const auto t = extra_tangent(x);
+    if (!t) return false;
     for (int k = 0; k < nV_; ++k) {
       bool out = false;
       for (int q = 0; q < nc && !out; ++q) {
         if (owner[q] != k) continue;
         out = true;
         for (int v = 0; v < np[k] && out; ++v) {
-          const double lower = d0 + g.dot(pos(piece[k][v]) - centre);
-          out = upper[q][v] < lower - tol;
+          out = upper[q][v] < t->at(pos(piece[k][v])) - tol;
         }
       }
       if (!out) return false;
@@ -181,8 +181,7 @@ double CellAnalysis::sheet_deviation() const {
   double worst = 0.0;
   for (int x = 0; x < nV_; ++x) {
     for (int y = x + 1; y < nV_; ++y) {
-      const SiteKind kx = sites.kind(V_[x]), ky = sites.kind(V_[y]);
-      if (!filter_.keep(V_[x], V_[y]) || (kx == ky && kx != SiteKind::kEdge)) continue;
+      if (!filter_.keep(V_[x], V_[y]) || planar_bisector(sites, V_[x], V_[y])) continue;
       tris.clear();
       sheet(V_[x], V_[y], tris);
       for (const LocalTriangle& t : tris) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
@@ -164,6 +165,15 @@ class CellAnalysis {
   void solve_cell();
 
   Vec3 element_centroid(int i) const;
+
+  // The tangent plane of extra site x's distance at the cell's centre, a lower bound of it by
+  // convexity: d(p) >= d0 + g.(p - centre). None when the site passes through the centre.
+  struct Tangent {
+    Vec3 centre = Vec3::Zero(), g = Vec3::Zero();
+    double d0 = 0.0;
+    double at(const Vec3& p) const { return d0 + g.dot(p - centre); }
+  };
+  std::optional<Tangent> extra_tangent(int x) const;
 
   // The polygon of sheet (A, B) in this cell: segments on the faces, closed through the cell.
   void sheet(SiteId A, SiteId B, std::vector<LocalTriangle>& out) const;

@@ -35,8 +35,7 @@ using Tri = VoronoiSurface::Triangle;
 bool planar_candidate(const VoronoiSurface& s, const SiteSet& sites, const Tri& T) {
   if (T.fallback || T.a == kNoSite || T.b == kNoSite) return false;
   if (!s.points[T.v[0]].exact || !s.points[T.v[1]].exact || !s.points[T.v[2]].exact) return false;
-  const SiteKind ka = sites.kind(T.a), kb = sites.kind(T.b);
-  return ka == kb && ka != SiteKind::kEdge;
+  return planar_bisector(sites, T.a, T.b);
 }
 
 Vec3 normal_of(const VoronoiSurface& s, const Tri& t) {

@@ -13,6 +13,11 @@
 
 namespace voronoi::diagram {
 
+/// True when the bisector of sites a and b is a plane: two faces (or facets) or two vertices.
+inline bool planar_bisector(const SiteSet& sites, SiteId a, SiteId b) {
+  return sites.kind(a) == sites.kind(b) && sites.kind(a) != SiteKind::kEdge;
+}
+
 struct PlanarMergeStats {
   std::uint64_t sheets = 0;         ///< planar regions (pair, plane) retriangulated
   std::uint64_t refused = 0;        ///< regions kept as the grid gave them (see the .cpp)
