@@ -320,33 +320,40 @@ void bind_jobs(py::module_& m) {
       },
       offset_kwargs(py::arg("thickness")));
   const voronoi::VoronoiOptions v;
-  def_over_meshes(
-      m, "voronoi", &voronoi_job,
-      "Voronoi diagram of the triangles' sites (vertices, open edges, open faces), as\n"
-      "`vorotet voronoi`: (sheets, edges, stats). sheets: dict with 'vertices' (n, 3),\n"
-      "'faces' (m, 3), per-vertex properties in sheets['vertex'] (distance, exact) and\n"
-      "per-face ones in sheets['face'] (site_a, site_b, kind_a, kind_b, object_a, object_b,\n"
-      "fallback); edges: the same points, 'edges' (e, 2) with edges['edge'] site_a/b/c and\n"
-      "edges['vertex']['generators']. filter: all, faces, non-incident, medial or objects;\n"
-      "domain: None or (xmin, ymin, zmin, xmax, ymax, zmax).",
-      py::kw_only(), py::arg("filter") = std::string(voronoi::to_string(v.filter)),
-      py::arg("resolution") = v.resolution, py::arg("max_depth") = v.max_depth,
-      py::arg("tolerance") = v.tolerance, py::arg("margin") = v.margin,
-      py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
-      py::arg("threads") = v.polygonize.threads,
-      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance,
-      py::arg("merge_planar_sheets") = v.polygonize.merge_planar_sheets);
-  def_over_meshes(
-      m, "equidistant", &equidistant,
-      "Surface equidistant to objects a and b (indices into the objects), from the Voronoi\n"
-      "diagram with the `objects` filter (medial/equidistant.h): (V, F, stats), oriented\n"
-      "from a towards b, cut by the domain box. Options as for voronoi.",
-      py::kw_only(), py::arg("a") = 0u, py::arg("b") = 1u, py::arg("resolution") = v.resolution,
-      py::arg("max_depth") = v.max_depth, py::arg("tolerance") = v.tolerance,
-      py::arg("margin") = v.margin, py::arg("domain") = py::none(), py::arg("uniform") = v.uniform,
-      py::arg("threads") = v.polygonize.threads,
-      py::arg("facet_angle_tolerance") = v.facet_angle_tolerance,
-      py::arg("merge_planar_sheets") = v.polygonize.merge_planar_sheets);
+  // The grid options voronoi and equidistant share, after their own leading keywords.
+  auto voronoi_kwargs = [&](auto... leading) {
+    return std::make_tuple(py::kw_only(), leading..., py::arg("resolution") = v.resolution,
+                           py::arg("max_depth") = v.max_depth, py::arg("tolerance") = v.tolerance,
+                           py::arg("margin") = v.margin, py::arg("domain") = py::none(),
+                           py::arg("uniform") = v.uniform,
+                           py::arg("threads") = v.polygonize.threads,
+                           py::arg("facet_angle_tolerance") = v.facet_angle_tolerance,
+                           py::arg("merge_planar_sheets") = v.polygonize.merge_planar_sheets);
+  };
+  std::apply(
+      [&](const auto&... args) {
+        def_over_meshes(
+            m, "voronoi", &voronoi_job,
+            "Voronoi diagram of the triangles' sites (vertices, open edges, open faces), as\n"
+            "`vorotet voronoi`: (sheets, edges, stats). sheets: dict with 'vertices' (n, 3),\n"
+            "'faces' (m, 3), per-vertex properties in sheets['vertex'] (distance, exact) and\n"
+            "per-face ones in sheets['face'] (site_a, site_b, kind_a, kind_b, object_a, object_b,\n"
+            "fallback); edges: the same points, 'edges' (e, 2) with edges['edge'] site_a/b/c and\n"
+            "edges['vertex']['generators']. filter: all, faces, non-incident, medial or objects;\n"
+            "domain: None or (xmin, ymin, zmin, xmax, ymax, zmax).",
+            args...);
+      },
+      voronoi_kwargs(py::arg("filter") = std::string(voronoi::to_string(v.filter))));
+  std::apply(
+      [&](const auto&... args) {
+        def_over_meshes(
+            m, "equidistant", &equidistant,
+            "Surface equidistant to objects a and b (indices into the objects), from the Voronoi\n"
+            "diagram with the `objects` filter (medial/equidistant.h): (V, F, stats), oriented\n"
+            "from a towards b, cut by the domain box. Options as for voronoi.",
+            args...);
+      },
+      voronoi_kwargs(py::arg("a") = 0u, py::arg("b") = 1u));
   def_over_meshes(
       m, "convex_medial_axis", &convex_medial_axis,
       "Exact medial axis of a convex polytope (closed, outward-oriented, convex), as\n"
