@@ -156,10 +156,9 @@ DiagramOracle::DiagramOracle(const voronoi::SiteSet& sites, const Eigen::Aligned
 DiagramOracle::~DiagramOracle() = default;
 
 SiteId DiagramOracle::nearest_part(SiteId id, const Vec3& p) const {
-  if (sites_->kind(id) != voronoi::SiteKind::kFace) return id;
   SiteId best = id;
   double sq = std::numeric_limits<double>::infinity();
-  for (SiteId f : carriers_->facet_of(id)) {
+  for (SiteId f : carriers_->parts(id)) {
     const double d = sites_->squared_distance(f, p);
     if (d < sq) sq = d, best = f;
   }

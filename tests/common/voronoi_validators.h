@@ -44,12 +44,14 @@ class DiagramOracle {
   const Eigen::AlignedBox3d& domain() const { return domain_; }
 
   /// Distance from p to the closure of site `id`; for a face, to its flat facet (the union of
-  /// the closed faces of the facet it lies in, voronoi::Carriers with the default tolerance): a
-  /// sheet's face site stands for its facet (docs/polygonize.md, "Filters and carriers").
+  /// the closed faces of the facet it lies in, voronoi::Carriers with the default tolerance),
+  /// for an edge of a straight chain to the chain: a sheet's site stands for its carrier
+  /// (docs/polygonize.md, "Filters and carriers").
   double distance(voronoi::SiteId id, const voronoi::Vec3& p) const;
-  /// The site itself, or for a face the face of its facet nearest to p.
+  /// The site itself, or the part of its facet or chain nearest to p.
   voronoi::SiteId nearest_part(voronoi::SiteId id, const voronoi::Vec3& p) const;
-  /// voronoi::Carriers::representative: the lowest face of the facet a site lies in, else itself.
+  /// voronoi::Carriers::representative: the lowest face of the facet (lowest edge of the chain)
+  /// a site lies in, else itself.
   voronoi::SiteId representative(voronoi::SiteId id) const;
   /// Distance from p to the union of all sites: brute force, or (BVH mode) the minimum over
   /// the sites within `upper` of p, capped at `upper` (exact whenever the answer is < upper).

@@ -160,15 +160,13 @@ TEST(CellModel, WinnersMatchSampledLabelsOnABracket) {
           const int d = 6 - a - b - k;
           const Vec3 p = (a * c[0] + b * c[1] + k * c[2] + d * c[3]) / 6.0;
           const SiteId s = sites.nearest_among(v.labels, p).site;
-          if (sites.kind(s) != voronoi::SiteKind::kFace && filter.carriers().in_facet(s)) continue;
+          if (filter.flat(s)) continue;
           // A sample where another (non-flat) site ties lies on a bisector: its label is the
           // tie rule's, not a region's (the part's faces are axis-aligned, like the grid).
           const double ds = std::sqrt(sites.squared_distance(s, p));
           bool tie = false;
           for (SiteId o : v.labels) {
-            if (o == s ||
-                (sites.kind(o) != voronoi::SiteKind::kFace && filter.carriers().in_facet(o)))
-              continue;
+            if (o == s || filter.flat(o)) continue;
             tie = tie || std::sqrt(sites.squared_distance(o, p)) <= ds + 1e-9 * grid.lattice_unit();
           }
           if (!tie) sampled.insert(s);

@@ -763,6 +763,124 @@ TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
   EXPECT_EQ(r.orientation.inconsistent_edges, 0u) << why;
 }
 
+// Straight chains: a box whose sides are split 3 x 3 has each of its 12 edges split into 3
+// collinear edges. Each such run is one chain (one site of the diagram, its inner vertices
+// without volume), so the non-incident diagram is the unsplit box's: the same sheets between
+// the same box sides and edges, and no more fallback. Without chains every cell at an inner
+// vertex's plane across the edge holds the vertex as an extra label that ties on the cell's
+// boundary and refined to the depth limit (58% of the fallback cells of the generated bracket).
+TEST(PolygonizeFacets, StraightChainIsOneSite) {
+  const Vec3 lo(0.1, 0.2, 0.3), hi(1.13, 1.71, 2.37);
+  const Scene split_scene = vorotet_shapes::subdivided_box(lo, hi, 3);
+  const voronoi::SiteSet split_sites(split_scene);
+  const Carriers carriers(split_sites);
+  EXPECT_EQ(carriers.num_facets(), 6u);
+  ASSERT_EQ(carriers.num_chains(), 12u);
+  // Geometry alone: the box edge a site lies on (-1: none), by the two coordinates at bounds.
+  auto box_edge = [&](SiteId id) {
+    const auto& s = split_sites.site(id);
+    const int nv = s.kind == SiteKind::kVertex ? 1 : s.kind == SiteKind::kEdge ? 2 : 3;
+    int code = 0, count = 0;
+    for (int k = 0; k < 3; ++k) {
+      for (int side = 0; side < 2; ++side) {
+        bool all = true;
+        for (int i = 0; i < nv; ++i)
+          all = all && split_sites.point(s.v[i])[k] == (side ? hi : lo)[k];
+        if (all) code = code * 6 + 2 * k + side + 1, ++count;
+      }
+    }
+    return count == 2 ? code : -1;
+  };
+  std::map<int, std::vector<SiteId>> edges_of;
+  for (SiteId e = split_sites.first_edge(); e < split_sites.first_face(); ++e) {
+    if (box_edge(e) >= 0) edges_of[box_edge(e)].push_back(e);
+  }
+  ASSERT_EQ(edges_of.size(), 12u);
+  for (const auto& [code, edges] : edges_of) {
+    ASSERT_EQ(edges.size(), 3u);
+    const SiteId rep = carriers.representative(edges[0]);
+    const auto chain = carriers.parts(edges[0]);
+    ASSERT_EQ(chain.size(), 3u);
+    for (SiteId e : edges) {
+      EXPECT_EQ(carriers.representative(e), rep);
+      EXPECT_TRUE(carriers.in_chain(e));
+      EXPECT_FALSE(carriers.flat(e));
+      EXPECT_NE(std::find(chain.begin(), chain.end(), e), chain.end());
+    }
+    // In order along the chain: consecutive edges share a vertex, which is flat; the ends are
+    // box corners, incident to every edge of the chain.
+    for (std::size_t i = 0; i + 1 < chain.size(); ++i) {
+      const auto& a = split_sites.site(chain[i]);
+      const auto& b = split_sites.site(chain[i + 1]);
+      const SiteId shared = (a.v[0] == b.v[0] || a.v[0] == b.v[1]) ? a.v[0] : a.v[1];
+      ASSERT_TRUE(shared == b.v[0] || shared == b.v[1]);
+      EXPECT_TRUE(carriers.flat(shared));
+      EXPECT_EQ(carriers.representative(shared), rep);
+    }
+    for (SiteId end : {split_sites.site(chain.front()).v[0], split_sites.site(chain.front()).v[1],
+                       split_sites.site(chain.back()).v[0], split_sites.site(chain.back()).v[1]}) {
+      if (carriers.flat(end)) continue;
+      for (SiteId e : edges) EXPECT_TRUE(carriers.incident(e, end));
+    }
+  }
+  // Corners stay sites; a face of an adjacent side is incident to every piece of the chain.
+  for (SiteId v = 0; v < split_sites.num_vertices(); ++v) {
+    int at_bounds = 0;
+    for (int k = 0; k < 3; ++k) {
+      at_bounds += split_sites.point(v)[k] == lo[k] || split_sites.point(v)[k] == hi[k];
+    }
+    if (at_bounds == 3) {
+      EXPECT_FALSE(carriers.flat(v));
+    }
+  }
+  for (const auto& [code, edges] : edges_of) {
+    for (SiteId f : split_sites.edge_faces(edges[0])) {
+      for (SiteId e : edges) EXPECT_TRUE(carriers.incident(f, e));
+    }
+  }
+
+  // The diagrams, non-incident: the same pairs of box sides and edges, no more fallback.
+  VoronoiOptions o = opts(VoronoiFilter::kNonIncident, 8, 6);
+  o.domain = Eigen::AlignedBox3d(lo - Vec3(0.0731, 0.0417, 0.0593), hi + Vec3(0.061, 0.052, 0.047));
+  Diagram whole(vorotet_shapes::box(lo, hi), o);
+  Diagram split(vorotet_shapes::subdivided_box(lo, hi, 3), o);
+  expect_valid(whole, whole.check(), true);
+  expect_valid(split, split.check(), true);
+  std::cout << "[chains] whole box: " << stats_line(whole)
+            << "\n[chains] split box: " << stats_line(split) << "\n";
+  auto pairs = [](const Diagram& d) {
+    // Generators named by their closure's bounds per axis: a side fixes one coordinate, an
+    // edge two, a corner three; the same for the whole and the split box.
+    auto name = [&](SiteId id) {
+      const auto& s = d.sites.site(id);
+      const int nv = s.kind == SiteKind::kVertex ? 1 : s.kind == SiteKind::kEdge ? 2 : 3;
+      std::array<int, 3> fixed{};
+      for (int k = 0; k < 3; ++k) {
+        double v0 = d.sites.point(s.v[0])[k];
+        bool same = true;
+        for (int i = 1; i < nv; ++i) same = same && d.sites.point(s.v[i])[k] == v0;
+        fixed[k] = same ? (v0 < 1.0 ? 1 : 2) : 0;
+      }
+      return fixed;
+    };
+    std::map<std::pair<std::array<int, 3>, std::array<int, 3>>, double> area;
+    for (const auto& t : d.surface.triangles) {
+      auto a = name(t.a), b = name(t.b);
+      if (b < a) std::swap(a, b);
+      area[{a, b}] += vorotet_test::triangle_area(d.surface, t);
+    }
+    return area;
+  };
+  const auto pw = pairs(whole), ps = pairs(split);
+  EXPECT_EQ(ps.size(), pw.size());
+  for (const auto& [key, a] : pw) {
+    ASSERT_TRUE(ps.count(key));
+    EXPECT_NEAR(ps.at(key), a, 0.05 * a + 1e-3 * whole.L() * whole.L());
+  }
+  EXPECT_LE(split.stats.fallback_cells, whole.stats.fallback_cells * 11 / 10 + 10)
+      << stats_line(split);
+}
+
 // CGAL demo meshes (libcgal-demo, unpacked by scripts/setup.sh), small enough for every run:
 // a CAD-like part, a pipe, a knob, a star, under the non-incident and medial filters. Every
 // exact vertex on its bisector with no site nearer, feet in their sites, sheets watertight in

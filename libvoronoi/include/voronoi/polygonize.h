@@ -32,21 +32,32 @@ std::string_view to_string(VoronoiFilter f);
 std::optional<VoronoiFilter> parse_voronoi_filter(std::string_view name);
 
 /// Flat facets (DESIGN.md, "Flat facets"): maximal edge-connected sets of coplanar,
-/// consistently oriented face sites. Every site gets a carrier: the facet it lies inside (a face,
-/// an edge between two faces of one facet, a vertex all of whose edges are such), else itself.
+/// consistently oriented face sites. Straight chains: maximal runs of collinear edges joined at
+/// vertices that no other edge leaves except edges inside facets (a straight crease or boundary
+/// split by vertices, as CAD exporters and fillet tessellations make them); the union of a
+/// chain's closed edges is one segment. Every site gets a carrier: the facet it lies inside (a
+/// face, an edge between two faces of one facet, a vertex all of whose edges are such), the
+/// chain it lies in (its edges and inner vertices), else itself.
 class Carriers {
  public:
   /// `angle_tolerance` (radians): two faces across a manifold edge join one facet when their
   /// normals differ by at most this angle and each one's far vertex is within
-  /// angle_tolerance * (edge length) of the other's plane.
+  /// angle_tolerance * (edge length) of the other's plane; two edges at a vertex join one chain
+  /// when their directions are opposite within this angle.
   explicit Carriers(const SiteSet& sites, double angle_tolerance = 1e-6);
 
   std::size_t num_facets() const { return facet_first_.size() - 1; }
+  std::size_t num_chains() const { return chain_first_.size() - 1; }
   /// Facet of a face site.
   std::uint32_t facet_of_face(SiteId face) const;
   /// True when the site lies inside a facet (its carrier is that facet).
-  bool in_facet(SiteId id) const { return carrier_[id] & kFacetBit; }
-  /// Carrier code: facet index | kFacetBit, or the site id itself.
+  bool in_facet(SiteId id) const { return (carrier_[id] & kKindBits) == kFacetBit; }
+  /// True when the site is an edge or inner vertex of a straight chain.
+  bool in_chain(SiteId id) const { return (carrier_[id] & kKindBits) == kChainBit; }
+  /// An edge or vertex inside a flat facet (a diagonal, a fan centre) or an inner vertex of a
+  /// straight chain: its region is a half-plane, a ray or a planar wedge, without volume.
+  bool flat(SiteId id) const;
+  /// Carrier code: facet index | kFacetBit, chain index | kChainBit, or the site id itself.
   std::uint32_t carrier(SiteId id) const { return carrier_[id]; }
   /// Carriers equal, or one carrier's closure holds the other.
   bool incident(SiteId a, SiteId b) const;
@@ -55,25 +66,60 @@ class Carriers {
     return {facet_faces_.data() + facet_first_[facet],
             facet_faces_.data() + facet_first_[facet + 1]};
   }
+  /// The edge sites of a chain (its index, without kChainBit), in order along it.
+  std::span<const SiteId> chain_edges(std::uint32_t chain) const {
+    return {chain_edges_.data() + chain_first_[chain],
+            chain_edges_.data() + chain_first_[chain + 1]};
+  }
 
   /// The site that stands for `id` in the diagram: the lowest face of its facet when `id` lies
-  /// in one (a face, or an edge or vertex inside the facet), else `id` itself. The regions of a
-  /// facet's faces, diagonals and fan centres are one region: the facet's.
+  /// in one (a face, or an edge or vertex inside the facet), the lowest edge of its chain when
+  /// it lies in one, else `id` itself. The regions of a facet's faces, diagonals and fan centres
+  /// are one region, the facet's; those of a chain's edges and inner vertices, the chain's.
   SiteId representative(SiteId id) const {
-    return in_facet(id) ? facet_faces_[facet_first_[carrier_[id] & ~kFacetBit]] : id;
+    const std::uint32_t c = carrier_[id];
+    switch (c & kKindBits) {
+      case kFacetBit:
+        return facet_faces_[facet_first_[c & ~kKindBits]];
+      case kChainBit:
+        return chain_rep_[c & ~kKindBits];
+      default:
+        return id;
+    }
   }
   /// The faces of the facet `face` lies in (just `face` for a facet of one face).
   std::span<const SiteId> facet_of(SiteId face) const { return facet_faces(facet_of_face(face)); }
+  /// For a face of a facet of several faces or an edge of a chain, the closed sites whose union
+  /// is its carrier (the facet's faces, the chain's edges); empty otherwise.
+  std::span<const SiteId> parts(SiteId id) const {
+    const std::uint32_t c = carrier_[id];
+    if ((c & kKindBits) == kChainBit && sites_->kind(id) == SiteKind::kEdge) {
+      return chain_edges(c & ~kKindBits);
+    }
+    if ((c & kKindBits) == kFacetBit && sites_->kind(id) == SiteKind::kFace) {
+      const auto faces = facet_faces(c & ~kKindBits);
+      if (faces.size() > 1) return faces;
+    }
+    return {};
+  }
 
   static constexpr std::uint32_t kFacetBit = 0x80000000u;
+  static constexpr std::uint32_t kChainBit = 0x40000000u;
+  static constexpr std::uint32_t kKindBits = kFacetBit | kChainBit;
 
  private:
   bool site_in_facet_closure(SiteId site, std::uint32_t facet) const;
+  // incident() for sites whose carriers are not chains.
+  bool incident_unchained(SiteId a, SiteId b) const;
+  void build_chains(double angle_tolerance);
   const SiteSet* sites_;
   std::vector<std::uint32_t> carrier_;
   std::vector<std::uint32_t> face_facet_;   // face local index -> facet
   std::vector<std::uint32_t> facet_first_;  // CSR over facet faces (site ids)
   std::vector<SiteId> facet_faces_;
+  std::vector<std::uint32_t> chain_first_{0};  // CSR over chain edges (site ids)
+  std::vector<SiteId> chain_edges_;
+  std::vector<SiteId> chain_rep_;  // lowest edge of each chain
 };
 
 /// The pair filter of a consumer, and what it means for refinement.
@@ -88,10 +134,9 @@ class PairFilter {
   const Carriers& carriers() const { return carriers_; }
   /// True when the sheet between a and b is kept (before the medial inside test).
   bool keep(SiteId a, SiteId b) const;
-  /// An edge or vertex inside a flat facet (a diagonal, a fan centre): its region is a
-  /// half-plane or a ray, without volume, so it has no sheet of positive area with any site;
-  /// `non-incident` and `medial` drop its pairs.
-  bool flat(SiteId id) const;
+  /// Carriers::flat: the site's region has no volume, so it has no sheet of positive area with
+  /// any site; `non-incident` and `medial` drop its pairs.
+  bool flat(SiteId id) const { return carriers_.flat(id); }
   /// True when some pair of `labels` is kept.
   bool keeps_any(std::span<const SiteId> labels) const;
   /// False when the cell provably holds nothing the filter keeps beyond the pairs (kMedial: the

@@ -112,6 +112,94 @@ Carriers::Carriers(const SiteSet& sites, double angle_tolerance) : sites_(&sites
     for (SiteId e : edges) all = all && carrier_[e] == c;
     if (all) carrier_[v] = c;
   }
+  build_chains(angle_tolerance);
+}
+
+void Carriers::build_chains(double angle_tolerance) {
+  const SiteSet& sites = *sites_;
+  if (sites.size() >= kChainBit) return;  // site ids would collide with chain codes
+  const SiteId e0 = sites.first_edge();
+  const std::uint32_t ne = sites.num_edges();
+  auto direction = [&](SiteId e, SiteId from) {
+    const Site& s = sites.site(e);
+    const std::uint32_t to = s.v[0] == from ? s.v[1] : s.v[0];
+    return Vec3((sites.point(to) - sites.point(from)).normalized());
+  };
+  // A chain's inner vertex: off every facet interior, exactly two edges off facet interiors,
+  // opposite within the angle tolerance. Every face at it then lies in a facet (a face has two
+  // edges at the vertex, and no face holds both chain edges), so its region is the wedge of the
+  // crease's normal cone in the plane through it across the chain: no volume.
+  UnionFind chains_of(ne);
+  std::vector<char> inner(sites.num_vertices(), 0);
+  for (SiteId v = 0; v < sites.num_vertices(); ++v) {
+    if (carrier_[v] != v) continue;
+    SiteId pair[2];
+    int n = 0;
+    for (SiteId e : sites.vertex_edges(v)) {
+      if (in_facet(e)) continue;
+      if (n == 2) {
+        n = 3;
+        break;
+      }
+      pair[n++] = e;
+    }
+    if (n != 2) continue;
+    const Vec3 a = direction(pair[0], v), b = direction(pair[1], v);
+    if (!(a.dot(b) < 0.0) || a.cross(b).norm() > angle_tolerance) continue;
+    inner[v] = 1;
+    chains_of.unite(pair[0] - e0, pair[1] - e0);
+  }
+  // Chains in order of their lowest edge; edges in order along the chain from one end.
+  std::vector<std::uint32_t> id_of_root(ne, 0xFFFFFFFFu), size(ne, 0);
+  for (std::uint32_t i = 0; i < ne; ++i) ++size[chains_of.find(i)];
+  std::uint32_t chains = 0;
+  for (std::uint32_t i = 0; i < ne; ++i) {
+    const std::uint32_t r = chains_of.find(i);
+    if (size[r] < 2 || id_of_root[r] != 0xFFFFFFFFu) continue;
+    id_of_root[r] = chains++;
+    chain_rep_.push_back(e0 + i);
+    // Walk to one end through inner vertices, then collect the edges from there. (Directions
+    // are opposite at every inner vertex, so a walk cannot come back; the guard is for input
+    // that bends by the tolerance millions of times.)
+    auto other_edge = [&](SiteId at, SiteId e) {
+      for (SiteId f : sites.vertex_edges(at)) {
+        if (f != e && !in_facet(f)) return f;
+      }
+      return kNoSite;
+    };
+    auto far_end = [&](SiteId e, SiteId at) {
+      const Site& s = sites.site(e);
+      return s.v[0] == at ? s.v[1] : s.v[0];
+    };
+    SiteId e = e0 + i, from = sites.site(e).v[0];
+    for (std::uint32_t guard = 0; inner[from] && guard < ne; ++guard) {
+      e = other_edge(from, e);
+      from = far_end(e, from);
+    }
+    // `e` is an end edge, `from` its outer vertex.
+    for (std::uint32_t guard = 0; guard < ne; ++guard) {
+      chain_edges_.push_back(e);
+      carrier_[e] = (chains - 1) | kChainBit;
+      const SiteId to = far_end(e, from);
+      if (!inner[to]) break;
+      carrier_[to] = (chains - 1) | kChainBit;
+      e = other_edge(to, e);
+      from = to;
+    }
+    chain_first_.push_back(static_cast<std::uint32_t>(chain_edges_.size()));
+  }
+}
+
+bool Carriers::flat(SiteId id) const {
+  switch (sites_->kind(id)) {
+    case SiteKind::kFace:
+      return false;
+    case SiteKind::kEdge:
+      return in_facet(id);
+    case SiteKind::kVertex:
+      return in_facet(id) || in_chain(id);
+  }
+  return false;
 }
 
 std::uint32_t Carriers::facet_of_face(SiteId face) const {
@@ -148,6 +236,25 @@ std::span<const SiteId> closure_faces(const SiteSet& sites, const SiteId& id) {
 }  // namespace
 
 bool Carriers::incident(SiteId a, SiteId b) const {
+  if (carrier_[a] == carrier_[b]) return true;
+  // A chain is incident to what one of its edges is incident to (its closure is theirs).
+  if (in_chain(b) && !in_chain(a)) std::swap(a, b);
+  if (in_chain(a)) {
+    for (SiteId e : chain_edges(carrier_[a] & ~kKindBits)) {
+      if (in_chain(b)) {
+        for (SiteId f : chain_edges(carrier_[b] & ~kKindBits)) {
+          if (incident_unchained(e, f)) return true;
+        }
+      } else if (incident_unchained(e, b)) {
+        return true;
+      }
+    }
+    return false;
+  }
+  return incident_unchained(a, b);
+}
+
+bool Carriers::incident_unchained(SiteId a, SiteId b) const {
   const std::uint32_t ca = carrier_[a], cb = carrier_[b];
   if (ca == cb) return true;
   // Two sites in the closure of one triangle: either one bounds the other, or their regions
@@ -165,10 +272,10 @@ bool Carriers::incident(SiteId a, SiteId b) const {
       }
     }
   }
-  const bool fa = ca & kFacetBit, fb = cb & kFacetBit;
+  const bool fa = in_facet(a), fb = in_facet(b);
   if (fa && fb) return false;  // two different facets: neither closure holds the other (2D)
-  if (fa) return site_in_facet_closure(b, ca & ~kFacetBit);
-  if (fb) return site_in_facet_closure(a, cb & ~kFacetBit);
+  if (fa) return site_in_facet_closure(b, ca & ~kKindBits);
+  if (fb) return site_in_facet_closure(a, cb & ~kKindBits);
   // Two plain sites (edges and vertices off every facet interior): one bounds the other.
   const Site& sa = sites_->site(a);
   const Site& sb = sites_->site(b);
@@ -197,10 +304,6 @@ bool PairFilter::keep(SiteId a, SiteId b) const {
     case VoronoiFilter::kObjects: return sites_->owner(a) != sites_->owner(b);
   }
   return false;
-}
-
-bool PairFilter::flat(SiteId id) const {
-  return sites_->kind(id) != SiteKind::kFace && carriers_.in_facet(id);
 }
 
 bool PairFilter::keeps_any(std::span<const SiteId> labels) const {

@@ -126,7 +126,7 @@ bool CellAnalysis::extras_dominated() const {
     if (nV_ == 4) piece[k][np[k]++] = kCellIndex;
   }
   // Per corner label, the closed sites whose distance bounds d_S from above and is convex: S,
-  // or for a facet of several faces each of its faces among the labels.
+  // or for a facet of several faces (a chain) each of its faces (edges) among the labels.
   std::array<std::array<double, 15>, 48> upper;  // [candidate][vertex of its piece]
   std::array<int, 48> owner;
   int nc = 0;
@@ -139,10 +139,9 @@ bool CellAnalysis::extras_dominated() const {
   };
   for (int k = 0; k < nV_; ++k) {
     const SiteId S = V_[k];
-    if (sites.kind(S) == SiteKind::kFace && carriers.facet_of(S).size() > 1) {
+    if (!carriers.parts(S).empty()) {
       for (SiteId s : labels_) {
-        if (sites.kind(s) == SiteKind::kFace && carriers.representative(s) == S)
-          add_candidate(k, s);
+        if (sites.kind(s) == sites.kind(S) && carriers.representative(s) == S) add_candidate(k, s);
       }
     } else {
       add_candidate(k, S);

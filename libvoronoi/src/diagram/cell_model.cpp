@@ -28,10 +28,9 @@ CellModel::CellModel(const PairFilter& filter, const std::array<Vec3, 4>& corner
   for (int k = 0; k < 3; ++k) E.col(k) = p_[k + 1];
   gradient_of_ = E.inverse().transpose();
   const Carriers& carriers = filter.carriers();
-  const SiteSet& sites = filter.sites();
   sites_.reserve(labels.size() + 4);
   for (SiteId s : labels) {
-    if (sites.kind(s) != SiteKind::kFace && carriers.in_facet(s)) continue;  // no volume
+    if (carriers.flat(s)) continue;  // no volume
     add_site(s);
   }
   std::vector<int> all(sites_.size());

@@ -18,7 +18,7 @@ Solver Solver::scoped(std::span<const SiteId> labels) const {
   std::array<std::pair<SiteId, SiteId>, kScope> pairs;
   int n = 0;
   for (SiteId l : labels) {
-    if (sites_.kind(l) != SiteKind::kFace || carriers_->facet_of(l).size() < 2) continue;
+    if (carriers_->parts(l).empty()) continue;
     if (n == kScope) return s;  // too many: whole facets
     pairs[n++] = {carriers_->representative(l), l};
   }
@@ -31,45 +31,46 @@ Solver Solver::scoped(std::span<const SiteId> labels) const {
   return s;
 }
 
-std::span<const SiteId> Solver::facet(SiteId s) const {
-  if (carriers_ == nullptr || sites_.kind(s) != SiteKind::kFace) return {};
-  const auto faces = carriers_->facet_of(s);
-  if (faces.size() < 2) return {};
-  if (scope_size_ < 0) return faces;
+std::span<const SiteId> Solver::parts(SiteId s) const {
+  if (carriers_ == nullptr) return {};
+  const auto all = carriers_->parts(s);
+  if (all.empty() || scope_size_ < 0) return all;
   const auto first = std::lower_bound(scope_rep_.begin(), scope_rep_.begin() + scope_size_, s);
   const auto last = std::upper_bound(first, scope_rep_.begin() + scope_size_, s);
-  if (first == last) return faces;  // none of the facet's faces in the cell's labels
+  if (first == last) return all;  // none of the carrier's parts in the cell's labels
   return {scope_face_.data() + (first - scope_rep_.begin()), std::size_t(last - first)};
 }
 
 double Solver::dist(SiteId s, const Vec3& x) const {
-  const auto faces = facet(s);
-  if (faces.empty()) return (x - sites_.closest_point(s, x)).norm();
+  const auto ps = parts(s);
+  if (ps.empty()) return (x - sites_.closest_point(s, x)).norm();
   double best = INFINITY;
-  for (SiteId f : faces) best = std::min(best, sites_.squared_distance(f, x));
+  for (SiteId f : ps) best = std::min(best, sites_.squared_distance(f, x));
   return std::sqrt(best);
 }
 
 double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
-  const auto faces = facet(s);
+  const auto faces = parts(s);
   if (faces.empty()) return site_phi(s, x, grad, gap);
   // Most evaluations have the foot inside one of the faces: then phi is that face's plane
-  // distance, found by a containment test per face instead of a closest-point search.
-  for (SiteId f : faces) {
-    const Site& t = sites_.site(f);
-    const Vec3& a = sites_.point(t.v[0]);
-    const Vec3& b = sites_.point(t.v[1]);
-    const Vec3& c = sites_.point(t.v[2]);
-    const Vec3 n = (b - a).cross(c - a).normalized();
-    const double h = n.dot(x - a);
-    const Vec3 foot = x - h * n;
-    if (n.dot((b - a).cross(foot - a)) >= 0.0 && n.dot((c - b).cross(foot - b)) >= 0.0 &&
-        n.dot((a - c).cross(foot - c)) >= 0.0) {
-      if (grad) *grad = h >= 0.0 ? n : Vec3(-n);
-      if (gap) *gap = 0.0;
-      return std::abs(h);
+  // distance, found by a containment test per face instead of a closest-point search. (A
+  // chain's edges: the least phi over them, below.)
+  if (sites_.kind(s) == SiteKind::kFace)
+    for (SiteId f : faces) {
+      const Site& t = sites_.site(f);
+      const Vec3& a = sites_.point(t.v[0]);
+      const Vec3& b = sites_.point(t.v[1]);
+      const Vec3& c = sites_.point(t.v[2]);
+      const Vec3 n = (b - a).cross(c - a).normalized();
+      const double h = n.dot(x - a);
+      const Vec3 foot = x - h * n;
+      if (n.dot((b - a).cross(foot - a)) >= 0.0 && n.dot((c - b).cross(foot - b)) >= 0.0 &&
+          n.dot((a - c).cross(foot - c)) >= 0.0) {
+        if (grad) *grad = h >= 0.0 ? n : Vec3(-n);
+        if (gap) *gap = 0.0;
+        return std::abs(h);
+      }
     }
-  }
   double best = INFINITY;
   for (SiteId f : faces) {
     Vec3 g;

@@ -128,8 +128,9 @@ class Solver {
   const SiteSet& sites() const { return sites_; }
 
  private:
-  // The faces a face site stands for: its facet when that has more than one face, else empty.
-  std::span<const SiteId> facet(SiteId s) const;
+  // The closed sites a site stands for (Carriers::parts: a facet's faces, a chain's edges; in
+  // a scoped copy those among the cell's labels), else empty.
+  std::span<const SiteId> parts(SiteId s) const;
   double site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const;
 
   static constexpr int kScope = 48;
@@ -137,8 +138,8 @@ class Solver {
   const SiteSet& sites_;
   double tol_;
   const Carriers* carriers_;
-  // Scoped copies: faces of multi-face facets among the cell's labels, sorted by (facet
-  // representative, face); scope_size_ < 0 when not scoped.
+  // Scoped copies: parts of multi-part carriers among the cell's labels, sorted by (carrier
+  // representative, part); scope_size_ < 0 when not scoped.
   int scope_size_ = -1;
   std::array<SiteId, kScope> scope_rep_{};
   std::array<SiteId, kScope> scope_face_{};

@@ -61,10 +61,12 @@ struct Region {
   std::vector<Tri> out;
 };
 
-// The regions: triangles eligible to merge, grouped by (pair, plane). Face sites have two
-// bisector planes (normals along n_a - n_b and n_a + n_b, which are orthogonal); a triangle
-// takes the one its normal is closer to. Vertex sites have one.
-std::vector<Region> find_regions(const VoronoiSurface& s, const SiteSet& sites,
+// The regions: triangles eligible to merge, grouped by (pair, plane). Two face sites have two
+// bisector planes (normals n_a - n_b and n_a + n_b, orthogonal; one when the faces are
+// parallel); a triangle takes the plane its points lie on within tol. One on both (a sliver
+// along their common line, whose normal is noise) stays as the grid gave it: assigned by its
+// normal it made a region of its own over its neighbour's. Vertex sites have one plane.
+std::vector<Region> find_regions(const VoronoiSurface& s, const SiteSet& sites, double tol,
                                  std::vector<char>& eligible) {
   std::vector<Region> regions;
   std::map<std::tuple<SiteId, SiteId, int>, std::uint32_t> index;
@@ -72,13 +74,27 @@ std::vector<Region> find_regions(const VoronoiSurface& s, const SiteSet& sites,
   for (std::uint32_t t = 0; t < s.triangles.size(); ++t) {
     const Tri& T = s.triangles[t];
     if (!planar_candidate(s, sites, T)) continue;
-    const Vec3 n = normal_of(s, T);
-    if (!(n.squaredNorm() > 0)) continue;
+    if (!(normal_of(s, T).squaredNorm() > 0)) continue;
     int side = 0;
     if (sites.kind(T.a) == SiteKind::kFace) {
       const Vec3& na = sites.pseudonormal(T.a);
       const Vec3& nb = sites.pseudonormal(T.b);
-      side = std::abs(n.dot(na - nb)) >= std::abs(n.dot(na + nb)) ? 0 : 1;
+      const double ca = na.dot(sites.point(sites.site(T.a).v[0]));
+      const double cb = nb.dot(sites.point(sites.site(T.b).v[0]));
+      // Largest distance of the triangle's points from the plane (na -+ nb).x = ca -+ cb.
+      auto off = [&](double sign) {
+        const Vec3 m = na - sign * nb;
+        const double len = m.norm();
+        if (!(len > 1e-12)) return double(INFINITY);  // parallel faces: no such plane
+        double worst = 0;
+        for (auto v : T.v) {
+          worst = std::max(worst, std::abs(m.dot(s.points[v].position) - (ca - sign * cb)) / len);
+        }
+        return worst;
+      };
+      const double d0 = off(1.0), d1 = off(-1.0);
+      if (d0 <= tol && d1 <= tol) continue;
+      side = d0 <= d1 ? 0 : 1;
     }
     auto [it, inserted] =
         index.try_emplace({T.a, T.b, side}, static_cast<std::uint32_t>(regions.size()));
@@ -312,7 +328,8 @@ Removal decide(const VoronoiSurface& s, const std::vector<Region>& regions,
 }
 
 // The region's new triangles from its kept points and its boundary runs; false (refused) when
-// the constraints cross, two points coincide in the plane, or the area changes.
+// the constraints cross or pass through a point, two points coincide in the plane, or the area
+// changes.
 bool retriangulate(Region& r, const VoronoiSurface& s, const Removal& R) {
   const Vec3& n = r.normal;
   int axis = 0;
@@ -369,6 +386,11 @@ bool retriangulate(Region& r, const VoronoiSurface& s, const Removal& R) {
     return false;
   }
   if (cdt.number_of_vertices() != inserted) return false;
+  // A constraint through a kept point (three boundary points collinear in the plane) is split
+  // there, which the neighbour across it does not see: refused.
+  for (const auto& [x, y] : constraints) {
+    if (!cdt.is_edge(handle.at(x), handle.at(y))) return false;
+  }
   // Inside = odd nesting level, counted by constrained edges crossed from the infinite face.
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
   std::vector<std::pair<Cdt::Face_handle, int>> todo{{cdt.infinite_face(), 0}};
@@ -480,7 +502,7 @@ PlanarMergeStats merge_planar_sheets(VoronoiSurface& s, const SiteSet& sites, do
   PlanarMergeStats st;
   weld_coincident(s);
   std::vector<char> eligible;
-  std::vector<Region> regions = find_regions(s, sites, eligible);
+  std::vector<Region> regions = find_regions(s, sites, tol, eligible);
   if (regions.empty()) return st;
   for (Region& r : regions) describe(r, s, tol);
 
