@@ -1,7 +1,7 @@
-// One leaf of the polygonizer (libvoronoi/src/diagram/cell_analysis.h): the proof that the
+// One leaf of the polygonizer (libvoronoi/src/diagram/cell_analysis.h): the proofs that the
 // sites of a leaf's label set beyond its corner labels own no part of it
-// (CellAnalysis::extras_dominated), against the brute-force labels of dense samples of real
-// leaves.
+// (CellAnalysis::extras_dominated, and extras_dominated_in_subcells alone), against the
+// brute-force labels of dense samples of real leaves.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +23,7 @@ using voronoi::diagram::CellStatus;
 using voronoi::diagram::Solver;
 
 struct Counts {
-  std::size_t extra = 0, proved = 0, samples = 0, violations = 0;
+  std::size_t extra = 0, proved = 0, by_subcells = 0, samples = 0, violations = 0;
 };
 
 // Every leaf with extra labels whose points are all valid: when extras_dominated says the extras
@@ -40,10 +40,14 @@ Counts check_leaves(const voronoi::SiteSet& sites, const voronoi::PairFilter& fi
     CellAnalysis cell(solver, filter, v.corners, v.labels);
     if (cell.corners_complete()) continue;
     ++n.extra;
+    // The sub-cell proof alone (it needs no points) is checked as well as the whole test.
+    const bool by_subcells = cell.extras_dominated_in_subcells();
     const bool proved =
-        cell.distinct() == 1 ? cell.extras_dominated() : cell.solve() == CellStatus::kCanonical;
+        by_subcells ||
+        (cell.distinct() == 1 ? cell.extras_dominated() : cell.solve() == CellStatus::kCanonical);
     if (!proved) continue;
     ++n.proved;
+    n.by_subcells += by_subcells;
     std::array<Vec3, 4> c;
     for (int i = 0; i < 4; ++i) c[i] = v.corners[i]->position;
     for (int a = 0; a <= 6; ++a) {
@@ -83,9 +87,9 @@ Counts run(const std::string& name, const voronoi::Scene& scene, voronoi::Vorono
   const voronoi::TetGrid grid(sites, g);
   const Counts n = check_leaves(sites, filter, grid, stride);
   std::printf(
-      "[extras] %s: %zu leaves with extra labels, %zu proved, %zu samples, %zu "
-      "violations\n",
-      name.c_str(), n.extra, n.proved, n.samples, n.violations);
+      "[extras] %s: %zu leaves with extra labels, %zu proved (%zu by sub-cells), %zu samples, "
+      "%zu violations\n",
+      name.c_str(), n.extra, n.proved, n.by_subcells, n.samples, n.violations);
   return n;
 }
 
@@ -96,11 +100,13 @@ TEST(CellAnalysis, DominatedExtrasOwnNoSample) {
   const Counts bracket =
       run("bracket", vorotet_shapes::bracket(6), voronoi::VoronoiFilter::kNonIncident, 8, 4);
   EXPECT_GT(bracket.proved, 100u);
+  EXPECT_GT(bracket.by_subcells, 100u);
   EXPECT_EQ(bracket.violations, 0u);
   auto rr = voronoi::read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
   ASSERT_TRUE(rr.error.ok()) << rr.error.message;
   const Counts lb = run("l_bracket", rr.scene, voronoi::VoronoiFilter::kNonIncident, 12, 1);
   EXPECT_GT(lb.proved, 100u);
+  EXPECT_GT(lb.by_subcells, 100u);
   EXPECT_EQ(lb.violations, 0u);
 }
 

@@ -2,6 +2,7 @@
 #include "diagram/cell_analysis.h"
 
 #include "diagram/planar_sheets.h"
+#include "diagram/site_domains.h"
 
 #include <cmath>
 
@@ -87,9 +88,11 @@ bool CellAnalysis::extras_may_be_dominated() const {
   if (ne_ > kMaxExtras) return false;
   for (int x = 0; x < ne_; ++x) {
     const auto t = extra_tangent(x);
-    if (!t) return false;
+    if (!t) return extras_dominated_in_subcells();
     for (int i = 0; i < 4; ++i) {
-      if (!(std::sqrt(c_[i]->sq_distance) < t->at(c_[i]->position) - solver_.tol())) return false;
+      if (!(std::sqrt(c_[i]->sq_distance) < t->at(c_[i]->position) - solver_.tol())) {
+        return extras_dominated_in_subcells();
+      }
     }
   }
   return true;
@@ -148,10 +151,14 @@ bool CellAnalysis::extras_dominated() const {
     }
   }
   const double tol = solver_.tol();
-  for (int x = 0; x < ne_; ++x) {
+  bool pieces = true;
+  for (int x = 0; x < ne_ && pieces; ++x) {
     const auto t = extra_tangent(x);
-    if (!t) return false;
-    for (int k = 0; k < nV_; ++k) {
+    if (!t) {
+      pieces = false;
+      break;
+    }
+    for (int k = 0; k < nV_ && pieces; ++k) {
       bool out = false;
       for (int q = 0; q < nc && !out; ++q) {
         if (owner[q] != k) continue;
@@ -160,7 +167,80 @@ bool CellAnalysis::extras_dominated() const {
           out = upper[q][v] < t->at(pos(piece[k][v])) - tol;
         }
       }
-      if (!out) return false;
+      pieces = out;
+    }
+  }
+  return pieces || extras_dominated_in_subcells();
+}
+
+bool CellAnalysis::extras_dominated_in_subcells() const {
+  if (corners_complete_) return true;
+  if (ne_ > kMaxExtras) return false;
+  const SiteSet& sites = solver_.sites();
+  const Carriers& carriers = filter_.carriers();
+  const double tol = solver_.tol();
+  // Convex upper bounds of the nearest distance: each corner label's closed site, or for a facet
+  // (chain) each of its faces (edges) among the labels.
+  std::array<SiteId, 48> cand;
+  int nc = 0;
+  for (int k = 0; k < nV_; ++k) {
+    const SiteId S = V_[k];
+    if (!carriers.parts(S).empty()) {
+      for (SiteId s : labels_) {
+        if (nc < 48 && sites.kind(s) == sites.kind(S) && carriers.representative(s) == S) {
+          cand[nc++] = s;
+        }
+      }
+    } else if (nc < 48) {
+      cand[nc++] = S;
+    }
+  }
+  std::array<std::array<Halfspace, kMaxDomainPlanes>, kMaxExtras> domain;
+  std::array<int, kMaxExtras> nd{};
+  for (int x = 0; x < ne_; ++x) nd[x] = site_domain(sites, extras_[x], domain[x]);
+  using Tet = std::array<Vec3, 4>;
+  // Depth first: 2 levels of 8 children (at most 73 tetrahedra).
+  constexpr int kLevels = 2;
+  std::array<std::pair<Tet, int>, 1 + 7 * kLevels + 1> stack;
+  int top = 0;
+  stack[top++] = {Tet{c_[0]->position, c_[1]->position, c_[2]->position, c_[3]->position}, 0};
+  while (top > 0) {
+    const auto [T, level] = stack[--top];
+    const Vec3 centre = 0.25 * (T[0] + T[1] + T[2] + T[3]);
+    bool proven = true;
+    for (int x = 0; x < ne_ && proven; ++x) {
+      // Out of the extra's domain: one of its planes has the four corners outside.
+      bool outside = false;
+      for (int k = 0; k < nd[x] && !outside; ++k) {
+        outside = true;
+        for (int v = 0; v < 4 && outside; ++v) outside = domain[x][k].at(T[v]) < -tol;
+      }
+      if (outside) continue;
+      const Vec3 foot = sites.closest_point(extras_[x], centre);
+      const double d0 = (centre - foot).norm();
+      if (!(d0 > tol)) {
+        proven = false;
+        break;
+      }
+      const Vec3 g = (centre - foot) / d0;
+      bool out = false;
+      for (int q = 0; q < nc && !out; ++q) {
+        out = true;
+        for (int v = 0; v < 4 && out; ++v) {
+          out = std::sqrt(sites.squared_distance(cand[q], T[v])) < d0 + g.dot(T[v] - centre) - tol;
+        }
+      }
+      proven = out;
+    }
+    if (proven) continue;
+    if (level == kLevels) return false;
+    const Vec3 m01 = 0.5 * (T[0] + T[1]), m02 = 0.5 * (T[0] + T[2]), m03 = 0.5 * (T[0] + T[3]);
+    const Vec3 m12 = 0.5 * (T[1] + T[2]), m13 = 0.5 * (T[1] + T[3]), m23 = 0.5 * (T[2] + T[3]);
+    for (const Tet& child :
+         {Tet{T[0], m01, m02, m03}, Tet{T[1], m01, m12, m13}, Tet{T[2], m02, m12, m23},
+          Tet{T[3], m03, m13, m23}, Tet{m02, m13, m01, m03}, Tet{m02, m13, m03, m23},
+          Tet{m02, m13, m23, m12}, Tet{m02, m13, m12, m01}}) {
+      stack[top++] = {child, level + 1};
     }
   }
   return true;

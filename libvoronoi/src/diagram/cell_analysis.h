@@ -69,6 +69,14 @@ class CellAnalysis {
   /// below the tangent plane of t's distance at the cell's centre (a lower bound of it, by
   /// convexity). Needs the cell's points (after solve) when there are two or more corner labels.
   bool extras_dominated() const;
+  /// The same proof without the pieces: the cell is cut into sub-tetrahedra (two levels of eight)
+  /// until in each one every extra site either has the sub-tetrahedron outside its domain
+  /// (diagram/site_domains.h: beyond one of its planes) or its tangent plane at the centre above
+  /// one convex upper bound of the nearest distance (a corner label's closed site, or one face or
+  /// edge of its facet or chain) at the four corners. Used where the piece proof fails: closed
+  /// distances tie where the extra's foot leaves it (beyond an edge, a face is as far as the
+  /// edge), and a tangent at the cell's centre is low far from it.
+  bool extras_dominated_in_subcells() const;
   /// A necessary condition for extras_dominated that needs only the corners: at most
   /// kMaxExtras extra sites, each above the distance of every corner by its tangent bound. False
   /// means the cell cannot become canonical however its points come out, so the refinement
