@@ -57,7 +57,8 @@ py::dict offset_stats(const medial::OffsetResult& r, const medial::OffsetOptions
   d["L"] = scene.diagonal();
   d["tolerance"] = opt.tolerance;
   d["resolution"] = opt.resolution;
-  d["max_depth"] = opt.max_depth;
+  d["max_depth"] = s.max_depth;  // used: lower than asked when the lattice cannot hold it
+  d["max_depth_asked"] = opt.max_depth;
   d["tube"] = s.tube;
   d["merged_objects"] = s.merged_objects;
   d["reoriented_objects"] = s.reoriented_objects;

@@ -142,15 +142,16 @@ Scene oriented(Scene scene) {
 
 py::object nearest(ReadResult rr, py::object points, bool signed_distance, bool grid, int threads) {
   const std::vector<voronoi::Vec3> p = points_of(points, "points");
+  voronoi::NearestOptions options;
+  options.use_grid = grid;
+  options.threads = threads;
+  check(voronoi::check_options(options));
   std::vector<voronoi::Nearest> answers;
   {
     py::gil_scoped_release release;
     const Scene scene = oriented(std::move(rr.scene));
     const voronoi::SiteSet sites(scene);
     const voronoi::DefectReport defects = voronoi::analyze_defects(scene, sites);
-    voronoi::NearestOptions options;
-    options.use_grid = grid;
-    options.threads = threads;
     const voronoi::NearestQuery query(sites, defects.sign_method, options);
     answers = query.nearest(p);
   }

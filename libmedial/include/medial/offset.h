@@ -45,6 +45,12 @@ struct OffsetOptions {
 /// offset() and shell() check their options with it; callers may check before loading.
 voronoi::Error check_options(const OffsetOptions& options);
 
+/// The box the grid of offset(scene, distance) covers (shell(scene, t): distance -t): the bbox
+/// grown by 0.05 L, and by the distance when it is outward. With voronoi::grid_layout(box,
+/// options.resolution, options.max_depth), what the grid allocates before refining, for a
+/// budget before the call (the union of overlapping solids offset() takes may be smaller).
+Eigen::AlignedBox3d offset_domain(const voronoi::Scene& scene, double distance);
+
 struct OffsetStats {
   bool tube = false;        ///< the input was not closed: |d| = |r| around it
   /// Overlapping solids replaced by their union's boundary (voronoi::solid_union), 0 if none.
@@ -53,6 +59,9 @@ struct OffsetStats {
   /// (voronoi::orient_solids), and the triangles that flipped.
   std::uint32_t reoriented_objects = 0;
   std::uint64_t flipped_triangles = 0;
+  /// The depth the grid refined to at most: OffsetOptions::max_depth, or less where the
+  /// lattice would overflow (voronoi::GridLayout::max_depth).
+  int max_depth = 0;
   std::uint64_t cells = 0;  ///< grid cells (interior and leaves)
   std::uint64_t leaves = 0;
   std::uint64_t surface_cells = 0;     ///< leaves the offset crosses

@@ -68,6 +68,18 @@ voronoi::Error check_options(const OffsetOptions& o) {
   return {};
 }
 
+Eigen::AlignedBox3d offset_domain(const voronoi::Scene& scene, double distance) {
+  Eigen::AlignedBox3d box = scene.bbox();
+  const double pad = 0.05 * scene.diagonal() + std::max(distance, 0.0);
+  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
+  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
+  // exactly on a crease (collinear crease points, zero-area triangles).
+  box.min() -= pad * voronoi::Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624,
+                                   1.0 + 0.1 * 0.7320508076);
+  box.max() += voronoi::Vec3::Constant(pad);
+  return box;
+}
+
 using namespace detail;
 
 namespace {
@@ -157,15 +169,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   const double R = cx.R;
   const double tol_abs = options.tolerance * L;
   voronoi::TetGridOptions g;
-  Eigen::AlignedBox3d box = scene.bbox();
-  const double pad = 0.05 * L + (distance > 0.0 ? R : 0.0);
-  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
-  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
-  // exactly on a crease (collinear crease points, zero-area triangles).
-  box.min() -=
-      pad * Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624, 1.0 + 0.1 * 0.7320508076);
-  box.max() += Vec3::Constant(pad);
-  g.domain = box;
+  g.domain = offset_domain(scene, distance);
   g.base_cubes = options.resolution;
   g.max_depth = options.max_depth;
   g.threads = options.threads;
@@ -331,6 +335,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     return false;
   };
   const voronoi::TetGrid grid(sites, g);
+  result.stats.max_depth = grid.max_depth();
   result.stats.seconds_grid = elapsed(t0);
 
   const auto t1 = std::chrono::steady_clock::now();

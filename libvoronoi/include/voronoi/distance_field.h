@@ -28,6 +28,11 @@ inline constexpr double kDefaultGridMargin = 0.05;
 /// its longest axis (>= 2) or, when spacing > 0, that spacing. Returns dims {0,0,0} on bad input.
 GridSpec grid_for(const Scene& scene, int resolution, double spacing, double margin);
 
+/// The checks of grid_for's arguments that need no scene: resolution >= 2 when spacing is 0,
+/// else spacing finite and > 0; margin finite and >= 0. kInvalidArgument naming the argument, or
+/// kOk. (grid_for may still refuse a scene's grid of more than 2^20 samples along an axis.)
+Error check_grid_for(int resolution, double spacing, double margin);
+
 struct DistanceFieldOptions {
   GridSpec grid;                 ///< where to sample (see grid_for)
   bool signed_field = false;     ///< negative inside (sign method from the defect report)
@@ -60,9 +65,14 @@ struct DistanceFieldResult {
   FieldStats stats;
 };
 
+/// The checks of distance_field's options that need no scene: band finite and >= 0, threads >=
+/// 0. kInvalidArgument naming the field ("threads must be >= 0 ..."), or kOk.
+Error check_options(const DistanceFieldOptions& options);
+
 /// Samples the exact (unsigned or signed) distance to the scene at every grid point (or only
 /// within the band). Every computed sample is the exact distance rounded to float.
-/// Returns kInvalidArgument for an empty grid or scene, kCancelled when progress says so.
+/// Returns kInvalidArgument for an empty grid or scene or options check_options refuses,
+/// kCancelled when progress says so.
 DistanceFieldResult distance_field(const Scene& scene, const SiteSet& sites,
                                    const DistanceFieldOptions& options);
 

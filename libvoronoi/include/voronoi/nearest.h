@@ -42,11 +42,16 @@ struct NearestOptions {
   int threads = 0;                ///< for the grid build; 0 = TBB's default
 };
 
+/// kInvalidArgument naming the field when threads < 0 or grid_max_depth is outside [0, 60];
+/// kOk otherwise. NearestQuery's precondition (it cannot return an error).
+Error check_options(const NearestOptions& options);
+
 /// Nearest-site queries. Thread-safe for concurrent queries once built. The sites (and the
 /// scene they reference) must outlive it.
 class NearestQuery {
  public:
   /// Builds the hierarchy over `sites`: O(n log n), plus the grid when options.use_grid.
+  /// Precondition: check_options(options) is kOk.
   /// `sign` chooses how signed_distance gets its sign (DefectReport::sign_method picks the
   /// sound one for a scene).
   NearestQuery(const SiteSet& sites, SignMethod sign, const NearestOptions& options = {});

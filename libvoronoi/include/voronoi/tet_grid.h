@@ -82,13 +82,20 @@ struct TetGridOptions {
 
 /// Where a TetGrid of these options lies, before it allocates anything: base cubes of side h0
 /// covering the given domain box (or the sites' bbox grown by margin * L) from its min corner,
-/// `cubes` along each axis, 6 root tetrahedra per cube.
+/// `cubes` along each axis, 6 root tetrahedra per cube; and the depth it refines to at most.
 struct GridLayout {
   Vec3 origin = Vec3::Zero();
   double h0 = 1.0;
   std::array<std::uint32_t, 3> cubes{1, 1, 1};
+  /// options.max_depth (clamped to [0, 60]), lowered when needed so that the lattice (2^ceil(D/3)
+  /// units per base cube) keeps every coordinate below 2^21: what TetGrid::max_depth() is.
+  int max_depth = 0;
+  /// Root tetrahedra, 6 per base cube (what the grid allocates before any refinement).
+  double root_cells() const { return 6.0 * cubes[0] * cubes[1] * cubes[2]; }
 };
 GridLayout grid_layout(const SiteSet& sites, const TetGridOptions& options);
+/// The same for a given, non-empty domain box (TetGridOptions::domain).
+GridLayout grid_layout(const Eigen::AlignedBox3d& domain, int base_cubes, int max_depth);
 
 /// The adaptive grid. Built once by refining from the root Kuhn tetrahedra of the base cubes;
 /// conforming (no hanging vertices) after every round. Label sets come from the hierarchical
@@ -113,6 +120,8 @@ class TetGrid {
   std::uint32_t find_corner(CornerKey key) const;
   /// World position of lattice coordinates.
   Vec3 lattice_point(std::uint32_t i, std::uint32_t j, std::uint32_t k) const;
+  /// The deepest refinement allowed: TetGridOptions::max_depth, or less (GridLayout::max_depth).
+  int max_depth() const { return max_depth_; }
   /// Lattice unit (finest spacing) and origin.
   double lattice_unit() const { return unit_; }
   const Vec3& origin() const { return origin_; }
@@ -147,6 +156,7 @@ class TetGrid {
   double unit_ = 1.0;
   std::array<std::uint32_t, 3> cubes_{1, 1, 1};
   std::uint32_t cube_side_ = 1;  // base cube side in lattice units
+  int max_depth_ = 0;
   std::vector<Cell> cells_;      // roots first: 6 per base cube, cube-major
   std::vector<Corner> corners_;
   std::unordered_map<CornerKey, std::uint32_t> corner_index_;

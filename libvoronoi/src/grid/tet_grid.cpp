@@ -42,14 +42,25 @@ GridLayout grid_layout(const SiteSet& sites, const TetGridOptions& options) {
     box.min() -= Vec3::Constant(pad);
     box.max() += Vec3::Constant(pad);
   }
+  return grid_layout(box, options.base_cubes, options.max_depth);
+}
+
+GridLayout grid_layout(const Eigen::AlignedBox3d& box, int base_cubes, int max_depth) {
   const Vec3 ext = box.max() - box.min();
   GridLayout layout;
   layout.origin = box.min();
-  layout.h0 = ext.maxCoeff() / std::max(1, options.base_cubes);
+  layout.h0 = ext.maxCoeff() / std::max(1, base_cubes);
   for (int k = 0; k < 3; ++k) {
-    layout.cubes[k] = std::max<std::uint32_t>(
-        1, static_cast<std::uint32_t>(std::ceil(ext[k] / layout.h0 - 1e-9)));
+    // Clamped before the cast: a base cube count past 2^32 is refused by any budget anyway.
+    layout.cubes[k] = static_cast<std::uint32_t>(
+        std::clamp(std::ceil(ext[k] / layout.h0 - 1e-9), 1.0, 4294967295.0));
   }
+  // Lattice: 2^C units per base cube, C = ceil(max_depth / 3), all coordinates < 2^21.
+  layout.max_depth = std::clamp(max_depth, 0, 60);
+  int C = (layout.max_depth + 2) / 3;
+  const std::uint32_t most = *std::max_element(layout.cubes.begin(), layout.cubes.end());
+  while (C > 0 && (std::uint64_t(most) << C) >= (1u << 21)) --C;
+  layout.max_depth = std::min(layout.max_depth, 3 * C);
   return layout;
 }
 
@@ -59,12 +70,9 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
   const GridLayout layout = grid_layout(sites, options);
   cubes_ = layout.cubes;
   const double h0 = layout.h0;
-  // Lattice: 2^C units per base cube, C = ceil(max_depth / 3), all coordinates < 2^21.
-  int max_depth = std::clamp(options.max_depth, 0, 60);
-  int C = (max_depth + 2) / 3;
-  const std::uint32_t most = *std::max_element(cubes_.begin(), cubes_.end());
-  while (C > 0 && (std::uint64_t(most) << C) >= (1u << 21)) --C;
-  max_depth = std::min(max_depth, 3 * C);
+  // Lattice: 2^C units per base cube, C = ceil(max_depth / 3) (see grid_layout).
+  const int max_depth = max_depth_ = layout.max_depth;
+  const int C = (max_depth + 2) / 3;
   cube_side_ = 1u << C;
   unit_ = h0 / cube_side_;
   origin_ = layout.origin;

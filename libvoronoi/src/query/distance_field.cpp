@@ -7,7 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
+#include <string>
 
 #include <tbb/combinable.h>
 #include <tbb/global_control.h>
@@ -45,6 +47,45 @@ GridSpec grid_for(const Scene& scene, int resolution, double spacing, double mar
   }
   g.origin = lo;
   return g;
+}
+
+namespace {
+
+std::string got(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ", got %g", v);
+  return buf;
+}
+
+}  // namespace
+
+Error check_grid_for(int resolution, double spacing, double margin) {
+  auto bad = [](std::string message) {
+    return make_error(Status::kInvalidArgument, std::move(message));
+  };
+  if (spacing == 0.0 && resolution < 2) {
+    return bad("resolution must be >= 2 (samples along the longest bbox axis)" + got(resolution));
+  }
+  if (spacing != 0.0 && (!(spacing > 0.0) || !std::isfinite(spacing))) {
+    return bad("spacing must be a finite number > 0 (in scene units)" + got(spacing));
+  }
+  if (!(margin >= 0.0) || !std::isfinite(margin)) {
+    return bad("margin must be a finite number >= 0 (relative to the bbox diagonal L)" +
+               got(margin));
+  }
+  return {};
+}
+
+Error check_options(const DistanceFieldOptions& options) {
+  if (options.threads < 0) {
+    return make_error(Status::kInvalidArgument,
+                      "threads must be >= 0 (0: all cores)" + got(options.threads));
+  }
+  if (!(options.band >= 0.0) || !std::isfinite(options.band)) {
+    return make_error(Status::kInvalidArgument,
+                      "band must be a finite number >= 0 (voxels)" + got(options.band));
+  }
+  return {};
 }
 
 namespace {
@@ -239,12 +280,8 @@ DistanceFieldResult sample_field(const Scene& scene, const SiteSet& sites,
                          "sample grid of " + std::to_string(g.size()) + " samples is too large");
     return r;
   }
-  if (options.threads < 0) {
-    r.error = make_error(Status::kInvalidArgument, "threads must be >= 0 (0: all cores)");
-    return r;
-  }
-  if (options.band < 0.0 || !std::isfinite(options.band)) {
-    r.error = make_error(Status::kInvalidArgument, "band must be >= 0");
+  if (Error e = check_options(options); !e.ok()) {
+    r.error = std::move(e);
     return r;
   }
   const double band_length =

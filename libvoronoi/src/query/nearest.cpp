@@ -27,6 +27,18 @@ Nearest finish(const SiteSet& sites, const SiteCandidate& b) {
 
 }  // namespace
 
+Error check_options(const NearestOptions& options) {
+  if (options.threads < 0) {
+    return make_error(Status::kInvalidArgument, "threads must be >= 0 (0: all cores), got " +
+                                                    std::to_string(options.threads));
+  }
+  if (options.grid_max_depth < 0 || options.grid_max_depth > 60) {
+    return make_error(Status::kInvalidArgument, "grid_max_depth must be in [0, 60], got " +
+                                                    std::to_string(options.grid_max_depth));
+  }
+  return {};
+}
+
 Nearest nearest_brute_force(const SiteSet& sites, const Vec3& p) {
   SiteCandidate b;
   for (SiteId id = 0; id < sites.size(); ++id) sites.offer(b, id, p);
