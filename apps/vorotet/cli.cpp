@@ -1,9 +1,15 @@
 #include "cli.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
@@ -11,34 +17,147 @@
 
 namespace vorotet_cli {
 
+namespace fs = std::filesystem;
+
+namespace {
+
+/// "threads must be >= 0" -> "--threads must be >= 0": a library option check names the field
+/// first, the way the CLI spells it but for the dashes (and '-' for '_').
+std::string as_typed(const std::string& message) {
+  const std::size_t end = message.find(' ');
+  if (end == std::string::npos || !std::islower(static_cast<unsigned char>(message[0])) ||
+      message.compare(end, 6, " must ") != 0) {
+    return message;
+  }
+  std::string name = message.substr(0, end);
+  for (char& c : name) {
+    if (c == '_') c = '-';
+    if (!std::islower(static_cast<unsigned char>(c)) && c != '-') return message;
+  }
+  return "--" + name + message.substr(end);
+}
+
+/// The path with its directory's links and dots resolved, for comparing two outputs.
+fs::path resolved(const fs::path& path) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec).lexically_normal();
+  const fs::path canonical = fs::weakly_canonical(absolute, ec);
+  return ec ? absolute : canonical;
+}
+
+}  // namespace
+
 int report(const voronoi::Error& error) {
+  if (error.status == voronoi::Status::kInvalidArgument && error.file.empty()) {
+    std::cerr << "vorotet: " << as_typed(error.message) << " (" << voronoi::to_string(error.status)
+              << ")\n";
+    return kExitBadInput;
+  }
   std::cerr << "vorotet: " << error.describe() << "\n";
   if (error.status == voronoi::Status::kIoError) return kExitCannotWrite;
   return voronoi::is_input_error(error.status) ? kExitBadInput : kExitInternal;
 }
 
-bool outputs_writable(std::initializer_list<std::string_view> paths, Global& g) {
-  for (std::string_view out : paths) {
-    if (out.empty()) continue;
-    const std::filesystem::path dir = std::filesystem::path(out).parent_path();
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
-      g.exit_code =
-          report(voronoi::make_error(voronoi::Status::kIoError, out, 0,
-                                     "output directory '" + dir.string() + "' does not exist"));
+voronoi::Error usage(std::string message) {
+  return voronoi::make_error(voronoi::Status::kInvalidArgument, std::move(message));
+}
+
+Outputs::~Outputs() {
+  std::error_code ec;
+  for (const Output& o : outputs_) fs::remove(o.temporary, ec);
+}
+
+bool Outputs::add(std::string_view option, const std::string& path) {
+  auto fail = [&](std::string message) {
+    g_.exit_code = report(voronoi::make_error(voronoi::Status::kIoError, path, 0,
+                                              std::string(option) + ": " + message));
+    return false;
+  };
+  std::error_code ec;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir, ec)) {
+    return fail("output directory '" + dir.string() + "' " +
+                (fs::exists(dir, ec) ? "is not a directory" : "does not exist"));
+  }
+  if (target.filename().empty() || fs::is_directory(target, ec)) return fail("is a directory");
+  for (const Output& o : outputs_) {
+    if (resolved(o.path) == resolved(path)) {
+      g_.exit_code =
+          report(usage(std::string(option) + " must name another file than " + o.option));
       return false;
     }
   }
+  // The temporary keeps the output's name at its end (the writers choose the format by it), and
+  // creating it is the test that a new file can be made in that directory.
+  static unsigned counter = 0;
+  const fs::path temporary = dir / (".vorotet." + std::to_string(::getpid()) + "." +
+                                    std::to_string(counter++) + "." + target.filename().string());
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) {
+    return fail("cannot create a file in '" + dir.string() + "': " + std::strerror(errno));
+  }
+  ::close(fd);
+  outputs_.push_back({std::string(option), path, temporary.string()});
+  return true;
+}
+
+bool Outputs::open(std::initializer_list<std::pair<std::string_view, std::string>> outputs) {
+  for (const auto& [option, path] : outputs) {
+    if (!path.empty() && !add(option, path)) return false;
+  }
+  return g_.stats_path.empty() || add("--stats", g_.stats_path);
+}
+
+bool Outputs::write(const std::string& path,
+                    const std::function<voronoi::Error(const std::string& temporary)>& write) {
+  for (Output& o : outputs_) {
+    if (o.path != path) continue;
+    voronoi::Error e = write(o.temporary);
+    if (!e.ok()) {
+      if (e.file == o.temporary) e.file = o.path;
+      g_.exit_code = report(e);
+      return false;
+    }
+    o.written = true;
+    return true;
+  }
+  g_.exit_code = report(voronoi::make_error(voronoi::Status::kInternal, path, 0,
+                                            "output written without being opened"));
+  return false;
+}
+
+bool Outputs::write_stats(const std::string& json) {
+  if (g_.stats_path.empty()) return true;
+  return write(g_.stats_path, [&](const std::string& temporary) {
+    return voronoi::write_file_atomically(temporary, json);
+  });
+}
+
+bool Outputs::commit() {
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    const Output& o = outputs_[i];
+    if (!o.written) continue;
+    if (std::rename(o.temporary.c_str(), o.path.c_str()) != 0) {
+      g_.exit_code = report(
+          voronoi::make_error(voronoi::Status::kIoError, o.path, 0,
+                              std::string("cannot rename its temporary: ") + std::strerror(errno)));
+      std::error_code ec;
+      for (std::size_t j = 0; j < i; ++j) {
+        if (outputs_[j].written) fs::remove(outputs_[j].path, ec);  // all or none
+      }
+      return false;
+    }
+  }
+  std::error_code ec;
+  for (const Output& o : outputs_) {
+    if (!o.written) fs::remove(o.temporary, ec);
+  }
+  outputs_.clear();
   return true;
 }
 
 bool show_progress(const Global& g) { return !g.quiet && ::isatty(STDERR_FILENO); }
-
-int write_stats(const Global& g, const std::string& json) {
-  if (g.stats_path.empty()) return kExitOk;
-  const voronoi::Error err = voronoi::write_file_atomically(g.stats_path, json);
-  return err.ok() ? kExitOk : report(err);
-}
 
 void add_global_options(CLI::App& sub, Global& g) {
   sub.add_flag("-q,--quiet", g.quiet, "No progress or summary on stderr");

@@ -1,11 +1,15 @@
 // Shared plumbing of the vorotet subcommands: global options, error reporting, exit codes.
 // Each subcommand lives in its own file (cmd_<name>.cpp) and is thin: parse, call the library,
-// write. Exit codes: 0 ok, 1 internal error, 2 bad input or usage.
+// write. Exit codes: 0 ok, 1 internal error, 2 bad input or usage, 3 an output that cannot be
+// written. Every subcommand checks all its options and opens all its outputs (Outputs::open)
+// before it reads its input, and writes its outputs all or none.
 #pragma once
 
+#include <functional>
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -26,18 +30,53 @@ struct Global {
   int exit_code = kExitOk;  ///< set by the subcommand callback
 };
 
-/// Prints one line naming the file and place to stderr; returns the exit code for it.
+/// Prints one line naming the file and place to stderr; returns the exit code for it. An option
+/// error (kInvalidArgument without a file) is printed without a place, and a library message
+/// that starts with an option's field name ("threads must be >= 0", "weld_tolerance must ...")
+/// names the option as it is typed (--threads, --weld-tolerance).
 int report(const voronoi::Error& error);
 
-/// Before a long computation: false (reported, g.exit_code set) when the directory of one of
-/// the output paths does not exist. Empty paths are skipped.
-bool outputs_writable(std::initializer_list<std::string_view> paths, Global& g);
+/// A usage error (kInvalidArgument) with this message, for report.
+voronoi::Error usage(std::string message);
+
+/// The outputs of one run, written all or none. open() takes every output path before any work:
+/// each must name a file (not a directory) in an existing directory where a new file can be
+/// created, which is shown by creating its temporary there; the --stats path is taken too.
+/// write() fills an output's temporary; commit() renames every written temporary over its path
+/// once all writes succeeded. What is not committed is removed when the Outputs go: an error
+/// after open(), or a failed secondary write, leaves neither an output nor a temporary.
+class Outputs {
+ public:
+  explicit Outputs(Global& g) : g_(g) {}
+  ~Outputs();
+  Outputs(const Outputs&) = delete;
+  Outputs& operator=(const Outputs&) = delete;
+
+  /// (option as typed, path) pairs; empty paths are skipped. False (reported, g.exit_code set:
+  /// 3 when an output cannot be written, 2 when two options name one file) on failure.
+  bool open(std::initializer_list<std::pair<std::string_view, std::string>> outputs);
+  /// Writes the output `path` (given to open) by calling `write` with its temporary path; false
+  /// (reported, g.exit_code set) when `write` fails.
+  bool write(const std::string& path,
+             const std::function<voronoi::Error(const std::string& temporary)>& write);
+  /// Writes `json` to the --stats path, if any (see write).
+  bool write_stats(const std::string& json);
+  /// Renames every written temporary over its path; false (reported, g.exit_code set, the
+  /// outputs already renamed removed) when a rename fails.
+  bool commit();
+
+ private:
+  struct Output {
+    std::string option, path, temporary;
+    bool written = false;
+  };
+  bool add(std::string_view option, const std::string& path);
+  Global& g_;
+  std::vector<Output> outputs_;
+};
 
 /// True when stderr is a terminal and --quiet is off (progress is shown then).
 bool show_progress(const Global& g);
-
-/// Writes `json` to g.stats_path (if set) atomically; returns an exit code.
-int write_stats(const Global& g, const std::string& json);
 
 /// Adds --quiet and --stats to a subcommand.
 void add_global_options(CLI::App& sub, Global& g);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,11 +54,8 @@ std::string stats_json(const std::string& input, const medial::ConvexMedialAxisR
 
 int run(const ConvexMedialArgs& args, Global& g) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!args.seams.empty() && args.seams == args.output) {
-    return report(voronoi::make_error(voronoi::Status::kInvalidArgument,
-                                      "--seams must name another file than -o"));
-  }
-  if (!outputs_writable({args.output, args.seams}, g)) return g.exit_code;
+  Outputs outputs(g);
+  if (!outputs.open({{"--output", args.output}, {"--seams", args.seams}})) return g.exit_code;
   const std::vector<std::string> paths{args.input};
   const voronoi::ReadResult rr = voronoi::read_scene(paths);
   if (!rr.error.ok()) return report(rr.error);
@@ -79,15 +75,18 @@ int run(const ConvexMedialArgs& args, Global& g) {
     if (r.error.file.empty()) r.error.file = args.input;
     return report(r.error);
   }
-  if (voronoi::Error e = voronoi::write_ply(args.output, medial::sheets_to_ply(r)); !e.ok()) {
-    return report(e);
+  if (!outputs.write(args.output, [&](const std::string& path) {
+        return voronoi::write_ply(path, medial::sheets_to_ply(r));
+      })) {
+    return g.exit_code;
   }
-  if (!args.seams.empty()) {
-    if (voronoi::Error e = voronoi::write_ply(args.seams, medial::seams_to_ply(r)); !e.ok()) {
-      std::error_code ec;
-      std::filesystem::remove(args.output, ec);  // never leave half of the output
-      return report(e);
-    }
+  if (!args.seams.empty() && !outputs.write(args.seams, [&](const std::string& path) {
+        return voronoi::write_ply(path, medial::seams_to_ply(r));
+      })) {
+    return g.exit_code;
+  }
+  if (!outputs.write_stats(stats_json(args.input, r, seconds_read)) || !outputs.commit()) {
+    return g.exit_code;
   }
   if (!g.quiet) {
     std::fprintf(stderr,
@@ -99,7 +98,7 @@ int run(const ConvexMedialArgs& args, Global& g) {
                  static_cast<unsigned long long>(r.stats.junctions),
                  r.stats.junctions == 1 ? "" : "s", r.stats.seconds_total, args.output.c_str());
   }
-  return write_stats(g, stats_json(args.input, r, seconds_read));
+  return kExitOk;
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 // vorotet distance FILE... (--resolution N | --spacing H) [--margin M] [--signed] [--band W]
 //                 [--closest-site] -o OUT.nrrd : exact distance field as float32 NRRD.
 #include <cstdio>
-#include <filesystem>
 
 #include "cli.h"
 #include "scene_loading.h"
@@ -33,30 +32,36 @@ std::string sites_path(const std::string& out) {
 }
 
 void run(const DistanceArgs& a, Global& g) {
-  if ((a.resolution > 0) == (a.spacing > 0.0)) {
-    g.exit_code = report(
-        voronoi::make_error(voronoi::Status::kInvalidArgument,
-                            "give exactly one of --resolution N (>= 2) or --spacing H (> 0)"));
+  if ((a.resolution != 0) == (a.spacing != 0.0)) {
+    g.exit_code = report(usage("give exactly one of --resolution N (>= 2) or --spacing H (> 0)"));
     return;
   }
-  if (!outputs_writable({a.output}, g)) return;
-  auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
-  if (!rr) return;
-  const voronoi::Scene& scene = rr->scene;
-  const voronoi::SiteSet sites(scene);
   voronoi::DistanceFieldOptions opt;
-  opt.grid = voronoi::grid_for(scene, a.resolution, a.spacing, a.margin);
-  if (opt.grid.size() == 0) {
-    g.exit_code = report(
-        voronoi::make_error(voronoi::Status::kInvalidArgument,
-                            "bad grid: --resolution must be >= 2, --spacing > 0, --margin >= 0, "
-                            "and at most 2^20 samples per axis"));
-    return;
-  }
   opt.signed_field = a.signed_field;
   opt.band = a.band;
   opt.closest_site = a.closest_site;
   opt.threads = a.threads;
+  // The library checks its options; asked before the input is read, so a typo costs no load.
+  voronoi::Error e = voronoi::check_grid_for(a.resolution, a.spacing, a.margin);
+  if (e.ok()) e = voronoi::check_options(opt);
+  if (!e.ok()) {
+    g.exit_code = report(e);
+    return;
+  }
+  Outputs outputs(g);
+  const std::string sites_output = a.closest_site ? sites_path(a.output) : "";
+  if (!outputs.open({{"--output", a.output}, {"--closest-site", sites_output}})) return;
+  auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
+  if (!rr) return;
+  const voronoi::Scene& scene = rr->scene;
+  const voronoi::SiteSet sites(scene);
+  opt.grid = voronoi::grid_for(scene, a.resolution, a.spacing, a.margin);
+  if (opt.grid.size() == 0) {
+    g.exit_code =
+        report(usage("the grid would have more than 2^20 samples along an axis: lower "
+                     "--resolution or raise --spacing"));
+    return;
+  }
   std::string sign = "unsigned";
   if (a.signed_field) {
     const voronoi::DefectReport d = voronoi::analyze_defects(scene, sites);
@@ -80,26 +85,17 @@ void run(const DistanceArgs& a, Global& g) {
   nopt.key_values = {{"vorotet_sign", sign},
                      {"vorotet_band_voxels", std::to_string(a.band)},
                      {"vorotet_background", std::to_string(r.background)}};
-  voronoi::Error err = voronoi::write_nrrd(a.output, r.grid, r.values, nopt);
-  if (err.ok() && a.closest_site) {
-    voronoi::NrrdOptions sopt;
-    sopt.content = "nearest site id";
-    err = voronoi::write_nrrd(sites_path(a.output), r.grid, r.sites, sopt);
-    if (!err.ok()) {
-      std::error_code ec;
-      std::filesystem::remove(a.output, ec);  // never leave half of the output
-    }
-  }
-  if (!err.ok()) {
-    g.exit_code = report(err);
+  if (!outputs.write(a.output, [&](const std::string& path) {
+        return voronoi::write_nrrd(path, r.grid, r.values, nopt);
+      })) {
     return;
   }
-  if (!g.quiet) {
-    std::fprintf(stderr,
-                 "vorotet distance: %d x %d x %d samples (spacing %.6g, %s) -> %s%s%s in %.3f s\n",
-                 r.grid.dims[0], r.grid.dims[1], r.grid.dims[2], r.grid.spacing, sign.c_str(),
-                 a.output.c_str(), a.closest_site ? " and " : "",
-                 a.closest_site ? sites_path(a.output).c_str() : "", r.stats.seconds_total);
+  if (a.closest_site && !outputs.write(sites_output, [&](const std::string& path) {
+        voronoi::NrrdOptions sopt;
+        sopt.content = "nearest site id";
+        return voronoi::write_nrrd(path, r.grid, r.sites, sopt);
+      })) {
+    return;
   }
   Json j;
   j.begin_object()
@@ -118,7 +114,14 @@ void run(const DistanceArgs& a, Global& g) {
       .value("seconds_evaluation_cpu", r.stats.seconds_evaluation)
       .value("seconds_total", r.stats.seconds_total)
       .end_object();
-  g.exit_code = write_stats(g, j.str());
+  if (!outputs.write_stats(j.str()) || !outputs.commit()) return;
+  if (!g.quiet) {
+    std::fprintf(stderr,
+                 "vorotet distance: %d x %d x %d samples (spacing %.6g, %s) -> %s%s%s in %.3f s\n",
+                 r.grid.dims[0], r.grid.dims[1], r.grid.dims[2], r.grid.spacing, sign.c_str(),
+                 a.output.c_str(), a.closest_site ? " and " : "", sites_output.c_str(),
+                 r.stats.seconds_total);
+  }
 }
 
 }  // namespace

@@ -141,6 +141,8 @@ void register_info(CLI::App& app, Global& g) {
                 "Skip the (exact, slower) self-intersection check");
   add_global_options(*sub, g);
   sub->callback([args, &g] {
+    Outputs outputs(g);
+    if (!outputs.open({})) return;
     auto rr = load_scene(args->input, g);
     if (!rr) return;
     const voronoi::SiteSet sites(rr->scene);
@@ -153,7 +155,7 @@ void register_info(CLI::App& app, Global& g) {
     } else {
       print_text(*rr, sites, d);
     }
-    g.exit_code = write_stats(g, json);
+    if (outputs.write_stats(json)) outputs.commit();
   });
 }
 

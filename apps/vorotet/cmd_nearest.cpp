@@ -33,7 +33,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 void run(const NearestArgs& a, Global& g) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (!outputs_writable({a.output}, g)) return;
+  Outputs outputs(g);
+  if (!outputs.open({{"--output", a.output}})) return;
   auto rr = load_oriented_scene(a.input, g);  // signs: solids oriented first
   if (!rr) return;
   const voronoi::PointsResult pts = voronoi::read_points(a.points);
@@ -56,36 +57,26 @@ void run(const NearestArgs& a, Global& g) {
   const std::vector<voronoi::Nearest> answers = query.nearest(pts.points);
   const double t_query = seconds_since(t2);
 
-  const voronoi::Error err = voronoi::write_file_atomically(a.output, [&](std::ostream& out,
-                                                                          voronoi::Error&) {
-    out << "x,y,z,distance,signed_distance,site_kind,site_id,triangle,object,cx,cy,cz\n";
-    char buf[512];
-    for (std::size_t i = 0; i < answers.size(); ++i) {
-      const auto& p = pts.points[i];
-      const auto& n = answers[i];
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%s,%u,%u,", p.x(), p.y(),
-                    p.z(), n.distance, n.signed_distance,
-                    std::string(voronoi::to_string(n.kind)).c_str(), n.site, n.triangle);
-      out << buf << csv_field(scene.objects[n.object].name);
-      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g\n", n.closest.x(), n.closest.y(),
-                    n.closest.z());
-      out << buf;
-    }
-    return true;
-  });
-  if (!err.ok()) {
-    g.exit_code = report(err);
-    return;
-  }
+  const auto write_csv = [&](const std::string& path) {
+    return voronoi::write_file_atomically(path, [&](std::ostream& out, voronoi::Error&) {
+      out << "x,y,z,distance,signed_distance,site_kind,site_id,triangle,object,cx,cy,cz\n";
+      char buf[512];
+      for (std::size_t i = 0; i < answers.size(); ++i) {
+        const auto& p = pts.points[i];
+        const auto& n = answers[i];
+        std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g,%.17g,%s,%u,%u,", p.x(), p.y(),
+                      p.z(), n.distance, n.signed_distance,
+                      std::string(voronoi::to_string(n.kind)).c_str(), n.site, n.triangle);
+        out << buf << csv_field(scene.objects[n.object].name);
+        std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g\n", n.closest.x(), n.closest.y(),
+                      n.closest.z());
+        out << buf;
+      }
+      return true;
+    });
+  };
+  if (!outputs.write(a.output, write_csv)) return;
   const std::string method(voronoi::to_string(query.sign_method()));
-  if (!g.quiet) {
-    std::fprintf(stderr, "vorotet nearest: %zu points -> %s (signs by %s%s)\n",
-                 pts.points.size(), a.output.c_str(), method.c_str(),
-                 defects.sign_method == voronoi::SignMethod::kWindingNumber
-                     ? ": the mesh is open, non-manifold, inconsistently oriented or "
-                       "self-intersecting"
-                     : "");
-  }
   Json j;
   j.begin_object()
       .value("points", pts.points.size())
@@ -98,7 +89,15 @@ void run(const NearestArgs& a, Global& g) {
       .value("queries_per_second", t_query > 0 ? pts.points.size() / t_query : 0.0)
       .value("output", a.output)
       .end_object();
-  g.exit_code = write_stats(g, j.str());
+  if (!outputs.write_stats(j.str()) || !outputs.commit()) return;
+  if (!g.quiet) {
+    std::fprintf(stderr, "vorotet nearest: %zu points -> %s (signs by %s%s)\n", pts.points.size(),
+                 a.output.c_str(), method.c_str(),
+                 defects.sign_method == voronoi::SignMethod::kWindingNumber
+                     ? ": the mesh is open, non-manifold, inconsistently oriented or "
+                       "self-intersecting"
+                     : "");
+  }
 }
 
 }  // namespace

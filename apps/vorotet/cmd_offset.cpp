@@ -32,10 +32,6 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-voronoi::Error usage(const std::string& message) {
-  return voronoi::make_error(voronoi::Status::kInvalidArgument, message);
-}
-
 /// "0.5" -> 0.5 (absolute); "2%" -> 0.02 L. nullopt when it is not a finite number.
 std::optional<double> parse_length(const std::string& text, double L) {
   if (text.empty()) return std::nullopt;
@@ -49,87 +45,17 @@ std::optional<double> parse_length(const std::string& text, double L) {
   return percent ? v / 100.0 * L : v;
 }
 
-void run(const OffsetArgs& a, Global& g, bool is_shell) {
-  const auto t_start = Clock::now();
-  const char* name = is_shell ? "shell" : "offset";
-  const char* what = is_shell ? "--thickness" : "--distance";
-  medial::OffsetOptions opt = a.options;
-  opt.simplify = !a.no_simplify;
-  opt.merge_overlapping = !a.no_union;
-  // The library checks its options; asked before the input is read, so a typo costs no load.
-  if (const voronoi::Error e = medial::check_options(opt); !e.ok()) {
-    g.exit_code = report(e);
-    return;
-  }
-  if (!parse_length(a.distance, 1.0)) {
-    g.exit_code = report(usage(std::string(what) +
-                               " wants a length or a percentage of the bbox "
-                               "diagonal (e.g. 0.5 or 2%), got '" +
-                               a.distance + "'"));
-    return;
-  }
-  if (!outputs_writable({a.output}, g)) return;
-  {
-    std::string ext = std::filesystem::path(a.output).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".stl") {
-      g.exit_code = report(
-          voronoi::make_error(voronoi::Status::kInvalidArgument, a.output, 0,
-                              "unknown mesh format '" + ext + "' (use .ply, .off, .obj or .stl)"));
-      return;
-    }
-  }
-  auto rr = load_scene(a.input, g);
-  if (!rr) return;
-  const voronoi::Scene& scene = rr->scene;
-  const double L = scene.diagonal();
-  const double length = *parse_length(a.distance, L);
-  if (length == 0.0 || (is_shell && length <= 0.0)) {
-    g.exit_code = report(usage(std::string(what) + (is_shell ? " must be > 0" : " must not be 0")));
-    return;
-  }
-  const medial::OffsetResult r =
-      is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
-  if (!r.error.ok()) {
-    voronoi::Error e = r.error;
-    if (e.file.empty() && a.input.files.size() == 1) e.file = a.input.files[0];
-    g.exit_code = report(e);
-    return;
-  }
-  if (r.stats.rejected > 0) {
-    std::fprintf(stderr,
-                 "vorotet %s: warning: %llu triangles were not 2-manifold and were left out: the "
-                 "mesh has small holes there (a bug: please report the input)\n",
-                 name, static_cast<unsigned long long>(r.stats.rejected));
-  }
-  const auto t_write = Clock::now();
-  if (voronoi::Error e = medial::write_mesh(a.output, r.mesh); !e.ok()) {
-    g.exit_code = report(e);
-    return;
-  }
-  const double seconds_write = since(t_write);
-  const medial::OffsetStats& s = r.stats;
-  if (!g.quiet) {
-    std::fprintf(
-        stderr,
-        "vorotet %s: %s at %.6g (%.3g%% of L)%s%s%s: %llu triangles, %llu vertices "
-        "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
-        name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
-        s.tube ? ", open input: tube" : "",
-        s.merged_objects > 0 ? ", overlapping solids merged into their union" : "",
-        s.reoriented_objects > 0 ? ", solids oriented first (inconsistent or inside out)" : "",
-        static_cast<unsigned long long>(s.triangles), static_cast<unsigned long long>(s.vertices),
-        static_cast<unsigned long long>(s.crease_cells),
-        static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(), since(t_start));
-  }
+std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
+                       const voronoi::Scene& scene, const medial::OffsetStats& s, bool is_shell,
+                       double length, double seconds_write, double seconds_total) {
   Json j;
   j.begin_object();
-  j.value("command", name);
+  j.value("command", is_shell ? "shell" : "offset");
   j.begin_array("files");
   for (const auto& f : a.input.files) j.value("", f);
   j.end_array();
   j.value(is_shell ? "thickness" : "distance", length)
-      .value("L", L)
+      .value("L", scene.diagonal())
       .value("tolerance", opt.tolerance)
       .value("resolution", opt.resolution)
       .value("max_depth", opt.max_depth)
@@ -155,10 +81,97 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
       .value("simplify", s.seconds_simplify)
       .value("offset", s.seconds_total)
       .value("write", seconds_write)
-      .value("total", since(t_start))
+      .value("total", seconds_total)
       .end_object();
   j.end_object();
-  g.exit_code = write_stats(g, j.str());
+  return j.str();
+}
+
+void run(const OffsetArgs& a, Global& g, bool is_shell) {
+  const auto t_start = Clock::now();
+  const char* name = is_shell ? "shell" : "offset";
+  const char* what = is_shell ? "--thickness" : "--distance";
+  medial::OffsetOptions opt = a.options;
+  opt.simplify = !a.no_simplify;
+  opt.merge_overlapping = !a.no_union;
+  // The library checks its options; asked before the input is read, so a typo costs no load.
+  if (const voronoi::Error e = medial::check_options(opt); !e.ok()) {
+    g.exit_code = report(e);
+    return;
+  }
+  // Its sign and whether it is 0 do not depend on L (> 0 for any input with two vertices).
+  const std::optional<double> asked = parse_length(a.distance, 1.0);
+  if (!asked) {
+    g.exit_code = report(usage(std::string(what) +
+                               " wants a length or a percentage of the bbox "
+                               "diagonal (e.g. 0.5 or 2%), got '" +
+                               a.distance + "'"));
+    return;
+  }
+  if (*asked == 0.0 || (is_shell && *asked < 0.0)) {
+    g.exit_code = report(usage(std::string(what) + (is_shell ? " must be > 0" : " must not be 0")));
+    return;
+  }
+  {
+    std::string ext = std::filesystem::path(a.output).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".stl") {
+      g.exit_code = report(
+          voronoi::make_error(voronoi::Status::kInvalidArgument, a.output, 0,
+                              "unknown mesh format '" + ext + "' (use .ply, .off, .obj or .stl)"));
+      return;
+    }
+  }
+  Outputs outputs(g);
+  if (!outputs.open({{"--output", a.output}})) return;
+  auto rr = load_scene(a.input, g);
+  if (!rr) return;
+  const voronoi::Scene& scene = rr->scene;
+  const double L = scene.diagonal();
+  const double length = *parse_length(a.distance, L);
+  if (length == 0.0) {
+    g.exit_code = report(usage(std::string(what) + " is 0: the input's bbox diagonal is 0"));
+    return;
+  }
+  const medial::OffsetResult r =
+      is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
+  if (!r.error.ok()) {
+    voronoi::Error e = r.error;
+    if (e.file.empty() && a.input.files.size() == 1) e.file = a.input.files[0];
+    g.exit_code = report(e);
+    return;
+  }
+  if (r.stats.rejected > 0) {
+    std::fprintf(stderr,
+                 "vorotet %s: warning: %llu triangles were not 2-manifold and were left out: the "
+                 "mesh has small holes there (a bug: please report the input)\n",
+                 name, static_cast<unsigned long long>(r.stats.rejected));
+  }
+  const auto t_write = Clock::now();
+  if (!outputs.write(a.output,
+                     [&](const std::string& path) { return medial::write_mesh(path, r.mesh); })) {
+    return;
+  }
+  const double seconds_write = since(t_write);
+  const medial::OffsetStats& s = r.stats;
+  if (!outputs.write_stats(
+          stats_json(a, opt, scene, s, is_shell, length, seconds_write, since(t_start))) ||
+      !outputs.commit()) {
+    return;
+  }
+  if (!g.quiet) {
+    std::fprintf(
+        stderr,
+        "vorotet %s: %s at %.6g (%.3g%% of L)%s%s%s: %llu triangles, %llu vertices "
+        "(%llu crease cells, %llu fallback) -> %s in %.3f s\n",
+        name, is_shell ? "thickness" : "distance", length, 100.0 * length / L,
+        s.tube ? ", open input: tube" : "",
+        s.merged_objects > 0 ? ", overlapping solids merged into their union" : "",
+        s.reoriented_objects > 0 ? ", solids oriented first (inconsistent or inside out)" : "",
+        static_cast<unsigned long long>(s.triangles), static_cast<unsigned long long>(s.vertices),
+        static_cast<unsigned long long>(s.crease_cells),
+        static_cast<unsigned long long>(s.fallback_cells), a.output.c_str(), since(t_start));
+  }
 }
 
 void add_common(CLI::App* sub, OffsetArgs& a) {

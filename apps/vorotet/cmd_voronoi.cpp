@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,10 +32,6 @@ struct VoronoiArgs {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-voronoi::Error usage(const std::string& message) {
-  return voronoi::make_error(voronoi::Status::kInvalidArgument, message);
-}
 
 /// The --domain box, or an empty box.
 Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
@@ -122,13 +117,9 @@ void run(VoronoiArgs& a, Global& g) {
     g.exit_code = report(e);
     return;
   }
-  if (!a.edges.empty() && a.edges == a.output) {
-    g.exit_code = report(usage("--edges must name another file than -o"));
-    return;
-  }
-
   // Fail before the (possibly long) computation when an output cannot be written.
-  if (!outputs_writable({a.output, a.edges}, g)) return;
+  Outputs outputs(g);
+  if (!outputs.open({{"--output", a.output}, {"--edges", a.edges}})) return;
 
   auto rr = load_scene(a.input, g);
   if (!rr) return;
@@ -164,22 +155,23 @@ void run(VoronoiArgs& a, Global& g) {
   const voronoi::PolygonizeStats& stats = result.stats;
 
   const auto t_write = Clock::now();
-  if (voronoi::Error e = voronoi::write_ply(a.output, voronoi::sheets_to_ply(surface, sites));
-      !e.ok()) {
-    g.exit_code = report(e);
+  if (!outputs.write(a.output, [&](const std::string& path) {
+        return voronoi::write_ply(path, voronoi::sheets_to_ply(surface, sites));
+      })) {
     return;
   }
-  if (!a.edges.empty()) {
-    if (voronoi::Error e = voronoi::write_ply(a.edges, voronoi::edges_to_ply(surface, sites));
-        !e.ok()) {
-      std::error_code ec;
-      std::filesystem::remove(a.output, ec);  // never leave half of the output
-      g.exit_code = report(e);
-      return;
-    }
+  if (!a.edges.empty() && !outputs.write(a.edges, [&](const std::string& path) {
+        return voronoi::write_ply(path, voronoi::edges_to_ply(surface, sites));
+      })) {
+    return;
   }
   const double seconds_write = since(t_write);
   const double seconds_total = since(t_start);
+  if (!outputs.write_stats(stats_json(a, scene, sites, surface, stats, seconds_read, seconds_write,
+                                      seconds_total, closed)) ||
+      !outputs.commit()) {
+    return;
+  }
   if (!g.quiet) {
     std::fprintf(stderr,
                  "vorotet voronoi: %s, %llu cells (%llu leaves, %llu fallback): %llu triangles, "
@@ -192,8 +184,6 @@ void run(VoronoiArgs& a, Global& g) {
                  static_cast<unsigned long long>(stats.vertices), a.output.c_str(),
                  a.edges.empty() ? "" : " and ", a.edges.c_str(), seconds_total);
   }
-  g.exit_code = write_stats(g, stats_json(a, scene, sites, surface, stats, seconds_read,
-                                          seconds_write, seconds_total, closed));
 }
 
 }  // namespace

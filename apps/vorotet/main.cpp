@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);                    // --help, --version
+    std::cerr << "vorotet: " << e.what() << " (usage; see --help)\n";  // one line
+    return kExitBadInput;
   } catch (const std::bad_alloc&) {
     std::cerr << "vorotet: out of memory\n";
     return kExitInternal;

@@ -1,0 +1,165 @@
+#!/usr/bin/env bash
+# Every subcommand checks every option before it reads its input or does any work, and writes its
+# outputs all or none. Each bad option below must exit with its code (2 usage, 3 an output that
+# cannot be written) and one stderr line naming the option as typed, and leave no file behind
+# (no output, no temporary). Option errors are given with an input that does not exist: the
+# option's message (not "no such file") shows that the option was checked first.
+# Usage: options.sh VOROTET DATA_DIR
+set -u
+vorotet="$1"
+data="$2"
+cube="$data/good/cube.off"
+missing="/nonexistent/input.off"
+tmp="$(mktemp -d)"
+out="$tmp/out"
+mkdir "$out"
+fail=0
+count=0
+
+# check CODE NEEDLE ARGS...: `vorotet ARGS` exits CODE with one stderr line holding NEEDLE, and
+# leaves $out empty.
+check() {
+  local want="$1" needle="$2"
+  shift 2
+  count=$((count + 1))
+  local err code lines left
+  err="$("$vorotet" "$@" 2>&1 >/dev/null)"
+  code=$?
+  lines=$(printf '%s\n' "$err" | grep -c .)
+  left="$(ls -A "$out")"
+  if [[ $code -ne $want || $lines -ne 1 || "$err" != *"$needle"* || -n "$left" ]]; then
+    echo "FAIL: vorotet $*: exit $code (want $want, message with '$needle'), stderr: $err," \
+      "left: ${left:-nothing}"
+    fail=1
+  fi
+  rm -rf "$out"
+  mkdir "$out"
+}
+
+# Usage errors: exit 2 before the input is read.
+check 2 "--weld-tolerance" info "$missing" --weld-tolerance -1
+check 2 "--weld-tolerance" info "$missing" --weld-tolerance 0.5
+check 2 "--bogus" info "$cube" --bogus
+check 2 "--grid" nearest "$missing" --points p.txt --grid maybe -o "$out/n.csv"
+check 2 "--points" nearest "$cube" -o "$out/n.csv"
+check 2 "--weld-tolerance" nearest "$missing" --points p.txt --weld-tolerance nan -o "$out/n.csv"
+check 2 "--resolution" distance "$missing" -o "$out/d.nrrd"
+check 2 "--resolution" distance "$missing" --resolution 8 --spacing 0.1 -o "$out/d.nrrd"
+check 2 "--resolution" distance "$missing" --resolution 1 -o "$out/d.nrrd"
+check 2 "--resolution" distance "$missing" --resolution -3 -o "$out/d.nrrd"
+check 2 "--resolution" distance "$missing" --resolution abc -o "$out/d.nrrd"
+check 2 "--spacing" distance "$missing" --spacing -1 -o "$out/d.nrrd"
+check 2 "--spacing" distance "$missing" --spacing inf -o "$out/d.nrrd"
+check 2 "--margin" distance "$missing" --resolution 8 --margin -1 -o "$out/d.nrrd"
+check 2 "--margin" distance "$missing" --resolution 8 --margin nan -o "$out/d.nrrd"
+check 2 "--band" distance "$missing" --resolution 8 --band -1 -o "$out/d.nrrd"
+check 2 "--band" distance "$missing" --resolution 8 --band inf -o "$out/d.nrrd"
+check 2 "--threads" distance "$missing" --resolution 8 --threads -1 -o "$out/d.nrrd"
+check 2 "--output" distance "$cube" --resolution 8
+check 2 "--output" convex-medial "$cube"
+check 2 "--seams" convex-medial "$missing" -o "$out/c.ply" --seams "$out/c.ply"
+check 2 "--seams" convex-medial "$missing" -o "$out/c.ply" --seams "$out/./c.ply"
+check 2 "--stats" convex-medial "$missing" -o "$out/c.ply" --stats "$out/c.ply"
+check 2 "--filter" voronoi "$missing" --filter bogus -o "$out/v.ply"
+check 2 "--resolution" voronoi "$missing" --resolution 0 -o "$out/v.ply"
+check 2 "--max-depth" voronoi "$missing" --max-depth 61 -o "$out/v.ply"
+check 2 "--margin" voronoi "$missing" --margin -1 -o "$out/v.ply"
+check 2 "--domain" voronoi "$missing" --domain 1 2 3 0 0 0 -o "$out/v.ply"
+check 2 "--domain" voronoi "$missing" --domain 0 0 0 1 1 -o "$out/v.ply"
+check 2 "--tolerance" voronoi "$missing" --tolerance 0 -o "$out/v.ply"
+check 2 "--threads" voronoi "$missing" --threads -1 -o "$out/v.ply"
+check 2 "--edges" voronoi "$missing" -o "$out/v.ply" --edges "$out/v.ply"
+check 2 "--stats" voronoi "$missing" -o "$out/v.ply" --edges "$out/e.ply" --stats "$out/e.ply"
+check 2 "--distance" offset "$missing" --distance 0 -o "$out/o.ply"
+check 2 "--distance" offset "$missing" --distance 0% -o "$out/o.ply"
+check 2 "--distance" offset "$missing" --distance 2%% -o "$out/o.ply"
+check 2 "--distance" offset "$missing" --distance nan -o "$out/o.ply"
+check 2 "--distance" offset "$cube" -o "$out/o.ply"
+check 2 "--tolerance" offset "$missing" --distance 1 --tolerance -1 -o "$out/o.ply"
+check 2 "--resolution" offset "$missing" --distance 1 --resolution 0 -o "$out/o.ply"
+check 2 "--max-depth" offset "$missing" --distance 1 --max-depth -1 -o "$out/o.ply"
+check 2 "--threads" offset "$missing" --distance 1 --threads -1 -o "$out/o.ply"
+check 2 "--simplify-share" offset "$missing" --distance 1 --simplify-share 2 -o "$out/o.ply"
+check 2 "unknown mesh format" offset "$missing" --distance 1 -o "$out/o.xyz"
+check 2 "--stats" offset "$missing" --distance 1 -o "$out/o.ply" --stats "$out/o.ply"
+check 2 "--thickness" shell "$missing" --thickness 0 -o "$out/o.ply"
+check 2 "--thickness" shell "$missing" --thickness=-1 -o "$out/o.ply"
+check 2 "--thickness" shell "$missing" --thickness=-2% -o "$out/o.ply"
+check 2 "--resolution" shell "$missing" --thickness 1 --resolution 0 -o "$out/o.ply"
+check 2 "--threads" shell "$missing" --thickness 1 --threads -1 -o "$out/o.ply"
+
+# Outputs that cannot be written: exit 3 before any work, nothing left (the primary neither
+# when a secondary output is the one that cannot be written).
+mkdir "$tmp/dir.ply" "$tmp/d.sites.nrrd"
+printf 'x\n' >"$tmp/file"
+for bad in "/nonexistent/dir/o.ply" "$tmp/file/o.ply" "$tmp/dir.ply"; do
+  check 3 "$bad" offset "$cube" --distance 1 -o "$bad"
+  check 3 "$bad" voronoi "$cube" -o "$out/v.ply" --edges "$bad"
+  check 3 "$bad" convex-medial "$cube" -o "$out/c.ply" --seams "$bad"
+  check 3 "$bad" nearest "$cube" --points p.txt -o "$out/n.csv" --stats "$bad"
+  check 3 "$bad" info "$cube" --stats "$bad"
+done
+check 3 "--output" distance "$cube" --resolution 8 -o /nonexistent/dir/d.nrrd
+# --closest-site writes OUT.sites.nrrd beside OUT.nrrd: here a directory.
+check 3 "--closest-site" distance "$cube" --resolution 8 --closest-site -o "$tmp/d.nrrd"
+[[ -e "$tmp/d.nrrd" ]] && { echo "FAIL: distance left its primary output"; fail=1; }
+if [[ $(id -u) -ne 0 ]]; then  # root writes anywhere
+  mkdir "$tmp/ro" && chmod a-w "$tmp/ro"
+  check 3 "Permission denied" offset "$cube" --distance 1 -o "$tmp/ro/o.ply"
+  check 3 "Permission denied" voronoi "$cube" -o "$out/v.ply" --edges "$tmp/ro/e.ply"
+  chmod u+w "$tmp/ro"
+fi
+
+# A write that fails after the work (here: past the file size limit of 2 KiB, as on a full disk)
+# exits 3 and leaves nothing. The outputs before it were written, which the message shows: it
+# names the last one, the stats, larger than the limit (they repeat an input or output path of
+# 2.2 KB), while the others are smaller. SIGXFSZ is ignored, so the write fails with EFBIG
+# instead of killing the program. The offset is larger than the limit itself.
+printf '0 0 0\n0.25 0.5 0.125\n' >"$tmp/p.txt"
+dots="$(printf './%.0s' $(seq 1100))"
+long="$data/good/${dots}cube.off"
+check_limited() {
+  local needle="$1"
+  shift
+  count=$((count + 1))
+  local err code
+  err="$( (trap '' XFSZ; ulimit -f 2; "$vorotet" "$@" --quiet) 2>&1 >/dev/null)"
+  code=$?
+  if [[ $code -ne 3 || -n "$(ls -A "$out")" || "$err" != *"$needle: write failed"* ]]; then
+    echo "FAIL: vorotet $* (2 KiB file size limit): exit $code (want 3, '$needle: write" \
+      "failed'), stderr: $err, left: $(ls -A "$out")"
+    fail=1
+  fi
+  rm -rf "$out"
+  mkdir "$out"
+}
+check_limited "o.off" offset "$cube" --distance=-5% -o "$out/o.off"
+check_limited "v.json" voronoi "$long" --filter objects -o "$out/v.ply" --edges "$out/e.ply" \
+  --stats "$out/v.json"
+check_limited "c.json" convex-medial "$long" -o "$out/c.ply" --seams "$out/s.ply" \
+  --stats "$out/c.json"
+check_limited "n.json" nearest "$cube" --points "$tmp/p.txt" -o "$out/${dots}n.csv" \
+  --stats "$out/n.json"
+
+# Good runs write every output and no temporary.
+if ! "$vorotet" distance "$cube" --resolution 8 --closest-site -o "$out/d.nrrd" \
+     --stats "$out/d.json" --quiet || [[ ! -s "$out/d.nrrd" || ! -s "$out/d.sites.nrrd" ||
+                                        ! -s "$out/d.json" ]]; then
+  echo "FAIL: distance good run: $(ls -A "$out")"
+  fail=1
+fi
+if ! "$vorotet" convex-medial "$cube" -o "$out/c.ply" --seams "$out/s.ply" \
+     --stats "$out/c.json" --quiet || [[ ! -s "$out/c.ply" || ! -s "$out/s.ply" ||
+                                        ! -s "$out/c.json" ]]; then
+  echo "FAIL: convex-medial good run: $(ls -A "$out")"
+  fail=1
+fi
+if ! "$vorotet" nearest "$cube" --points "$tmp/p.txt" -o "$out/n.csv" --quiet ||
+   [[ $(grep -c . "$out/n.csv") -ne 3 ]]; then
+  echo "FAIL: nearest good run"
+  fail=1
+fi
+find "$tmp" -name '.vorotet.*' | grep -q . && { echo "FAIL: temporary file left behind"; fail=1; }
+echo "$count bad uses checked"
+rm -rf "$tmp"
+exit $fail
