@@ -164,6 +164,67 @@ void add_global_options(CLI::App& sub, Global& g) {
   sub.add_option("--stats", g.stats_path, "Write counts and timings as JSON to this file");
 }
 
+void add_memory_option(CLI::App& sub, Global& g) {
+  sub.add_option("--max-memory", g.max_memory,
+                 "Memory budget in GiB (default: half the physical memory): a grid estimated "
+                 "to need more is refused before it is allocated")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !(v > 0.0) || !std::isfinite(v)) {
+              return std::string("must be a number of GiB > 0, got '" + text + "'");
+            }
+            return std::string();
+          },
+          "GIB"));
+}
+
+double memory_budget(const Global& g) {
+  if (g.max_memory > 0.0) return g.max_memory * 1073741824.0;
+  double bytes = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * ::sysconf(_SC_PAGE_SIZE);
+  // A container's limit (cgroup v2; "max" when there is none).
+  if (std::FILE* f = std::fopen("/sys/fs/cgroup/memory.max", "r")) {
+    double limit = 0.0;
+    if (std::fscanf(f, "%lf", &limit) == 1 && limit > 0.0) bytes = std::min(bytes, limit);
+    std::fclose(f);
+  }
+  return 0.5 * bytes;
+}
+
+bool within_budget(double bytes, const std::string& subject, const std::string& what,
+                   const std::string& how, Global& g) {
+  const double budget = memory_budget(g);
+  if (bytes <= budget) return true;
+  char buf[256];
+  std::snprintf(buf, sizeof buf, " would need about %.3g GiB (%s); %s or raise --max-memory",
+                bytes / 1073741824.0, what.c_str(), how.c_str());
+  std::string message = subject + buf;
+  std::snprintf(buf, sizeof buf, " (budget %.3g GiB%s)", budget / 1073741824.0,
+                g.max_memory > 0.0 ? "" : ": half the memory");
+  g.exit_code = report(usage(message + buf));
+  return false;
+}
+
+bool grid_fits(const voronoi::GridLayout& layout, bool uniform, const char* command,
+               int asked_depth, Global& g) {
+  const double roots = layout.root_cells();
+  const double cells = uniform ? roots * std::ldexp(2.0, layout.max_depth) : roots;
+  char what[64];
+  std::snprintf(what, sizeof what, "%.3g %s cells", cells, uniform ? "uniform" : "root");
+  if (!within_budget(cells * kBytesPerRootCell, "the grid", what,
+                     uniform ? "lower --resolution or --max-depth" : "lower --resolution", g)) {
+    return false;
+  }
+  if (layout.max_depth != asked_depth && !g.quiet) {
+    std::fprintf(stderr,
+                 "vorotet %s: --max-depth %d lowered to %d, the most the grid's lattice allows "
+                 "at this --resolution\n",
+                 command, asked_depth, layout.max_depth);
+  }
+  return true;
+}
+
 static std::string escape(const std::string& s) {
   std::string out;
   for (char c : s) {

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "voronoi/status.h"
+#include "voronoi/tet_grid.h"
 
 namespace vorotet_cli {
 
@@ -27,6 +28,7 @@ inline constexpr int kExitCannotWrite = 3;  ///< an output cannot be written (kI
 struct Global {
   bool quiet = false;       ///< --quiet: no progress, no summary on stderr
   std::string stats_path;   ///< --stats FILE.json: counts and timings
+  double max_memory = 0.0;  ///< --max-memory GiB, for the jobs that build grids; 0: the default
   int exit_code = kExitOk;  ///< set by the subcommand callback
 };
 
@@ -80,6 +82,35 @@ bool show_progress(const Global& g);
 
 /// Adds --quiet and --stats to a subcommand.
 void add_global_options(CLI::App& sub, Global& g);
+
+/// Adds --max-memory GiB (> 0) to a subcommand that builds a grid.
+void add_memory_option(CLI::App& sub, Global& g);
+
+/// Bytes a job may plan to use: --max-memory, else half the physical memory (or half the
+/// cgroup's memory limit when that is lower).
+double memory_budget(const Global& g);
+
+/// Before allocating: false (reported as "SUBJECT would need about X GiB (WHAT); HOW or raise
+/// --max-memory", e.g. "the grid", "2.8e+09 root cells", "lower --resolution"; g.exit_code = 2)
+/// when `bytes` exceed memory_budget(g).
+bool within_budget(double bytes, const std::string& subject, const std::string& what,
+                   const std::string& how, Global& g);
+
+/// Peak memory per cell of a TetGrid with its job around it, measured as the growth of the max
+/// RSS (/usr/bin/time -v) over the growth of the cells between two --resolution values at
+/// --max-depth 0 (every cell a root and a leaf), on data/l_bracket.off, --threads 2:
+///   offset --distance 2%  N 48 -> 96: 61 -> 304 MB, 0.31 -> 2.45 M cells: 116 B per cell;
+///                         N 96 -> 160: 304 -> 1144 MB, 2.45 -> 11.3 M cells: 99 B per cell;
+///   voronoi (filter all)  N 48 -> 96: 57 -> 330 MB, 0.30 -> 2.33 M cells: 137 B per cell.
+/// The largest, rounded up. A budget on the root cells is a lower bound of the job's memory:
+/// refinement near the input adds cells (offset N = 8, default depth: 142 k cells, 44 MB).
+inline constexpr double kBytesPerRootCell = 140.0;
+
+/// Before a TetGrid is built: false (reported) when its root cells (times 2^max_depth for a
+/// uniform grid) exceed the budget (within_budget); else says on stderr (unless --quiet) when
+/// --max-depth is lowered to what the grid's lattice allows (layout.max_depth).
+bool grid_fits(const voronoi::GridLayout& layout, bool uniform, const char* command,
+               int asked_depth, Global& g);
 
 /// Minimal JSON writer for stats (objects of numbers/strings/bools, nested).
 class Json {

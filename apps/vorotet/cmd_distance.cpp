@@ -23,6 +23,12 @@ struct DistanceArgs {
   std::string output;
 };
 
+/// Peak bytes per sample of a field: its float. Measured as kBytesPerRootCell is (cli.h):
+/// distance data/l_bracket.off, --resolution 150 -> 300: 13.6 -> 54.0 MB max RSS for 1.47 ->
+/// 11.8 M samples, 4.0 B per sample (the recursion's boxes and label lists are small beside it,
+/// the writer streams). --closest-site adds a uint32 per sample.
+constexpr double kBytesPerSample = 4.0;
+
 std::string sites_path(const std::string& out) {
   const std::string ext = ".nrrd";
   if (out.size() > ext.size() && out.compare(out.size() - ext.size(), ext.size(), ext) == 0) {
@@ -60,6 +66,13 @@ void run(const DistanceArgs& a, Global& g) {
     g.exit_code =
         report(usage("the grid would have more than 2^20 samples along an axis: lower "
                      "--resolution or raise --spacing"));
+    return;
+  }
+  const double samples = static_cast<double>(opt.grid.size());
+  char what[64];
+  std::snprintf(what, sizeof what, "%.3g samples", samples);
+  if (!within_budget(samples * (kBytesPerSample + (a.closest_site ? 4.0 : 0.0)), "the field", what,
+                     a.spacing > 0.0 ? "raise --spacing" : "lower --resolution", g)) {
     return;
   }
   std::string sign = "unsigned";
@@ -143,6 +156,7 @@ void register_distance(CLI::App& app, Global& g) {
                 "outside the band)");
   sub->add_option("--threads", args->threads, "Worker threads (0: all cores); same output");
   sub->add_option("-o,--output", args->output, "Output NRRD file")->required();
+  add_memory_option(*sub, g);
   add_global_options(*sub, g);
   sub->callback([args, &g] { run(*args, g); });
 }

@@ -58,7 +58,8 @@ std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
       .value("L", scene.diagonal())
       .value("tolerance", opt.tolerance)
       .value("resolution", opt.resolution)
-      .value("max_depth", opt.max_depth)
+      .value("max_depth", s.max_depth)
+      .value("max_depth_asked", opt.max_depth)
       .value("tube", s.tube)
       .value("merged_objects", s.merged_objects)
       .value("reoriented_objects", s.reoriented_objects)
@@ -133,6 +134,9 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
     g.exit_code = report(usage(std::string(what) + " is 0: the input's bbox diagonal is 0"));
     return;
   }
+  const voronoi::GridLayout layout = voronoi::grid_layout(
+      medial::offset_domain(scene, is_shell ? -length : length), opt.resolution, opt.max_depth);
+  if (!grid_fits(layout, false, name, opt.max_depth, g)) return;
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
   if (!r.error.ok()) {
@@ -215,6 +219,7 @@ void register_offset(CLI::App& app, Global& g) {
       ->required()
       ->allow_extra_args(false);
   add_common(sub, *args);
+  add_memory_option(*sub, g);
   add_global_options(*sub, g);
   sub->callback([args, &g] { run(*args, g, false); });
 
@@ -226,6 +231,7 @@ void register_offset(CLI::App& app, Global& g) {
                    "Wall thickness: a length, or a percentage of the bbox diagonal (2%)")
       ->required();
   add_common(ssub, *sargs);
+  add_memory_option(*ssub, g);
   add_global_options(*ssub, g);
   ssub->callback([sargs, &g] { run(*sargs, g, true); });
 }

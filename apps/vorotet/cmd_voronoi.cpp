@@ -42,9 +42,8 @@ Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
 
 std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
                        const voronoi::SiteSet& sites, const voronoi::VoronoiSurface& surface,
-                       const voronoi::PolygonizeStats& s, double seconds_read,
-                       double seconds_write, double seconds_total,
-                       std::optional<bool> closed) {
+                       const voronoi::PolygonizeStats& s, double seconds_read, double seconds_write,
+                       double seconds_total, std::optional<bool> closed, int max_depth) {
   Json j;
   j.begin_object();
   j.value("command", "voronoi");
@@ -53,7 +52,8 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
   j.end_array();
   j.value("filter", a.filter)
       .value("resolution", a.options.resolution)
-      .value("max_depth", a.options.max_depth)
+      .value("max_depth", max_depth)
+      .value("max_depth_asked", a.options.max_depth)
       .value("tolerance", a.options.tolerance)
       .value("margin", a.options.margin);
   if (!a.domain.empty()) {
@@ -127,6 +127,16 @@ void run(VoronoiArgs& a, Global& g) {
   const voronoi::Scene& scene = rr->scene;
   const voronoi::SiteSet sites(scene);
 
+  // The grid voronoi_diagram builds (the same TetGridOptions fields as it sets), for the budget
+  // and the depth it refines to.
+  voronoi::TetGridOptions grid;
+  grid.domain = opt.domain;
+  grid.margin = opt.margin;
+  grid.base_cubes = opt.resolution;
+  grid.max_depth = opt.max_depth;
+  const voronoi::GridLayout layout = voronoi::grid_layout(sites, grid);
+  if (!grid_fits(layout, opt.uniform, "voronoi", opt.max_depth, g)) return;
+
   std::optional<bool> closed;
   if (*filter == voronoi::VoronoiFilter::kMedial) {
     voronoi::DefectOptions dopt;
@@ -168,7 +178,7 @@ void run(VoronoiArgs& a, Global& g) {
   const double seconds_write = since(t_write);
   const double seconds_total = since(t_start);
   if (!outputs.write_stats(stats_json(a, scene, sites, surface, stats, seconds_read, seconds_write,
-                                      seconds_total, closed)) ||
+                                      seconds_total, closed, layout.max_depth)) ||
       !outputs.commit()) {
     return;
   }
@@ -229,6 +239,7 @@ void register_voronoi(CLI::App& app, Global& g) {
   sub->add_option("--edges", args->edges,
                   "Voronoi edges: binary PLY edges with site_a/site_b/site_c, and per-vertex "
                   "generators (4 at a Voronoi vertex)");
+  add_memory_option(*sub, g);
   add_global_options(*sub, g);
   sub->callback([args, &g] { run(*args, g); });
 }

@@ -141,6 +141,35 @@ check_limited "c.json" convex-medial "$long" -o "$out/c.ply" --seams "$out/s.ply
 check_limited "n.json" nearest "$cube" --points "$tmp/p.txt" -o "$out/${dots}n.csv" \
   --stats "$out/n.json"
 
+# Budgets: a grid (or field) estimated past --max-memory (default: half the memory) is refused
+# before it is allocated, with exit 2, at once.
+check 2 "--max-memory" offset "$missing" --distance 1 --max-memory 0 -o "$out/o.ply"
+check 2 "--max-memory" voronoi "$missing" --max-memory abc -o "$out/v.ply"
+check 2 "--max-memory" distance "$missing" --resolution 8 --max-memory=-1 -o "$out/d.nrrd"
+start=$(date +%s%N)
+check 2 "lower --resolution or raise --max-memory" offset "$cube" --distance 2% \
+  --resolution 100000 -o "$out/o.ply"
+ms=$((($(date +%s%N) - start) / 1000000))
+[[ $ms -lt 2000 ]] || { echo "FAIL: offset --resolution 100000 took $ms ms to refuse"; fail=1; }
+check 2 "raise --max-memory" shell "$cube" --thickness 2% --resolution 1000 -o "$out/o.ply"
+check 2 "raise --max-memory" voronoi "$cube" --resolution 64 --max-memory 0.01 -o "$out/v.ply"
+check 2 "lower --resolution or --max-depth" voronoi "$cube" --uniform --max-depth 40 \
+  -o "$out/v.ply"
+check 2 "raise --max-memory" distance "$cube" --resolution 100000 -o "$out/d.nrrd"
+check 2 "raise --spacing" distance "$cube" --spacing 1e-5 -o "$out/d.nrrd"
+# A --max-depth the lattice cannot hold is lowered, said so, and the stats give the value used.
+err="$("$vorotet" offset "$cube" --distance 2% --resolution 2 --max-depth 60 -o "$out/o.ply" \
+       --stats "$out/o.json" 2>&1 >/dev/null)"
+if [[ $? -ne 0 || "$err" != *"--max-depth 60 lowered to 57"* ]] ||
+   ! grep -q '"max_depth": 57,' "$out/o.json" || ! grep -q '"max_depth_asked": 60,' "$out/o.json"; then
+  echo "FAIL: offset --max-depth 60 at --resolution 2: stderr: $err, stats: $(cat "$out/o.json")"
+  fail=1
+fi
+"$vorotet" offset "$cube" --distance 2% --resolution 2 --max-depth 60 -o "$out/o.ply" --quiet \
+  2>"$tmp/err" && [[ ! -s "$tmp/err" ]] || { echo "FAIL: --quiet still notes the depth"; fail=1; }
+rm -rf "$out"
+mkdir "$out"
+
 # Good runs write every output and no temporary.
 if ! "$vorotet" distance "$cube" --resolution 8 --closest-site -o "$out/d.nrrd" \
      --stats "$out/d.json" --quiet || [[ ! -s "$out/d.nrrd" || ! -s "$out/d.sites.nrrd" ||
