@@ -105,6 +105,11 @@ bool within_budget(double bytes, const std::string& subject, const std::string& 
 /// The largest, rounded up. A budget on the root cells is a lower bound of the job's memory:
 /// refinement near the input adds cells (offset N = 8, default depth: 142 k cells, 44 MB).
 inline constexpr double kBytesPerRootCell = 140.0;
+/// The same for a refined grid, with the mesh that comes out of it (offset, whose refinement
+/// stops at memory_budget / kBytesPerCell cells): offset data/l_bracket.off --distance 2% at the
+/// default resolution, --tolerance 1e-3 -> 2e-4 -> 5e-5: 44 -> 173 -> 543 MB max RSS for 0.14 ->
+/// 0.68 -> 2.33 M cells, 243 and 230 B per cell. Rounded up.
+inline constexpr double kBytesPerCell = 250.0;
 
 /// Before a TetGrid is built: false (reported) when its root cells (times 2^max_depth for a
 /// uniform grid) exceed the budget (within_budget); else says on stderr (unless --quiet) when

@@ -137,6 +137,8 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   const voronoi::GridLayout layout = voronoi::grid_layout(
       medial::offset_domain(scene, is_shell ? -length : length), opt.resolution, opt.max_depth);
   if (!grid_fits(layout, false, name, opt.max_depth, g)) return;
+  // Refinement stops at the budget too (an error, never an OOM kill).
+  opt.max_cells = static_cast<std::uint64_t>(memory_budget(g) / kBytesPerCell);
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
   if (!r.error.ok()) {

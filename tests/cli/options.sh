@@ -157,6 +157,9 @@ check 2 "lower --resolution or --max-depth" voronoi "$cube" --uniform --max-dept
   -o "$out/v.ply"
 check 2 "raise --max-memory" distance "$cube" --resolution 100000 -o "$out/d.nrrd"
 check 2 "raise --spacing" distance "$cube" --spacing 1e-5 -o "$out/d.nrrd"
+# Refinement stops at the budget with an error (the roots fit in 2 MiB, the refined grid not).
+check 2 "the refinement would take the grid past" offset "$cube" --distance 2% --max-memory 0.002 \
+  -o "$out/o.ply"
 # A --max-depth the lattice cannot hold is lowered, said so, and the stats give the value used.
 err="$("$vorotet" offset "$cube" --distance 2% --resolution 2 --max-depth 60 -o "$out/o.ply" \
        --stats "$out/o.json" 2>&1 >/dev/null)"

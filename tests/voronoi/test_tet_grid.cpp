@@ -112,6 +112,28 @@ TEST(TetGrid, LocalRefinementStaysConforming) {
   check_grid(vorotet_shapes::tetrahedron(), opt, 7, 20000, "graded");
 }
 
+TEST(TetGrid, RefinementStopsAtTheCellBudget) {
+  // Refine everything to depth 12: 6 * 2^13 - 6 = 49,146 cells per base cube without a budget.
+  const Scene scene = vorotet_shapes::tetrahedron();
+  const SiteSet sites(scene);
+  TetGridOptions opt;
+  opt.max_depth = 12;
+  opt.refine = [](const CellView&) { return true; };
+  const TetGrid full(sites, opt);
+  EXPECT_FALSE(full.budget_reached());
+  opt.max_cells = 5000;
+  const TetGrid capped(sites, opt);
+  EXPECT_TRUE(capped.budget_reached());
+  EXPECT_LE(capped.cells().size(), 5000u);      // uniform rounds: no closure beyond the round
+  EXPECT_GT(capped.cells().size(), 5000u / 3);  // the round before the one refused
+  EXPECT_LT(capped.cells().size(), full.cells().size());
+  EXPECT_TRUE(capped.conforming());
+  opt.max_cells = full.cells().size();  // exactly enough: the same grid
+  const TetGrid enough(sites, opt);
+  EXPECT_FALSE(enough.budget_reached());
+  EXPECT_EQ(enough.cells().size(), full.cells().size());
+}
+
 TEST(TetGrid, CulledCellsGetNoSetAndAreNotAsked) {
   // Cull every cell with a corner beyond x = 0.35 and refine the rest near a ball: the ball
   // straddles the cut, so the closure splits culled cells and their labeled descendants are

@@ -39,6 +39,10 @@ struct OffsetOptions {
   double feature_angle = 10.0;
   /// Degrees: simplified faces stay this close to the offset's exact normals around them.
   double simplify_angle = 15.0;
+  /// > 0: the grid may hold at most about this many cells (voronoi::TetGridOptions::max_cells);
+  /// an offset that would need more refinement fails with kInvalidArgument, before the memory
+  /// runs out. 0: no limit.
+  std::uint64_t max_cells = 0;
 };
 
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk.

@@ -334,9 +334,15 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     }
     return false;
   };
+  g.max_cells = options.max_cells;
   const voronoi::TetGrid grid(sites, g);
   result.stats.max_depth = grid.max_depth();
   result.stats.seconds_grid = elapsed(t0);
+  if (grid.budget_reached()) {
+    return fail("the refinement would take the grid past " + std::to_string(options.max_cells) +
+                " cells (" + std::to_string(grid.cells().size()) +
+                " made): raise the tolerance or the memory budget");
+  }
 
   const auto t1 = std::chrono::steady_clock::now();
   // Sides of the corners of the leaves the offset may cross.

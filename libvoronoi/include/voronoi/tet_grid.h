@@ -78,6 +78,11 @@ struct TetGridOptions {
   /// larger, stored once). Fewer filters for consumers that ask for exact nearest sites only.
   int label_every = 1;
   int threads = 0;  ///< 0: TBB's default; the grid never depends on it
+  /// > 0: a refinement round that would take the grid past this many cells (counting the
+  /// bisections the round asks for, before their conforming closure) is not made; the grid
+  /// stays as the last round left it, conforming, and TetGrid::budget_reached() says so.
+  /// 0: no limit. A budget of memory for the consumer, never a depth limit.
+  std::uint64_t max_cells = 0;
 };
 
 /// Where a TetGrid of these options lies, before it allocates anything: base cubes of side h0
@@ -132,6 +137,8 @@ class TetGrid {
 
   /// True when no leaf has a corner at the midpoint of one of its edges (no hanging vertex).
   bool conforming() const;
+  /// True when refinement stopped at TetGridOptions::max_cells with leaves still to refine.
+  bool budget_reached() const { return budget_reached_; }
 
  private:
   void bisect(std::uint32_t cell, std::vector<std::uint32_t>& new_cells,
@@ -157,6 +164,7 @@ class TetGrid {
   std::array<std::uint32_t, 3> cubes_{1, 1, 1};
   std::uint32_t cube_side_ = 1;  // base cube side in lattice units
   int max_depth_ = 0;
+  bool budget_reached_ = false;
   std::vector<Cell> cells_;      // roots first: 6 per base cube, cube-major
   std::vector<Corner> corners_;
   std::unordered_map<CornerKey, std::uint32_t> corner_index_;

@@ -227,6 +227,14 @@ TetGrid::TetGrid(const SiteSet& sites, const TetGridOptions& options)
         want[i] = refine(view(leaves_[i]));
         if (!want[i]) settled[leaves_[i]] = 1;
       });
+      if (options.max_cells > 0) {
+        const std::size_t wanted =
+            static_cast<std::size_t>(std::count(want.begin(), want.end(), 1));
+        if (wanted > 0 && cells_.size() + 2 * wanted > options.max_cells) {
+          budget_reached_ = true;  // the last round's grid is kept: conforming, labeled
+          break;
+        }
+      }
       new_cells.clear();
       new_corners.clear();
       for (std::size_t i = 0; i < leaves_.size(); ++i) {
