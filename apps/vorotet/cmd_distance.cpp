@@ -154,7 +154,8 @@ void register_distance(CLI::App& app, Global& g) {
   sub->add_flag("--closest-site", args->closest_site,
                 "Also write OUT.sites.nrrd: nearest site id per sample (uint32; 4294967295 "
                 "outside the band)");
-  sub->add_option("--threads", args->threads, "Worker threads (0: all cores); same output");
+  sub->add_option("--threads", args->threads,
+                  "Worker threads (0: all cores; at most 1024); same output");
   sub->add_option("-o,--output", args->output, "Output NRRD file")->required();
   add_memory_option(*sub, g);
   add_global_options(*sub, g);

@@ -191,7 +191,8 @@ void add_common(CLI::App* sub, OffsetArgs& a) {
   sub->add_option("--max-depth", o.max_depth,
                   "Bisections below a base cube's tetrahedra, 3 per halving (0..60)")
       ->capture_default_str();
-  sub->add_option("--threads", o.threads, "Worker threads (0: all cores); same output")
+  sub->add_option("--threads", o.threads,
+                  "Worker threads (0: all cores; at most 1024); same output")
       ->capture_default_str();
   sub->add_flag("--no-union", a.no_union,
                 "Keep overlapping solids as given (by default they are replaced by their union's "

@@ -227,7 +227,8 @@ void register_voronoi(CLI::App& app, Global& g) {
       ->capture_default_str();
   sub->add_flag("--uniform", o.uniform,
                 "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
-  sub->add_option("--threads", o.polygonize.threads, "Worker threads (0: all cores); same output")
+  sub->add_option("--threads", o.polygonize.threads,
+                  "Worker threads (0: all cores; at most 1024); same output")
       ->capture_default_str();
   sub->add_flag("!--no-merge", o.polygonize.merge_planar_sheets,
                 "Keep the grid's triangles of planar sheets (by default each planar sheet is "

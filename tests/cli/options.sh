@@ -55,6 +55,7 @@ check 2 "--margin" distance "$missing" --resolution 8 --margin nan -o "$out/d.nr
 check 2 "--band" distance "$missing" --resolution 8 --band -1 -o "$out/d.nrrd"
 check 2 "--band" distance "$missing" --resolution 8 --band inf -o "$out/d.nrrd"
 check 2 "--threads" distance "$missing" --resolution 8 --threads -1 -o "$out/d.nrrd"
+check 2 "--threads" distance "$missing" --resolution 8 --threads 100000 -o "$out/d.nrrd"
 check 2 "--output" distance "$cube" --resolution 8
 check 2 "--output" convex-medial "$cube"
 check 2 "--seams" convex-medial "$missing" -o "$out/c.ply" --seams "$out/c.ply"
@@ -79,6 +80,7 @@ check 2 "--tolerance" offset "$missing" --distance 1 --tolerance -1 -o "$out/o.p
 check 2 "--resolution" offset "$missing" --distance 1 --resolution 0 -o "$out/o.ply"
 check 2 "--max-depth" offset "$missing" --distance 1 --max-depth -1 -o "$out/o.ply"
 check 2 "--threads" offset "$missing" --distance 1 --threads -1 -o "$out/o.ply"
+check 2 "--threads" offset "$missing" --distance 1 --threads 70000 -o "$out/o.ply"
 check 2 "--simplify-share" offset "$missing" --distance 1 --simplify-share 2 -o "$out/o.ply"
 check 2 "unknown mesh format" offset "$missing" --distance 1 -o "$out/o.xyz"
 check 2 "--stats" offset "$missing" --distance 1 -o "$out/o.ply" --stats "$out/o.ply"
@@ -184,6 +186,12 @@ if ! "$vorotet" convex-medial "$cube" -o "$out/c.ply" --seams "$out/s.ply" \
      --stats "$out/c.json" --quiet || [[ ! -s "$out/c.ply" || ! -s "$out/s.ply" ||
                                         ! -s "$out/c.json" ]]; then
   echo "FAIL: convex-medial good run: $(ls -A "$out")"
+  fail=1
+fi
+# voronoi's check takes any --threads >= 0; more than 1024 are 1024 (TBB crashed at 70000).
+if ! "$vorotet" voronoi "$cube" --resolution 2 --max-depth 3 --threads 100000 -o "$out/v.ply" \
+     --quiet 2>/dev/null || [[ ! -s "$out/v.ply" ]]; then
+  echo "FAIL: voronoi --threads 100000"
   fail=1
 fi
 if ! "$vorotet" nearest "$cube" --points "$tmp/p.txt" -o "$out/n.csv" --quiet ||

@@ -23,7 +23,7 @@ struct OffsetOptions {
   double tolerance = 1e-3;
   int resolution = 8;  ///< base cubes along the longest domain axis (>= 1)
   int max_depth = 36;  ///< bisections below a base cube's tetrahedra (3 per halving), <= 60
-  int threads = 0;     ///< 0: TBB's default; the output never depends on it
+  int threads = 0;     ///< <= 1024; 0: TBB's default; the output never depends on it
   double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
   /// Replace overlapping closed solids by their union's boundary first (voronoi::solid_union);
   /// false keeps every triangle, so distances also see the walls inside another solid.

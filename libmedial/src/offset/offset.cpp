@@ -52,7 +52,10 @@ voronoi::Error check_options(const OffsetOptions& o) {
   if (o.max_depth < 0 || o.max_depth > 60) {
     return bad("max-depth must be in [0, 60]" + got(o.max_depth));
   }
-  if (o.threads < 0) return bad("threads must be >= 0 (0: all cores)" + got(o.threads));
+  if (o.threads < 0 || o.threads > voronoi::kMaxThreads) {
+    return bad("threads must be in [0, " + std::to_string(voronoi::kMaxThreads) +
+               "] (0: all cores)" + got(o.threads));
+  }
   if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
     return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
   }

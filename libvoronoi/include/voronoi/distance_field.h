@@ -40,7 +40,7 @@ struct DistanceFieldOptions {
   double band = 0.0;             ///< > 0: only samples within band voxels of the surface are
                                  ///< computed; the rest get +background (or -background inside)
   bool closest_site = false;     ///< also fill DistanceFieldResult::sites
-  int threads = 0;               ///< 0: TBB's default; results never depend on it
+  int threads = 0;               ///< <= 1024; 0: TBB's default; results never depend on it
   /// Called with the fraction done; return false to cancel (kCancelled).
   std::function<bool(double)> progress;
 };
@@ -65,8 +65,8 @@ struct DistanceFieldResult {
   FieldStats stats;
 };
 
-/// The checks of distance_field's options that need no scene: band finite and >= 0, threads >=
-/// 0. kInvalidArgument naming the field ("threads must be >= 0 ..."), or kOk.
+/// The checks of distance_field's options that need no scene: band finite and >= 0, threads in
+/// [0, 1024]. kInvalidArgument naming the field ("threads must be in [0, 1024] ..."), or kOk.
 Error check_options(const DistanceFieldOptions& options);
 
 /// Samples the exact (unsigned or signed) distance to the scene at every grid point (or only

@@ -39,10 +39,11 @@ struct NearestOptions {
   bool use_grid = false;
   int grid_max_depth = 15;          ///< bisections of the grid (3 halve the cell size)
   std::size_t grid_max_labels = 12;  ///< refine leaves holding more sites than this
-  int threads = 0;                ///< for the grid build; 0 = TBB's default
+  int threads = 0;                   ///< for the grid build, <= 1024; 0 = TBB's default
 };
 
-/// kInvalidArgument naming the field when threads < 0 or grid_max_depth is outside [0, 60];
+/// kInvalidArgument naming the field when threads is outside [0, 1024] or grid_max_depth outside
+/// [0, 60];
 /// kOk otherwise. NearestQuery's precondition (it cannot return an error).
 Error check_options(const NearestOptions& options);
 

@@ -2,11 +2,13 @@
 
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+
 namespace voronoi {
 
 void run_with_threads(int threads, const std::function<void()>& stage) {
   if (threads > 0) {
-    tbb::task_arena arena(threads);
+    tbb::task_arena arena(std::min(threads, kMaxThreads));
     arena.execute(stage);
   } else {
     stage();

@@ -77,9 +77,10 @@ Error check_grid_for(int resolution, double spacing, double margin) {
 }
 
 Error check_options(const DistanceFieldOptions& options) {
-  if (options.threads < 0) {
-    return make_error(Status::kInvalidArgument,
-                      "threads must be >= 0 (0: all cores)" + got(options.threads));
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    return make_error(Status::kInvalidArgument, "threads must be in [0, " +
+                                                    std::to_string(kMaxThreads) +
+                                                    "] (0: all cores)" + got(options.threads));
   }
   if (!(options.band >= 0.0) || !std::isfinite(options.band)) {
     return make_error(Status::kInvalidArgument,

@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "voronoi/detail/threads.h"
 #include "voronoi/tet_grid.h"
 #include "voronoi/winding_number.h"
 
@@ -28,9 +29,10 @@ Nearest finish(const SiteSet& sites, const SiteCandidate& b) {
 }  // namespace
 
 Error check_options(const NearestOptions& options) {
-  if (options.threads < 0) {
-    return make_error(Status::kInvalidArgument, "threads must be >= 0 (0: all cores), got " +
-                                                    std::to_string(options.threads));
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    return make_error(Status::kInvalidArgument,
+                      "threads must be in [0, " + std::to_string(kMaxThreads) +
+                          "] (0: all cores), got " + std::to_string(options.threads));
   }
   if (options.grid_max_depth < 0 || options.grid_max_depth > 60) {
     return make_error(Status::kInvalidArgument, "grid_max_depth must be in [0, 60], got " +
