@@ -102,10 +102,14 @@ void run(VoronoiArgs& a, Global& g) {
   if (!a.domain.empty()) {
     bool ok = a.domain.size() == 6;
     for (double x : a.domain) ok = ok && std::isfinite(x);
-    for (int k = 0; ok && k < 3; ++k) ok = a.domain[k] < a.domain[k + 3];
+    // A finite extent too: -1e308 .. 1e308 overflows to inf (and crashed the grid).
+    for (int k = 0; ok && k < 3; ++k) {
+      ok = a.domain[k] < a.domain[k + 3] && std::isfinite(a.domain[k + 3] - a.domain[k]);
+    }
     if (!ok) {
-      g.exit_code = report(usage("--domain wants six finite numbers XMIN YMIN ZMIN XMAX YMAX ZMAX "
-                                 "with each min < max"));
+      g.exit_code =
+          report(usage("--domain wants six finite numbers XMIN YMIN ZMIN XMAX YMAX ZMAX "
+                       "with each min < max and a finite max - min"));
       return;
     }
   }
