@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,10 +33,6 @@ struct VoronoiArgs {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-voronoi::Error usage(const std::string& message) {
-  return voronoi::make_error(voronoi::Status::kInvalidArgument, message);
-}
-
 /// The --domain box, or an empty box.
 Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
   if (a.domain.size() != 6) return {};
@@ -47,9 +42,8 @@ Eigen::AlignedBox3d domain_of(const VoronoiArgs& a) {
 
 std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
                        const voronoi::SiteSet& sites, const voronoi::VoronoiSurface& surface,
-                       const voronoi::PolygonizeStats& s, double seconds_read,
-                       double seconds_write, double seconds_total,
-                       std::optional<bool> closed) {
+                       const voronoi::PolygonizeStats& s, double seconds_read, double seconds_write,
+                       double seconds_total, std::optional<bool> closed, int max_depth) {
   Json j;
   j.begin_object();
   j.value("command", "voronoi");
@@ -58,7 +52,8 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
   j.end_array();
   j.value("filter", a.filter)
       .value("resolution", a.options.resolution)
-      .value("max_depth", a.options.max_depth)
+      .value("max_depth", max_depth)
+      .value("max_depth_asked", a.options.max_depth)
       .value("tolerance", a.options.tolerance)
       .value("margin", a.options.margin);
   if (!a.domain.empty()) {
@@ -107,10 +102,14 @@ void run(VoronoiArgs& a, Global& g) {
   if (!a.domain.empty()) {
     bool ok = a.domain.size() == 6;
     for (double x : a.domain) ok = ok && std::isfinite(x);
-    for (int k = 0; ok && k < 3; ++k) ok = a.domain[k] < a.domain[k + 3];
+    // A finite extent too: -1e308 .. 1e308 overflows to inf (and crashed the grid).
+    for (int k = 0; ok && k < 3; ++k) {
+      ok = a.domain[k] < a.domain[k + 3] && std::isfinite(a.domain[k + 3] - a.domain[k]);
+    }
     if (!ok) {
-      g.exit_code = report(usage("--domain wants six finite numbers XMIN YMIN ZMIN XMAX YMAX ZMAX "
-                                 "with each min < max"));
+      g.exit_code =
+          report(usage("--domain wants six finite numbers XMIN YMIN ZMIN XMAX YMAX ZMAX "
+                       "with each min < max and a finite max - min"));
       return;
     }
   }
@@ -122,19 +121,25 @@ void run(VoronoiArgs& a, Global& g) {
     g.exit_code = report(e);
     return;
   }
-  if (!a.edges.empty() && a.edges == a.output) {
-    g.exit_code = report(usage("--edges must name another file than -o"));
-    return;
-  }
-
   // Fail before the (possibly long) computation when an output cannot be written.
-  if (!outputs_writable({a.output, a.edges}, g)) return;
+  Outputs outputs(g);
+  if (!outputs.open({{"--output", a.output}, {"--edges", a.edges}})) return;
 
   auto rr = load_scene(a.input, g);
   if (!rr) return;
   const double seconds_read = since(t_start);
   const voronoi::Scene& scene = rr->scene;
   const voronoi::SiteSet sites(scene);
+
+  // The grid voronoi_diagram builds (the same TetGridOptions fields as it sets), for the budget
+  // and the depth it refines to.
+  voronoi::TetGridOptions grid;
+  grid.domain = opt.domain;
+  grid.margin = opt.margin;
+  grid.base_cubes = opt.resolution;
+  grid.max_depth = opt.max_depth;
+  const voronoi::GridLayout layout = voronoi::grid_layout(sites, grid);
+  if (!grid_fits(layout, opt.uniform, "voronoi", opt.max_depth, g)) return;
 
   std::optional<bool> closed;
   if (*filter == voronoi::VoronoiFilter::kMedial) {
@@ -164,22 +169,23 @@ void run(VoronoiArgs& a, Global& g) {
   const voronoi::PolygonizeStats& stats = result.stats;
 
   const auto t_write = Clock::now();
-  if (voronoi::Error e = voronoi::write_ply(a.output, voronoi::sheets_to_ply(surface, sites));
-      !e.ok()) {
-    g.exit_code = report(e);
+  if (!outputs.write(a.output, [&](const std::string& path) {
+        return voronoi::write_ply(path, voronoi::sheets_to_ply(surface, sites));
+      })) {
     return;
   }
-  if (!a.edges.empty()) {
-    if (voronoi::Error e = voronoi::write_ply(a.edges, voronoi::edges_to_ply(surface, sites));
-        !e.ok()) {
-      std::error_code ec;
-      std::filesystem::remove(a.output, ec);  // never leave half of the output
-      g.exit_code = report(e);
-      return;
-    }
+  if (!a.edges.empty() && !outputs.write(a.edges, [&](const std::string& path) {
+        return voronoi::write_ply(path, voronoi::edges_to_ply(surface, sites));
+      })) {
+    return;
   }
   const double seconds_write = since(t_write);
   const double seconds_total = since(t_start);
+  if (!outputs.write_stats(stats_json(a, scene, sites, surface, stats, seconds_read, seconds_write,
+                                      seconds_total, closed, layout.max_depth)) ||
+      !outputs.commit()) {
+    return;
+  }
   if (!g.quiet) {
     std::fprintf(stderr,
                  "vorotet voronoi: %s, %llu cells (%llu leaves, %llu fallback): %llu triangles, "
@@ -192,8 +198,6 @@ void run(VoronoiArgs& a, Global& g) {
                  static_cast<unsigned long long>(stats.vertices), a.output.c_str(),
                  a.edges.empty() ? "" : " and ", a.edges.c_str(), seconds_total);
   }
-  g.exit_code = write_stats(g, stats_json(a, scene, sites, surface, stats, seconds_read,
-                                          seconds_write, seconds_total, closed));
 }
 
 }  // namespace
@@ -227,7 +231,8 @@ void register_voronoi(CLI::App& app, Global& g) {
       ->capture_default_str();
   sub->add_flag("--uniform", o.uniform,
                 "Refine to --max-depth everywhere (the paper's non-adaptive grid)");
-  sub->add_option("--threads", o.polygonize.threads, "Worker threads (0: all cores); same output")
+  sub->add_option("--threads", o.polygonize.threads,
+                  "Worker threads (0: all cores; at most 1024); same output")
       ->capture_default_str();
   sub->add_flag("!--no-merge", o.polygonize.merge_planar_sheets,
                 "Keep the grid's triangles of planar sheets (by default each planar sheet is "
@@ -239,6 +244,7 @@ void register_voronoi(CLI::App& app, Global& g) {
   sub->add_option("--edges", args->edges,
                   "Voronoi edges: binary PLY edges with site_a/site_b/site_c, and per-vertex "
                   "generators (4 at a Voronoi vertex)");
+  add_memory_option(*sub, g);
   add_global_options(*sub, g);
   sub->callback([args, &g] { run(*args, g); });
 }

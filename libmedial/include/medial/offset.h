@@ -23,7 +23,7 @@ struct OffsetOptions {
   double tolerance = 1e-3;
   int resolution = 8;  ///< base cubes along the longest domain axis (>= 1)
   int max_depth = 36;  ///< bisections below a base cube's tetrahedra (3 per halving), <= 60
-  int threads = 0;     ///< 0: TBB's default; the output never depends on it
+  int threads = 0;     ///< <= 1024; 0: TBB's default; the output never depends on it
   double facet_angle_tolerance = 1e-6;  ///< coplanar faces within this (radians) make no crease
   /// Replace overlapping closed solids by their union's boundary first (voronoi::solid_union);
   /// false keeps every triangle, so distances also see the walls inside another solid.
@@ -39,11 +39,21 @@ struct OffsetOptions {
   double feature_angle = 10.0;
   /// Degrees: simplified faces stay this close to the offset's exact normals around them.
   double simplify_angle = 15.0;
+  /// > 0: the grid may hold at most about this many cells (voronoi::TetGridOptions::max_cells);
+  /// an offset that would need more refinement fails with kInvalidArgument, before the memory
+  /// runs out. 0: no limit.
+  std::uint64_t max_cells = 0;
 };
 
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk.
 /// offset() and shell() check their options with it; callers may check before loading.
 voronoi::Error check_options(const OffsetOptions& options);
+
+/// The box the grid of offset(scene, distance) covers (shell(scene, t): distance -t): the bbox
+/// grown by 0.05 L, and by the distance when it is outward. With voronoi::grid_layout(box,
+/// options.resolution, options.max_depth), what the grid allocates before refining, for a
+/// budget before the call (the union of overlapping solids offset() takes may be smaller).
+Eigen::AlignedBox3d offset_domain(const voronoi::Scene& scene, double distance);
 
 struct OffsetStats {
   bool tube = false;        ///< the input was not closed: |d| = |r| around it
@@ -53,6 +63,9 @@ struct OffsetStats {
   /// (voronoi::orient_solids), and the triangles that flipped.
   std::uint32_t reoriented_objects = 0;
   std::uint64_t flipped_triangles = 0;
+  /// The depth the grid refined to at most: OffsetOptions::max_depth, or less where the
+  /// lattice would overflow (voronoi::GridLayout::max_depth).
+  int max_depth = 0;
   std::uint64_t cells = 0;  ///< grid cells (interior and leaves)
   std::uint64_t leaves = 0;
   std::uint64_t surface_cells = 0;     ///< leaves the offset crosses

@@ -52,7 +52,10 @@ voronoi::Error check_options(const OffsetOptions& o) {
   if (o.max_depth < 0 || o.max_depth > 60) {
     return bad("max-depth must be in [0, 60]" + got(o.max_depth));
   }
-  if (o.threads < 0) return bad("threads must be >= 0 (0: all cores)" + got(o.threads));
+  if (o.threads < 0 || o.threads > voronoi::kMaxThreads) {
+    return bad("threads must be in [0, " + std::to_string(voronoi::kMaxThreads) +
+               "] (0: all cores)" + got(o.threads));
+  }
   if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
     return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
   }
@@ -66,6 +69,18 @@ voronoi::Error check_options(const OffsetOptions& o) {
     return bad("simplify angle must be in [0, 180] degrees" + got(o.simplify_angle));
   }
   return {};
+}
+
+Eigen::AlignedBox3d offset_domain(const voronoi::Scene& scene, double distance) {
+  Eigen::AlignedBox3d box = scene.bbox();
+  const double pad = 0.05 * scene.diagonal() + std::max(distance, 0.0);
+  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
+  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
+  // exactly on a crease (collinear crease points, zero-area triangles).
+  box.min() -= pad * voronoi::Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624,
+                                   1.0 + 0.1 * 0.7320508076);
+  box.max() += voronoi::Vec3::Constant(pad);
+  return box;
 }
 
 using namespace detail;
@@ -157,15 +172,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   const double R = cx.R;
   const double tol_abs = options.tolerance * L;
   voronoi::TetGridOptions g;
-  Eigen::AlignedBox3d box = scene.bbox();
-  const double pad = 0.05 * L + (distance > 0.0 ? R : 0.0);
-  // Different, "irrational" margins per axis: CAD parts put faces, creases and bisector planes
-  // (x = y) at round coordinates, and a lattice aligned with them would put tet edges and faces
-  // exactly on a crease (collinear crease points, zero-area triangles).
-  box.min() -=
-      pad * Vec3(1.0 + 0.1 * 0.6180339887, 1.0 + 0.1 * 0.4142135624, 1.0 + 0.1 * 0.7320508076);
-  box.max() += Vec3::Constant(pad);
-  g.domain = box;
+  g.domain = offset_domain(scene, distance);
   g.base_cubes = options.resolution;
   g.max_depth = options.max_depth;
   g.threads = options.threads;
@@ -330,8 +337,15 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     }
     return false;
   };
+  g.max_cells = options.max_cells;
   const voronoi::TetGrid grid(sites, g);
+  result.stats.max_depth = grid.max_depth();
   result.stats.seconds_grid = elapsed(t0);
+  if (grid.budget_reached()) {
+    return fail("the refinement would take the grid past " + std::to_string(options.max_cells) +
+                " cells (" + std::to_string(grid.cells().size()) +
+                " made): raise the tolerance or the memory budget");
+  }
 
   const auto t1 = std::chrono::steady_clock::now();
   // Sides of the corners of the leaves the offset may cross.
