@@ -140,6 +140,8 @@ void run(VoronoiArgs& a, Global& g) {
   grid.max_depth = opt.max_depth;
   const voronoi::GridLayout layout = voronoi::grid_layout(sites, grid);
   if (!grid_fits(layout, opt.uniform, "voronoi", opt.max_depth, g)) return;
+  // Refinement stops at the budget too (an error, never an OOM kill).
+  opt.max_cells = static_cast<std::uint64_t>(memory_budget(g) / kBytesPerCell);
 
   std::optional<bool> closed;
   if (*filter == voronoi::VoronoiFilter::kMedial) {

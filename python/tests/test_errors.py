@@ -105,7 +105,7 @@ def test_bad_options_name_the_option():
     assert "max-depth must be in [0, 60]" in str(raises(vorotet.voronoi, V, F, max_depth=99))
     assert "domain" in str(raises(vorotet.voronoi, V, F, domain=(0, 0, 0, 1, 1)))
     assert "domain" in str(raises(vorotet.voronoi, V, F, domain="abcdef"))
-    assert str(raises(vorotet.voronoi, V, F, threads=-1)).startswith("threads must be >= 0")
+    assert str(raises(vorotet.voronoi, V, F, threads=-1)).startswith("threads must be in [0, 1024]")
     assert "exactly one of" in str(raises(vorotet.distance_field, V, F))
     assert "exactly one of" in str(raises(vorotet.distance_field, V, F, resolution=8, spacing=1.0))
     assert "bad grid" in str(raises(vorotet.distance_field, V, F, resolution=1))

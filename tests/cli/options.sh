@@ -70,6 +70,7 @@ check 2 "--domain" voronoi "$missing" --domain 0 0 0 1 1 -o "$out/v.ply"
 check 2 "--domain" voronoi "$missing" --domain -1e308 0 0 1e308 1 1 -o "$out/v.ply"
 check 2 "--tolerance" voronoi "$missing" --tolerance 0 -o "$out/v.ply"
 check 2 "--threads" voronoi "$missing" --threads -1 -o "$out/v.ply"
+check 2 "--threads" voronoi "$missing" --threads 100000 -o "$out/v.ply"
 check 2 "--edges" voronoi "$missing" -o "$out/v.ply" --edges "$out/v.ply"
 check 2 "--stats" voronoi "$missing" -o "$out/v.ply" --edges "$out/e.ply" --stats "$out/e.ply"
 check 2 "--distance" offset "$missing" --distance 0 -o "$out/o.ply"
@@ -163,6 +164,8 @@ check 2 "raise --spacing" distance "$cube" --spacing 1e-5 -o "$out/d.nrrd"
 # Refinement stops at the budget with an error (the roots fit in 2 MiB, the refined grid not).
 check 2 "the refinement would take the grid past" offset "$cube" --distance 2% --max-memory 0.002 \
   -o "$out/o.ply"
+check 2 "the refinement would take the grid past" voronoi "$cube" --filter non-incident \
+  --resolution 4 --max-depth 30 --max-memory 0.002 -o "$out/v.ply"
 # A --max-depth the lattice cannot hold is lowered, said so, and the stats give the value used.
 err="$("$vorotet" offset "$cube" --distance 2% --resolution 2 --max-depth 60 -o "$out/o.ply" \
        --stats "$out/o.json" 2>&1 >/dev/null)"
@@ -187,12 +190,6 @@ if ! "$vorotet" convex-medial "$cube" -o "$out/c.ply" --seams "$out/s.ply" \
      --stats "$out/c.json" --quiet || [[ ! -s "$out/c.ply" || ! -s "$out/s.ply" ||
                                         ! -s "$out/c.json" ]]; then
   echo "FAIL: convex-medial good run: $(ls -A "$out")"
-  fail=1
-fi
-# voronoi's check takes any --threads >= 0; more than 1024 are 1024 (TBB crashed at 70000).
-if ! "$vorotet" voronoi "$cube" --resolution 2 --max-depth 3 --threads 100000 -o "$out/v.ply" \
-     --quiet 2>/dev/null || [[ ! -s "$out/v.ply" ]]; then
-  echo "FAIL: voronoi --threads 100000"
   fail=1
 fi
 if ! "$vorotet" nearest "$cube" --points "$tmp/p.txt" -o "$out/n.csv" --quiet ||

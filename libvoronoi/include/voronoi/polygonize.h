@@ -260,11 +260,16 @@ struct VoronoiOptions {
   /// Refine to max_depth everywhere (a uniform grid, the paper's non-adaptive setting).
   bool uniform = false;
   double facet_angle_tolerance = 1e-6;
+  /// > 0: the grid may hold at most about this many cells (TetGridOptions::max_cells); a
+  /// refinement that would pass it fails (kInvalidArgument, as the offsets' budget) instead of
+  /// exhausting memory.
+  std::uint64_t max_cells = 0;
   PolygonizeOptions polygonize;
 };
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk:
 /// resolution >= 1, max_depth in [0, 60], margin >= 0, domain empty or finite with min < max,
-/// threads >= 0, facet_angle_tolerance >= 0, tolerance > 0, tolerances.residual > 0 (all finite).
+/// threads in [0, 1024], facet_angle_tolerance >= 0, tolerance > 0, tolerances.residual > 0
+/// (all finite).
 Error check_options(const VoronoiOptions& options);
 /// check_options, then refuses a grid that would start with more than 2e9 cells (the root
 /// tetrahedra, or every leaf of a uniform grid), then the grid and polygonize.

@@ -288,7 +288,18 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   } else {
     g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance);
   }
+  g.max_cells = options.max_cells;
   const TetGrid grid(sites, g);
+  if (grid.budget_reached()) {
+    VoronoiResult failed;
+    failed.error =
+        make_error(Status::kInvalidArgument,
+                   "the refinement would take the grid past " + std::to_string(options.max_cells) +
+                       " cells (" + std::to_string(grid.cells().size()) +
+                       " made): lower the resolution or max-depth, raise the "
+                       "tolerance or the memory budget");
+    return failed;
+  }
   const double seconds_grid = elapsed(t0);
   VoronoiResult result = extract(grid, filter, options.polygonize);
   result.stats.seconds_grid = seconds_grid;
@@ -325,8 +336,9 @@ Error check_options(const VoronoiOptions& o) {
                               !(o.domain.min().array() < o.domain.max().array()).all())) {
     return bad("the domain must be finite with each min < max");
   }
-  if (o.polygonize.threads < 0) {
-    return bad("threads must be >= 0 (0: all cores)" + got(o.polygonize.threads));
+  if (o.polygonize.threads < 0 || o.polygonize.threads > kMaxThreads) {
+    return bad("threads must be in [0, " + std::to_string(kMaxThreads) + "] (0: all cores)" +
+               got(o.polygonize.threads));
   }
   if (!(o.facet_angle_tolerance >= 0.0) || !std::isfinite(o.facet_angle_tolerance)) {
     return bad("facet angle tolerance must be a finite number >= 0" + got(o.facet_angle_tolerance));
