@@ -6,6 +6,9 @@ option(VOROTET_BUILD_BENCH "Build the benchmark programs (need OpenVDB, Embree)"
 option(VOROTET_BUILD_APPS "Build the vorotet command-line program" ON)
 option(VOROTET_SANITIZE "Build every Vorotet target with ASan+UBSan" OFF)
 option(VOROTET_BUILD_PYTHON "Build the Python module vorotet (pybind11, python3-numpy)" ON)
+# libFuzzer targets of the readers and the scene build (tests/fuzz/, docs/RELIABILITY.md);
+# clang only. Instruments every Vorotet target for coverage with ASan+UBSan.
+option(VOROTET_BUILD_FUZZ "Build the libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -29,6 +32,9 @@ endif()
 if(VOROTET_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VOROTET_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(GNUInstallDirs)

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package Vorotet needs (idempotent: a no-op when all are present) and
 # unpacks the CGAL demo meshes into data/cgal/ for tests and benchmarks.
-# Usage: scripts/setup.sh   (as root, or with sudo available)
+# Usage: scripts/setup.sh [EXTRA_PACKAGE...]   (as root, or with sudo available)
+# Extra packages are installed too (scripts/fuzz.sh asks for clang and libFuzzer's runtime this
+# way, so the normal CI does not pay for them).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -12,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenvdb-dev libembree-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
+  "$@"
 )
 
 missing=()
