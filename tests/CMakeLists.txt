@@ -43,6 +43,7 @@ vorotet_test(test_convex_medial_axis LABEL unit SOURCES medial/test_convex_media
 vorotet_test(test_winding_number LABEL unit SOURCES voronoi/test_winding_number.cpp)
 vorotet_test(test_nrrd LABEL unit SOURCES voronoi/test_nrrd.cpp)
 vorotet_test(test_read_scene LABEL unit SOURCES voronoi/test_read_scene.cpp LIBS CGAL::CGAL)
+target_include_directories(test_read_scene PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
 if(TARGET vorotet)
   add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh
            $<TARGET_FILE:vorotet> ${CMAKE_CURRENT_SOURCE_DIR}/data)

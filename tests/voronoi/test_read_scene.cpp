@@ -23,6 +23,7 @@
 #include <CGAL/IO/polygon_soup_io.h>
 
 #include "common/fixtures.h"
+#include "detail/io_formats.h"  // the parsers themselves (libvoronoi/src), for what they reserve
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/read_scene.h"
 #include "voronoi/scene.h"
@@ -152,6 +153,9 @@ const BadCase kBadCases[] = {
     {"huge_count.stl", Status::kBadCount, 0, -1, ""},
     {"huge_count.ply", Status::kBadCount, 3, -1, ""},
     {"huge_count_ascii.ply", Status::kBadCount, 7, -1, ""},
+    {"lying_count_blanks.off", Status::kBadCount, 2023, -1, ""},
+    {"lying_count_blanks.ply", Status::kBadCount, 2031, -1, ""},
+    {"lying_count_binary.ply", Status::kTruncated, 0, 19, "face"},
     // Binary garbage under a mesh extension.
     {"garbage.off", Status::kNotAMesh, 1, -1, ""},
     {"garbage.obj", Status::kNotAMesh, 0, -1, ""},
@@ -361,6 +365,45 @@ TEST(ReadSceneBad, CountsAreCheckedBeforeAnyAllocation) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, 1.0);
+}
+
+// What a parser reserved in `raw`, in bytes.
+std::size_t reserved_bytes(const voronoi::detail::RawFile& raw) {
+  std::size_t bytes = raw.vertices.capacity() * sizeof(Vec3);
+  for (const voronoi::detail::RawObject& obj : raw.objects) {
+    bytes += obj.corners.capacity() * sizeof(std::uint32_t) +
+             obj.offsets.capacity() * sizeof(std::uint64_t) +
+             (obj.face_index.capacity() + obj.face_line.capacity()) * sizeof(std::int64_t);
+  }
+  return bytes;
+}
+
+TEST(ReadSceneBad, LyingCountsReserveAFewTimesTheFileAtMost) {
+  // Counts within what the bytes could hold at two per record, but lies (the lying_count_*
+  // files, found while setting the fuzz targets' heap budget): the readers reserved 16-18x
+  // (ascii) and 23x (binary PLY) the file's size for them. Now no parser reserves more than the
+  // smallest valid records would fill, about 4.5x, on any bad file.
+  using voronoi::detail::RawFile;
+  for (const auto& entry : fs::directory_iterator(kBad)) {
+    const std::string name = entry.path().filename().string();
+    const std::string ext = entry.path().extension().string();
+    const std::string bytes = slurp(entry.path().string());
+    RawFile raw;
+    voronoi::Error e;
+    if (ext == ".off") {
+      e = voronoi::detail::parse_off(name, "bad", bytes, raw);
+    } else if (ext == ".ply") {
+      e = voronoi::detail::parse_ply(name, "bad", bytes, raw);
+    } else if (ext == ".obj") {
+      e = voronoi::detail::parse_obj(name, "bad", bytes, raw);
+    } else if (ext == ".stl") {
+      e = voronoi::detail::parse_stl(name, "bad", bytes, raw);
+    } else {
+      continue;
+    }
+    SCOPED_TRACE(name);
+    EXPECT_LE(reserved_bytes(raw), 6 * bytes.size() + 1024) << e.describe();
+  }
 }
 
 TEST(ReadSceneBad, MoreOffVariants) {

@@ -2,6 +2,7 @@
 // locale-independent number parsing and endian-aware binary loads. See docs/input-formats.md.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -102,6 +103,15 @@ inline bool parse_int64(std::string_view tok, std::int64_t& out) {
   if (b == e) return false;
   auto [p, ec] = std::from_chars(b, e, out, 10);
   return ec == std::errc() && p == e;
+}
+
+/// How many of `count` declared records to reserve room for: no more than the `remaining` bytes
+/// can hold at `min_record_bytes` each (the smallest valid record), so a count that lies costs
+/// at most a few times the file's size; vectors grow past it if the records really are there.
+inline std::size_t reserve_count(std::uint64_t count, std::size_t remaining,
+                                 std::size_t min_record_bytes) {
+  return static_cast<std::size_t>(
+      std::min<std::uint64_t>(count, remaining / std::max<std::size_t>(min_record_bytes, 1) + 1));
 }
 
 /// A value that is finite after conversion to double.

@@ -129,7 +129,8 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
                       kind);
   };
 
-  out.vertices.reserve(static_cast<std::size_t>(nv));
+  // The smallest vertex line is "0 0 0\n", the smallest face line "3 0 0 0\n".
+  out.vertices.reserve(reserve_count(static_cast<std::uint64_t>(nv), c.remaining(), 6));
   for (std::int64_t i = 0; i < nv; ++i) {
     if (!c.next_data_line()) return ran_out(i, nv, "vertices");
     double xyz[3];
@@ -164,10 +165,11 @@ Error parse_off(std::string_view file, std::string_view stem, std::string_view b
 
   RawObject& obj = out.objects.emplace_back();
   obj.name = std::string(stem);
-  obj.corners.reserve(static_cast<std::size_t>(nf) * 3);
-  obj.offsets.reserve(static_cast<std::size_t>(nf) + 1);
-  obj.face_index.reserve(static_cast<std::size_t>(nf));
-  obj.face_line.reserve(static_cast<std::size_t>(nf));
+  const std::size_t nf_room = reserve_count(static_cast<std::uint64_t>(nf), c.remaining(), 8);
+  obj.corners.reserve(nf_room * 3);
+  obj.offsets.reserve(nf_room + 1);
+  obj.face_index.reserve(nf_room);
+  obj.face_line.reserve(nf_room);
   for (std::int64_t f = 0; f < nf; ++f) {
     if (!c.next_data_line()) return ran_out(f, nf, "faces");
     const std::int64_t line = c.line();

@@ -368,12 +368,15 @@ Error PlyReader::read_ascii(const Header& h, RawFile& out, RawObject& obj) {
                    "the header declares " + std::to_string(e.count) + " " + e.name +
                        " elements, but only " + std::to_string(c.remaining()) + " bytes follow");
     }
-    if (is_vertex) out.vertices.reserve(e.count);
+    // The smallest record holds one digit and a blank per value, three indices for a face.
+    const std::size_t room =
+        reserve_count(e.count, c.remaining(), 2 * e.properties.size() + (is_face ? 6 : 0));
+    if (is_vertex) out.vertices.reserve(room);
     if (is_face) {
-      obj.face_index.reserve(e.count);
-      obj.face_line.reserve(e.count);
-      obj.offsets.reserve(e.count + 1);
-      obj.corners.reserve(e.count * 3);
+      obj.face_index.reserve(room);
+      obj.face_line.reserve(room);
+      obj.offsets.reserve(room + 1);
+      obj.corners.reserve(room * 3);
     }
     const char* kind = is_vertex ? "vertex" : is_face ? "face" : e.name.c_str();
     for (std::uint64_t i = 0; i < e.count; ++i) {
@@ -534,12 +537,18 @@ Error PlyReader::read_binary(const Header& h, RawFile& out, RawObject& obj) {
                        " fit in the " + std::to_string(remaining) + " bytes left)",
                    static_cast<std::int64_t>(fit), kind);
     }
-    if (is_vertex) out.vertices.reserve(e.count);
+    // A face record holds at least three indices.
+    std::size_t record = min_size;
+    for (const Property& q : e.properties) {
+      if (q.role == Role::kFaceIndices) record += 3 * type_size(q.type);
+    }
+    const std::size_t room = reserve_count(e.count, remaining, record);
+    if (is_vertex) out.vertices.reserve(room);
     if (is_face) {
-      obj.face_index.reserve(e.count);
-      obj.face_line.reserve(e.count);
-      obj.offsets.reserve(e.count + 1);
-      obj.corners.reserve(std::min<std::uint64_t>(e.count * 3, remaining / 4 + 3));
+      obj.face_index.reserve(room);
+      obj.face_line.reserve(room);
+      obj.offsets.reserve(room + 1);
+      obj.corners.reserve(room * 3);
     }
     if (fixed && is_vertex) {
       // Fast path: fixed-size vertex records.

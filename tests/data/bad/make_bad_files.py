@@ -206,6 +206,20 @@ def ply_files():
     write("garbage.ply", bytes(rng.randrange(256) for _ in range(1000)))
 
 
+def lying_count_files():
+    # Counts that the remaining bytes could hold at their smallest, but that lie: the cube then
+    # blank lines (or filler bytes) claiming about one face per two bytes (ascii) or per byte
+    # (binary). The readers used to reserve 18x (ascii) and 25x (binary PLY) the file's size
+    # for them; now at most what the smallest valid records would fill (fuzz_read_*'s budget).
+    blanks = "\n" * 2000
+    write("lying_count_blanks.off", off_text(counts=(8, (144 + len(blanks)) // 2 - 8), tail=blanks))
+    write("lying_count_blanks.ply", ply_ascii(nf=(96 + len(blanks)) // 2, tail=blanks))
+    filler = b"\x7f" * 4000  # faces of 127 corners that end cut short
+    body = ply_binary(tail=filler)
+    header_len = len(ply_header("binary_little_endian"))
+    write("lying_count_binary.ply", ply_binary(nf=len(body) - header_len - 96, tail=filler))
+
+
 def other_files():
     write("mesh.xyz", "0 0 0\n1 0 0\n0 1 0\n")
 
@@ -214,4 +228,5 @@ off_files()
 obj_files()
 stl_files()
 ply_files()
+lying_count_files()
 other_files()
