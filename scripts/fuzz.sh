@@ -28,6 +28,8 @@ done
 # The project's packages and data/cgal, plus clang, libFuzzer's runtime and the symbolizer.
 bash "$here/scripts/setup.sh" clang libclang-rt-14-dev llvm-14
 
+commit="$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)"
+git -C "$here" diff --quiet HEAD -- libvoronoi tests/fuzz 2>/dev/null || commit+="-dirty"
 build="${FUZZ_BUILD:-$here/build-fuzz}"
 generator=()
 if command -v ninja >/dev/null 2>&1; then generator=(-G Ninja); fi
@@ -77,7 +79,7 @@ for t in "${targets[@]}"; do
   echo "${summary[-1]}" >&2
 done
 echo
-echo "fuzz.sh summary ($(date -u +%FT%TZ), $(git -C "$here" rev-parse --short HEAD)):"
+echo "fuzz.sh summary (built from $commit, finished $(date -u +%FT%TZ)):"
 printf '%s\n' "${summary[@]}"
 grep -q FINDING <<<"${summary[*]}" && exit 1
 exit 0
