@@ -74,8 +74,14 @@ CellStatus CellAnalysis::solve(int* failed_faces, int* failed_cells) {
 }
 
 std::optional<CellAnalysis::Tangent> CellAnalysis::extra_tangent(int x) const {
+  Vec3 centre = Vec3::Zero();
+  for (int i = 0; i < 4; ++i) centre += 0.25 * c_[i]->position;
+  return extra_tangent(x, centre);
+}
+
+std::optional<CellAnalysis::Tangent> CellAnalysis::extra_tangent(int x, const Vec3& centre) const {
   Tangent t;
-  for (int i = 0; i < 4; ++i) t.centre += 0.25 * c_[i]->position;
+  t.centre = centre;
   const Vec3 foot = solver_.sites().closest_point(extras_[x], t.centre);
   t.d0 = (t.centre - foot).norm();
   if (!(t.d0 > solver_.tol())) return std::nullopt;
@@ -101,7 +107,6 @@ bool CellAnalysis::extras_may_be_dominated() const {
 bool CellAnalysis::extras_dominated() const {
   if (corners_complete_) return true;
   const SiteSet& sites = solver_.sites();
-  const Carriers& carriers = filter_.carriers();
   if (ne_ > kMaxExtras) return false;
   auto pos = [&](int idx) -> const Vec3& {
     return idx < 4 ? c_[idx]->position : pt_[idx].position;
@@ -128,28 +133,16 @@ bool CellAnalysis::extras_dominated() const {
     }
     if (nV_ == 4) piece[k][np[k]++] = kCellIndex;
   }
-  // Per corner label, the closed sites whose distance bounds d_S from above and is convex: S,
-  // or for a facet of several faces (a chain) each of its faces (edges) among the labels.
-  std::array<std::array<double, 15>, 48> upper;  // [candidate][vertex of its piece]
-  std::array<int, 48> owner;
-  int nc = 0;
-  auto add_candidate = [&](int k, SiteId f) {
-    if (nc == 48) return;
-    owner[nc] = k;
-    for (int v = 0; v < np[k]; ++v)
-      upper[nc][v] = std::sqrt(sites.squared_distance(f, pos(piece[k][v])));
-    ++nc;
-  };
-  for (int k = 0; k < nV_; ++k) {
-    const SiteId S = V_[k];
-    if (!carriers.parts(S).empty()) {
-      for (SiteId s : labels_) {
-        if (sites.kind(s) == sites.kind(S) && carriers.representative(s) == S) add_candidate(k, s);
-      }
-    } else {
-      add_candidate(k, S);
+  UpperSites cand;
+  const int nc = upper_sites(cand);
+  std::array<std::array<double, 15>, kMaxUpperSites> upper;  // [candidate][vertex of its piece]
+  for (int q = 0; q < nc; ++q) {
+    const int k = cand.owner[q];
+    for (int v = 0; v < np[k]; ++v) {
+      upper[q][v] = std::sqrt(sites.squared_distance(cand.site[q], pos(piece[k][v])));
     }
   }
+  const auto& owner = cand.owner;
   const double tol = solver_.tol();
   bool pieces = true;
   for (int x = 0; x < ne_ && pieces; ++x) {
@@ -173,28 +166,35 @@ bool CellAnalysis::extras_dominated() const {
   return pieces || extras_dominated_in_subcells();
 }
 
-bool CellAnalysis::extras_dominated_in_subcells() const {
-  if (corners_complete_) return true;
-  if (ne_ > kMaxExtras) return false;
+int CellAnalysis::upper_sites(UpperSites& out) const {
   const SiteSet& sites = solver_.sites();
   const Carriers& carriers = filter_.carriers();
-  const double tol = solver_.tol();
-  // Convex upper bounds of the nearest distance: each corner label's closed site, or for a facet
-  // (chain) each of its faces (edges) among the labels.
-  std::array<SiteId, 48> cand;
-  int nc = 0;
+  int n = 0;
+  auto add = [&](int k, SiteId s) {
+    if (n == kMaxUpperSites) return;
+    out.site[n] = s;
+    out.owner[n++] = k;
+  };
   for (int k = 0; k < nV_; ++k) {
     const SiteId S = V_[k];
     if (!carriers.parts(S).empty()) {
       for (SiteId s : labels_) {
-        if (nc < 48 && sites.kind(s) == sites.kind(S) && carriers.representative(s) == S) {
-          cand[nc++] = s;
-        }
+        if (sites.kind(s) == sites.kind(S) && carriers.representative(s) == S) add(k, s);
       }
-    } else if (nc < 48) {
-      cand[nc++] = S;
+    } else {
+      add(k, S);
     }
   }
+  return n;
+}
+
+bool CellAnalysis::extras_dominated_in_subcells() const {
+  if (corners_complete_) return true;
+  if (ne_ > kMaxExtras) return false;
+  const SiteSet& sites = solver_.sites();
+  const double tol = solver_.tol();
+  UpperSites cand;
+  const int nc = upper_sites(cand);
   std::array<std::array<Halfspace, kMaxDomainPlanes>, kMaxExtras> domain;
   std::array<int, kMaxExtras> nd{};
   for (int x = 0; x < ne_; ++x) nd[x] = site_domain(sites, extras_[x], domain[x]);
@@ -216,18 +216,16 @@ bool CellAnalysis::extras_dominated_in_subcells() const {
         for (int v = 0; v < 4 && outside; ++v) outside = domain[x][k].at(T[v]) < -tol;
       }
       if (outside) continue;
-      const Vec3 foot = sites.closest_point(extras_[x], centre);
-      const double d0 = (centre - foot).norm();
-      if (!(d0 > tol)) {
+      const auto t = extra_tangent(x, centre);
+      if (!t) {
         proven = false;
         break;
       }
-      const Vec3 g = (centre - foot) / d0;
       bool out = false;
       for (int q = 0; q < nc && !out; ++q) {
         out = true;
         for (int v = 0; v < 4 && out; ++v) {
-          out = std::sqrt(sites.squared_distance(cand[q], T[v])) < d0 + g.dot(T[v] - centre) - tol;
+          out = std::sqrt(sites.squared_distance(cand.site[q], T[v])) < t->at(T[v]) - tol;
         }
       }
       proven = out;

@@ -182,6 +182,18 @@ class CellAnalysis {
     double at(const Vec3& p) const { return d0 + g.dot(p - centre); }
   };
   std::optional<Tangent> extra_tangent(int x) const;
+  // The same at another point of the cell (a sub-cell's centre).
+  std::optional<Tangent> extra_tangent(int x, const Vec3& centre) const;
+
+  // Convex upper bounds of the nearest distance, per corner label (owner: its index in V_): the
+  // label's closed site, or for a facet of several faces (a chain) each of its faces (edges)
+  // among the labels. Returns how many (at most kMaxUpperSites).
+  static constexpr int kMaxUpperSites = 48;
+  struct UpperSites {
+    std::array<SiteId, kMaxUpperSites> site;
+    std::array<int, kMaxUpperSites> owner;
+  };
+  int upper_sites(UpperSites& out) const;
 
   // The polygon of sheet (A, B) in this cell: segments on the faces, closed through the cell.
   void sheet(SiteId A, SiteId B, std::vector<LocalTriangle>& out) const;

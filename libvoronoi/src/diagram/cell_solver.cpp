@@ -55,7 +55,7 @@ double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
   // Most evaluations have the foot inside one of the faces: then phi is that face's plane
   // distance, found by a containment test per face instead of a closest-point search. (A
   // chain's edges: the least phi over them, below.)
-  if (sites_.kind(s) == SiteKind::kFace)
+  if (sites_.kind(s) == SiteKind::kFace) {
     for (SiteId f : faces) {
       const Site& t = sites_.site(f);
       const Vec3& a = sites_.point(t.v[0]);
@@ -71,6 +71,7 @@ double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
         return std::abs(h);
       }
     }
+  }
   double best = INFINITY;
   for (SiteId f : faces) {
     Vec3 g;
