@@ -1,4 +1,6 @@
 // `info`'s defect counts on meshes whose defects were built on purpose.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "common/fixtures.h"
@@ -94,6 +96,36 @@ TEST(Defects, InterpenetratingBoxesIntersect) {
   EXPECT_TRUE(d.objects[0].closed() && d.objects[1].closed());
   EXPECT_EQ(d.sign_method, SignMethod::kWindingNumber);
   for (const auto& [t0, t1] : d.intersecting_triangles) EXPECT_LT(t0, t1);
+}
+
+// A fan of flat triangles around one vertex (every pair's boxes meet there) and one upright
+// triangle on the same vertex whose opposite edge pierces one fan triangle beyond it: exactly
+// that pair intersects, whichever of the two is tested against the other's opposite edge.
+// Fails if the boxes that rule out most shared-vertex pairs of a fan rule out a crossing one.
+TEST(Defects, FanAroundAVertexFindsTheOneCrossing) {
+  constexpr int n = 64;
+  std::vector<Vec3> V{Vec3(0, 0, 0)};
+  for (int i = 0; i <= n; ++i) {
+    const double t = M_PI * i / n;
+    V.push_back(Vec3(std::cos(t), std::sin(t), 0));
+  }
+  std::vector<std::array<std::uint32_t, 3>> F;
+  for (std::uint32_t i = 0; i < n; ++i) F.push_back({0, i + 1, i + 2});
+  for (const int k : {0, 17, n - 1}) {
+    SCOPED_TRACE(k);
+    const double t = M_PI * (k + 0.5) / n;  // inside fan triangle k's wedge
+    std::vector<Vec3> W = V;
+    W.push_back(Vec3(0.5 * std::cos(t), 0.5 * std::sin(t), 0.3));
+    W.push_back(Vec3(0.5 * std::cos(t), 0.5 * std::sin(t), -0.3));
+    auto G = F;
+    G.push_back({0, std::uint32_t(W.size() - 2), std::uint32_t(W.size() - 1)});
+    const DefectReport d = analyze(make_scene(W, G));
+    EXPECT_EQ(d.self_intersecting_pairs, 1u);
+    ASSERT_EQ(d.intersecting_triangles.size(), 1u);
+    EXPECT_EQ(d.intersecting_triangles[0].first, std::uint32_t(k));
+    EXPECT_EQ(d.intersecting_triangles[0].second, std::uint32_t(n));
+  }
+  EXPECT_EQ(analyze(make_scene(V, F)).self_intersecting_pairs, 0u);
 }
 
 TEST(Defects, CoplanarOverlapAcrossSharedEdgeIntersects) {

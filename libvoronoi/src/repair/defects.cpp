@@ -40,8 +40,16 @@ bool faces_intersect(const std::array<std::uint32_t, 3>& f, const std::array<std
     const P3& b = X[f[(fi[0] + 2) % 3]];
     const P3& c = X[g[(gi[0] + 1) % 3]];
     const P3& d = X[g[(gi[0] + 2) % 3]];
-    return CGAL::do_intersect(K::Segment_3(a, b), K::Triangle_3(v, c, d)) ||
-           CGAL::do_intersect(K::Segment_3(c, d), K::Triangle_3(v, a, b));
+    // Beyond v, they meet only where one's opposite edge meets the other. The boxes of the
+    // (double) coordinates are exact, so disjoint boxes rule a test out: around a vertex of n
+    // triangles (a fan) every pair's triangle boxes overlap at v, which made this n^2 / 2
+    // exact tests, but an opposite edge's box meets few of the other triangles' boxes.
+    const CGAL::Bbox_3 ab = a.bbox() + b.bbox(), cd = c.bbox() + d.bbox();
+    const CGAL::Bbox_3 vab = ab + v.bbox(), vcd = cd + v.bbox();
+    return (CGAL::do_overlap(ab, vcd) &&
+            CGAL::do_intersect(K::Segment_3(a, b), K::Triangle_3(v, c, d))) ||
+           (CGAL::do_overlap(cd, vab) &&
+            CGAL::do_intersect(K::Segment_3(c, d), K::Triangle_3(v, a, b)));
   }
   if (shared == 2) {
     const P3& p = X[f[fi[0]]];
