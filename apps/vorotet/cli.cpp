@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +21,47 @@ namespace vorotet_cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The temporaries of the run's Outputs, for the handler of an interrupt (Ctrl-C, kill): it
+// removes them and dies of the signal, so an interrupted run leaves no file either. Slots are
+// filled before they are counted and cleared before their file goes; unlink is
+// async-signal-safe.
+constexpr int kMaxTemporaries = 32;
+char g_temporary[kMaxTemporaries][4096];
+volatile std::sig_atomic_t g_temporaries = 0;
+
+extern "C" void remove_temporaries(int sig) {
+  for (int i = 0; i < g_temporaries; ++i) {
+    if (g_temporary[i][0] != 0) ::unlink(g_temporary[i]);
+  }
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void watch_temporary(const std::string& path) {
+  static const bool installed = [] {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      ::sigaction(sig, nullptr, &old);
+      if (old.sa_handler == SIG_IGN) continue;  // ignored by the parent (nohup, a background job)
+      struct sigaction sa {};
+      sa.sa_handler = remove_temporaries;
+      sigemptyset(&sa.sa_mask);
+      ::sigaction(sig, &sa, nullptr);
+    }
+    return true;
+  }();
+  (void)installed;
+  if (g_temporaries == kMaxTemporaries || path.size() >= sizeof g_temporary[0]) return;
+  std::memcpy(g_temporary[g_temporaries], path.c_str(), path.size() + 1);
+  g_temporaries = g_temporaries + 1;
+}
+
+void unwatch_temporary(const std::string& path) {
+  for (int i = 0; i < g_temporaries; ++i) {
+    if (path == g_temporary[i]) g_temporary[i][0] = 0;
+  }
+}
 
 /// "threads must be >= 0" -> "--threads must be >= 0": a library option check names the field
 /// first, the way the CLI spells it but for the dashes (and '-' for '_').
@@ -64,7 +106,10 @@ voronoi::Error usage(std::string message) {
 
 Outputs::~Outputs() {
   std::error_code ec;
-  for (const Output& o : outputs_) fs::remove(o.temporary, ec);
+  for (const Output& o : outputs_) {
+    unwatch_temporary(o.temporary);
+    fs::remove(o.temporary, ec);
+  }
 }
 
 bool Outputs::add(std::string_view option, const std::string& path) {
@@ -98,6 +143,7 @@ bool Outputs::add(std::string_view option, const std::string& path) {
     return fail("cannot create a file in '" + dir.string() + "': " + std::strerror(errno));
   }
   ::close(fd);
+  watch_temporary(temporary.string());
   outputs_.push_back({std::string(option), path, temporary.string()});
   return true;
 }
@@ -138,6 +184,7 @@ bool Outputs::commit() {
   for (std::size_t i = 0; i < outputs_.size(); ++i) {
     const Output& o = outputs_[i];
     if (!o.written) continue;
+    unwatch_temporary(o.temporary);
     if (std::rename(o.temporary.c_str(), o.path.c_str()) != 0) {
       g_.exit_code = report(
           voronoi::make_error(voronoi::Status::kIoError, o.path, 0,
@@ -151,7 +198,10 @@ bool Outputs::commit() {
   }
   std::error_code ec;
   for (const Output& o : outputs_) {
-    if (!o.written) fs::remove(o.temporary, ec);
+    if (!o.written) {
+      unwatch_temporary(o.temporary);
+      fs::remove(o.temporary, ec);
+    }
   }
   outputs_.clear();
   return true;

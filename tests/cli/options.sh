@@ -197,6 +197,26 @@ if ! "$vorotet" nearest "$cube" --points "$tmp/p.txt" -o "$out/n.csv" --quiet ||
   echo "FAIL: nearest good run"
   fail=1
 fi
+# An interrupted run (kill, Ctrl-C, hang-up) dies of its signal and leaves no output and no
+# temporary: they exist from the option checks on, so the kill comes while it works.
+rm -rf "$out"
+mkdir "$out"
+"$vorotet" voronoi "$cube" --filter all --resolution 8 -o "$out/v.ply" --stats "$out/v.json" \
+  --quiet &
+pid=$!
+for _ in $(seq 100); do
+  [[ $(find "$out" -name '.vorotet.*' | grep -c .) -eq 2 ]] && break
+  sleep 0.05
+done
+kill -TERM "$pid"
+wait "$pid"
+code=$?
+if [[ $code -ne 143 || -n "$(ls -A "$out")" ]]; then
+  echo "FAIL: voronoi killed while working: exit $code (want 143), left: $(ls -A "$out")"
+  fail=1
+fi
+rm -rf "$out"
+mkdir "$out"
 find "$tmp" -name '.vorotet.*' | grep -q . && { echo "FAIL: temporary file left behind"; fail=1; }
 echo "$count bad uses checked"
 rm -rf "$tmp"
