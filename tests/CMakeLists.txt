@@ -51,6 +51,9 @@ if(TARGET vorotet)
   add_test(NAME cli.options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/options.sh
            $<TARGET_FILE:vorotet> ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli.options PROPERTIES LABELS unit)
+  add_test(NAME cli.interrupted COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interrupted.sh
+           $<TARGET_FILE:vorotet> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli.interrupted PROPERTIES LABELS unit)
 endif()
 vorotet_test(test_tet_grid LABEL unit SOURCES voronoi/test_tet_grid.cpp LIBS TBB::tbb)
 vorotet_test(test_polygonize LABEL unit SOURCES voronoi/test_polygonize.cpp)

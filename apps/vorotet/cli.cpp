@@ -1,9 +1,11 @@
 #include "cli.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -35,6 +37,43 @@ std::string as_typed(const std::string& message) {
     if (!std::islower(static_cast<unsigned char>(c)) && c != '-') return message;
   }
   return "--" + name + message.substr(end);
+}
+
+// The temporaries of this run, for a terminating signal (SIGINT, SIGTERM, SIGHUP: Ctrl-C,
+// `timeout`, a closed terminal) to remove before the process dies. Fixed storage, each entry
+// written before the (lock-free, release) count that makes it visible, so the handler, on any
+// thread, calls only unlink and raise (async-signal-safe). A path is kept after its commit:
+// unlinking the renamed temporary's old name then finds nothing. SIGKILL (an out-of-memory kill)
+// cannot be caught.
+constexpr int kMaxTemporaries = 16;
+static_assert(std::atomic<int>::is_always_lock_free);
+char g_temporaries[kMaxTemporaries][4096];
+std::atomic<int> g_temporary_count{0};
+
+extern "C" void remove_temporaries_and_die(int sig) {
+  const int n = g_temporary_count.load(std::memory_order_acquire);
+  for (int i = 0; i < n; ++i) ::unlink(g_temporaries[i]);
+  ::raise(sig);  // SA_RESETHAND restored the default action: dies by `sig` once this returns
+}
+
+void remember_temporary(const std::string& path) {
+  static bool installed = false;
+  if (!installed) {
+    installed = true;
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup
+      struct sigaction action {};
+      action.sa_handler = remove_temporaries_and_die;
+      sigemptyset(&action.sa_mask);
+      action.sa_flags = SA_RESETHAND;
+      ::sigaction(sig, &action, nullptr);
+    }
+  }
+  const int n = g_temporary_count.load(std::memory_order_relaxed);
+  if (n >= kMaxTemporaries || path.size() >= sizeof g_temporaries[0]) return;
+  std::memcpy(g_temporaries[n], path.c_str(), path.size() + 1);
+  g_temporary_count.store(n + 1, std::memory_order_release);
 }
 
 /// The path with its directory's links and dots resolved, for comparing two outputs.
@@ -98,6 +137,7 @@ bool Outputs::add(std::string_view option, const std::string& path) {
     return fail("cannot create a file in '" + dir.string() + "': " + std::strerror(errno));
   }
   ::close(fd);
+  remember_temporary(temporary.string());
   outputs_.push_back({std::string(option), path, temporary.string()});
   return true;
 }

@@ -46,7 +46,9 @@ voronoi::Error usage(std::string message);
 /// created, which is shown by creating its temporary there; the --stats path is taken too.
 /// write() fills an output's temporary; commit() renames every written temporary over its path
 /// once all writes succeeded. What is not committed is removed when the Outputs go: an error
-/// after open(), or a failed secondary write, leaves neither an output nor a temporary.
+/// after open(), or a failed secondary write, leaves neither an output nor a temporary. A run
+/// stopped by SIGINT, SIGTERM or SIGHUP removes its temporaries before it dies by the signal
+/// (not by SIGKILL, which cannot be caught).
 class Outputs {
  public:
   explicit Outputs(Global& g) : g_(g) {}
