@@ -156,6 +156,13 @@ check 2 "lower --resolution or raise --max-memory" offset "$cube" --distance 2% 
 ms=$((($(date +%s%N) - start) / 1000000))
 [[ $ms -lt 2000 ]] || { echo "FAIL: offset --resolution 100000 took $ms ms to refuse"; fail=1; }
 check 2 "raise --max-memory" shell "$cube" --thickness 2% --resolution 1000 -o "$out/o.ply"
+# Far outward the offset is nearly a sphere the tolerance (relative to the part) must resolve:
+# refused at once from that estimate, not when the refinement reaches the budget (it ran on).
+start=$(date +%s%N)
+check 2 "lower the distance" offset "$cube" --distance 1e300 -o "$out/o.ply"
+check 2 "lower the distance" offset "$cube" --distance 1e5 --max-memory 1 -o "$out/o.ply"
+ms=$((($(date +%s%N) - start) / 1000000))
+[[ $ms -lt 2000 ]] || { echo "FAIL: offset --distance 1e300 took $ms ms to refuse"; fail=1; }
 check 2 "raise --max-memory" voronoi "$cube" --resolution 64 --max-memory 0.01 -o "$out/v.ply"
 check 2 "lower --resolution or --max-depth" voronoi "$cube" --uniform --max-depth 40 \
   -o "$out/v.ply"

@@ -171,6 +171,26 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   // offset or the offset enters them between their corners (docs/offset.md, Refinement).
   const double R = cx.R;
   const double tol_abs = options.tolerance * L;
+  // Far outward the offset is nearly a sphere of radius R (it encloses one, so its area is at
+  // least 4 pi R^2), and a piece of diameter h is within the tolerance of it only for
+  // h^2 <= 8 R tol: at least about 4 pi R^2 / (8 R tol) / 2 leaves cross it, 6 pi R / tol
+  // cells with their ancestors. Measured: 15-16x that (l_bracket at R = 1.9 L and 5.6 L), so
+  // an offset this refuses would need far more than the budget, and is refused before any of
+  // the grid is made instead of when the refinement reaches the budget (R = 1e300: never).
+  if (options.max_cells > 0 && distance > L) {
+    const double cells = 6.0 * M_PI * R / tol_abs;
+    if (!(cells <= double(options.max_cells))) {
+      char buf[320];
+      std::snprintf(
+          buf, sizeof buf,
+          "an offset at %g (%.3g L) needs at least about %.3g grid cells at the tolerance "
+          "%g L (budget %llu): raise the tolerance or the memory budget, or lower the "
+          "distance",
+          distance, distance / L, cells, options.tolerance,
+          static_cast<unsigned long long>(options.max_cells));
+      return fail(buf);
+    }
+  }
   voronoi::TetGridOptions g;
   g.domain = offset_domain(scene, distance);
   g.base_cubes = options.resolution;
