@@ -175,8 +175,9 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   // least 4 pi R^2), and a piece of diameter h is within the tolerance of it only for
   // h^2 <= 8 R tol: at least about 4 pi R^2 / (8 R tol) / 2 leaves cross it, 6 pi R / tol
   // cells with their ancestors. Measured: 15-16x that (l_bracket at R = 1.9 L and 5.6 L), so
-  // an offset this refuses would need far more than the budget, and is refused before any of
-  // the grid is made instead of when the refinement reaches the budget (R = 1e300: never).
+  // an offset this refuses likely needs many times the budget (an estimate calibrated on one
+  // part, not a bound); it is refused before any of the grid is made instead of when the
+  // refinement reaches the budget (R = 1e300: never).
   if (options.max_cells > 0 && distance > L) {
     const double cells = 6.0 * M_PI * R / tol_abs;
     if (!(cells <= double(options.max_cells))) {
