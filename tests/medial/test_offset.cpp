@@ -560,6 +560,33 @@ void check_demo(const std::string& path, double tolerance,
   check_scene(rr.scene, path, tolerance, max_turned_over);
 }
 
+// Pockets: a piece of the offset inside a grid cell that none of the cell's samples see. Two
+// unit boxes 1000 apart, outward at 1% of L (r ~ 10, base cells ~ L / 8): each box's rounded
+// box lies inside cells whose corners are all farther than r (main before the pocket tests
+// kept only one). A big cube and a small plate 0.2 thick far from it, inward by 0.099: the
+// plate's offset is a sliver 0.002 thick inside cells much larger than it (main kept only the
+// cube's). Every vertex at the exact distance, one component per solid.
+TEST(Offset, SmallComponentsFarFromTheRestAreKept) {
+  const Scene boxes =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1)),
+                               vorotet_shapes::box(Vec3(1000, 0, 0), Vec3(1001, 1, 1))});
+  const Scene plate =
+      vorotet_shapes::combine({vorotet_shapes::box(Vec3(0, 0, 0), Vec3(100, 100, 100)),
+                               vorotet_shapes::box(Vec3(150, 20, 30), Vec3(153, 23, 30.2))});
+  for (const auto& [scene, r] : {std::pair{&boxes, 0.01 * boxes.diagonal()}, {&plate, -0.099}}) {
+    const std::string what = "r " + std::to_string(r);
+    const medial::OffsetResult res = medial::offset(*scene, r);
+    expect_valid_solid(res, what);
+    EXPECT_EQ(check_topology(res.mesh).components.size(), 2u) << what;
+    const voronoi::SiteSet sites(*scene);
+    const voronoi::NearestQuery query = exact_query(sites, *scene);
+    const double L = scene->diagonal();
+    const auto dist = check_distance(
+        res.mesh, [&](const Vector3d& p) { return query.nearest(p).signed_distance; }, r, L);
+    EXPECT_LE(dist.max_vertex_error, 1e-9) << what;
+  }
+}
+
 TEST(Offset, DemoMeshStar) {
   const auto paths = vorotet_test::demo_meshes({"star"});
   if (paths.empty()) GTEST_SKIP() << "CGAL demo meshes not unpacked (scripts/setup.sh)";

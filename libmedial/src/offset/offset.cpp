@@ -25,6 +25,7 @@
 #include "offset/leaf.h"
 #include "offset/mesh_stages.h"
 #include "offset/pieces.h"
+#include "offset/pockets.h"
 #include "voronoi/defects.h"
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
@@ -279,6 +280,43 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     if (R < lower || R > upper) return true;  // before the sides, which may cost more
     return holds_none(v, lower, upper, D, corner_sides(v));
   };
+  // Whether balls around exactly evaluated samples (y, sd) of a leaf cover it, each a ball no
+  // point p of a pocket farther than R on side `far_side` can be in: p is farther than R - d(y)
+  // from y (d is 1-Lipschitz), and than R + d(y) from a y on the other side where sides change
+  // across the input only. Each corner's part of the leaf (the points nearer to it in
+  // barycentric coordinates: the hull of the corner, its edges' midpoints, its faces'
+  // centroids and the centroid) is tested against each ball.
+  const bool sides_exact = cx.method == voronoi::SignMethod::kPseudonormal || cx.wn_integer;
+  auto balls_cover = [&](const voronoi::CellView& v,
+                         const std::array<std::pair<Vec3, double>, 11>& samples, int nsamples,
+                         int far_side) {
+    std::array<Vec3, 4> x;
+    for (int k = 0; k < 4; ++k) x[k] = v.corners[k]->position;
+    const Vec3 c = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+    for (int k = 0; k < 4; ++k) {
+      std::array<Vec3, 8> part;
+      int n = 0;
+      part[n++] = x[k];
+      part[n++] = c;
+      for (int l = 0; l < 4; ++l) {
+        if (l == k) continue;
+        part[n++] = 0.5 * (x[k] + x[l]);
+        part[n++] = (c * 4.0 - x[l]) / 3.0;  // the centroid of the face opposite l
+      }
+      bool covered = false;
+      for (int i = 0; i < nsamples && !covered; ++i) {
+        const auto& [y, sd] = samples[i];
+        const bool other = (sd < 0.0 ? -1 : 1) != far_side;
+        if (other && !sides_exact) continue;
+        const double rho = other ? R + std::abs(sd) : R - std::abs(sd);
+        covered = std::all_of(part.begin(), part.end(),
+                              [&](const Vec3& q) { return (q - y).squaredNorm() <= rho * rho; });
+        covered = covered && rho > 0.0;
+      }
+      if (!covered) return false;
+    }
+    return true;
+  };
   g.refine = [&](const voronoi::CellView& v) {
     double lower, upper, D;
     bounds(v, lower, upper, D);
@@ -304,6 +342,14 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
       // The offset may still enter the leaf between its corners: refine when f changes sign
       // at an edge midpoint or the centroid.
       const bool neg = sides[0] * std::sqrt(v.corners[0]->sq_distance) - cx.r < 0.0;
+      // The exactly evaluated samples of a leaf that may touch the input: points and their
+      // signed distances (for the pocket tests below).
+      std::array<std::pair<Vec3, double>, 11> samples;
+      int nsamples = 0;
+      for (int k = 0; k < 4 && touching; ++k) {
+        samples[nsamples++] = {v.corners[k]->position,
+                               sides[k] * std::sqrt(v.corners[k]->sq_distance)};
+      }
       // Whether f at x has the other sign than the corners': from bounds on d alone when they
       // fix it (d <= d_s for the corners' sites s, d >= d_i - |x - x_i|; a leaf that does not
       // touch the input has one side), else exactly. The same answer either way.
@@ -321,7 +367,9 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
           if (f_hi < -cx.tol) return !neg;  // f < 0 at x
           if (f_lo > cx.tol) return neg;    // f > 0 at x
         }
-        return (f_at(x, hint) < 0.0) != neg;
+        const double f = f_at(x, hint);
+        if (touching) samples[nsamples++] = {x, f + cx.r};
+        return (f < 0.0) != neg;
       };
       Vec3 c = Vec3::Zero();
       for (int i = 0; i < 4; ++i) {
@@ -332,7 +380,30 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
           }
         }
       }
-      return flips(c, v.corners[0]->site);
+      if (flips(c, v.corners[0]->site)) return true;
+      // No sample flips, yet the offset may enter the leaf as a pocket none of them sees: a
+      // small component far from the rest, a thin wall's sliver. The leaf is refined while
+      // bounds on d over it allow one and it is larger than the tolerance (a pocket smaller
+      // than that may be missed; docs/offset.md, Refinement).
+      if (D <= tol_abs) return false;
+      if (neg == (cx.r < 0.0)) {
+        // The samples are farther than R from the input, a pocket nearer. A leaf that holds
+        // input is larger than R (its corners are farther than that from it).
+        return D > R && may_meet_input(sites, v, cx.tol);
+      }
+      // The samples are nearer than R to the input, a pocket farther: on the solid's side for
+      // an offset into it, outside it else.
+      const int far_side = cx.r < 0.0 ? -1 : 1;
+      if (touching) {
+        // A leaf with a corner on the other side meets the input (or all of it is on that
+        // side), and then d <= D everywhere in it: a pocket needs D > R and input in the leaf.
+        const bool mixed =
+            std::any_of(sides.begin(), sides.end(), [&](int s) { return s != far_side; });
+        if (mixed && !(D > R)) return false;
+        if (balls_cover(v, samples, nsamples, far_side)) return false;
+        if (mixed && !may_meet_input(sites, v, cx.tol)) return false;
+      }
+      return may_exceed(sites, v, R);
     }
     // A triangle turned over against the exact offset normal at its centroid (a fold the
     // leaf's triangulation could not avoid, in crease and fallback cells): refined while the
