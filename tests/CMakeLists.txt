@@ -62,4 +62,7 @@ target_include_directories(test_cell_analysis PRIVATE ${PROJECT_SOURCE_DIR}/libv
 vorotet_test(test_equidistant LABEL unit SOURCES medial/test_equidistant.cpp)
 vorotet_test(test_mesh_validators LABEL unit SOURCES medial/test_mesh_validators.cpp LIBS CGAL::CGAL)
 vorotet_test(test_offset LABEL unit SOURCES medial/test_offset.cpp)
+# The offsets' internal pocket tests: the library's private headers, CGAL as the oracle.
+vorotet_test(test_pockets LABEL unit SOURCES medial/test_pockets.cpp LIBS CGAL::CGAL)
+target_include_directories(test_pockets PRIVATE ${PROJECT_SOURCE_DIR}/libmedial/src)
 vorotet_test(test_simplify LABEL unit SOURCES medial/test_simplify.cpp)
