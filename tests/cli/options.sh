@@ -118,7 +118,8 @@ fi
 # exits 3 and leaves nothing. The outputs before it were written, which the message shows: it
 # names the last one, the stats, larger than the limit (they repeat an input or output path of
 # 2.2 KB), while the others are smaller. SIGXFSZ is ignored, so the write fails with EFBIG
-# instead of killing the program. The offset is larger than the limit itself.
+# instead of killing the program. The offset (outward: rounded, so not a few flat faces) is
+# larger than the limit itself.
 printf '0 0 0\n0.25 0.5 0.125\n' >"$tmp/p.txt"
 dots="$(printf './%.0s' $(seq 1100))"
 long="$data/good/${dots}cube.off"
@@ -137,7 +138,7 @@ check_limited() {
   rm -rf "$out"
   mkdir "$out"
 }
-check_limited "o.off" offset "$cube" --distance=-5% -o "$out/o.off"
+check_limited "o.off" offset "$cube" --distance=5% -o "$out/o.off"
 check_limited "v.json" voronoi "$long" --filter objects -o "$out/v.ply" --edges "$out/e.ply" \
   --stats "$out/v.json"
 check_limited "c.json" convex-medial "$long" -o "$out/c.ply" --seams "$out/s.ply" \

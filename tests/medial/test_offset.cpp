@@ -140,6 +140,35 @@ TEST(Offset, CubeInwardIsACubeWithExactCreases) {
   EXPECT_EQ(dihedral.concave_sharp_edges, 0u);
 }
 
+// Planar regions carry no inner vertices: a 30 x 20 x 20 block at -2, tried as a new user
+// would (its grid is not aligned with the block, 620 fallback cells), is the inner box's 12
+// triangles on its 8 exact corners, none thinner than 30 deg (668 triangles, 46% of them
+// under 5 deg, before the flat regions were re-triangulated).
+TEST(Offset, BoxInwardIsTwelveTriangles) {
+  const Scene block = vorotet_shapes::box(Vector3d(0, 0, 0), Vector3d(30, 20, 20));
+  const double L = block.diagonal();
+  const medial::OffsetResult res = medial::offset(block, -2.0);
+  expect_valid_solid(res, "block inward");
+  EXPECT_EQ(res.mesh.n_faces(), 12u);
+  EXPECT_EQ(res.mesh.n_vertices(), 8u);
+  const Vector3d lo(2, 2, 2), hi(28, 18, 18);
+  for (auto v : res.mesh.vertices()) {
+    const auto& p = res.mesh.point(v);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(std::min(std::abs(p[k] - lo[k]), std::abs(p[k] - hi[k])), 1e-9 * L);
+    }
+  }
+  EXPECT_NEAR(check_volume(res.mesh).volume, 26.0 * 16.0 * 16.0, 1e-9 * 26 * 16 * 16);
+  const auto soup = vorotet_test::to_soup(res.mesh);
+  for (const auto& f : soup.faces) {
+    const Vector3d a = soup.vertices[f[0]], b = soup.vertices[f[1]], c = soup.vertices[f[2]];
+    for (const auto& [p, q, r] : {std::tuple{a, b, c}, {b, c, a}, {c, a, b}}) {
+      const double angle = std::acos((q - p).normalized().dot((r - p).normalized()));
+      EXPECT_GE(angle * 180.0 / std::acos(-1.0), 30.0);
+    }
+  }
+}
+
 TEST(Offset, CubeOutwardIsARoundedBoxWithoutCreases) {
   const Vector3d lo(0, 0, 0), hi(1, 1, 1);
   const Scene cube = vorotet_shapes::box(lo, hi);

@@ -42,6 +42,15 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SideNormal& side,
               const std::vector<char>& frozen);
 
+/// Flat regions from their corners: the mesh's maximal planar regions re-triangulated
+/// (constrained Delaunay) without their inner vertices and the vertices on straight creases
+/// between two of them; no new vertex, the same surface. A region whose smallest angle would
+/// drop below both its old one and 20 deg keeps its faces. A region's corners must have the
+/// plane's normal among their exact ones (`normal`; none: a junction). Locked vertices stay. Needs
+/// vertex, edge, halfedge and face status; garbage-collects. Returns the vertices removed.
+std::size_t merge_flat(TriMesh& mesh,
+                       OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal);
+
 /// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
 /// keeping every intersecting triangle pair (face indices; up to 2^22).
 voronoi::MeshCheck check_mesh(const TriMesh& mesh);

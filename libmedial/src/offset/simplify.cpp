@@ -474,6 +474,7 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
     if (keep || mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
   Simplifier(mesh, deviation, min_cos, feature, normal, side).run();
+  merge_flat(mesh, normal);
   mesh.garbage_collection();
   mesh.release_face_status();
   mesh.release_halfedge_status();
