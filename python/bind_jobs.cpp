@@ -92,8 +92,10 @@ py::object offset_job(ReadResult rr, double distance, bool relative, bool is_she
   medial::OffsetResult r;
   {
     py::gil_scoped_release release;
+    opt.progress = interruptible();  // Ctrl-C in Python stops the offset (KeyboardInterrupt)
     r = is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
   }
+  rethrow_interrupt(r.error);
   check_job(r.error, scene);
   if (r.stats.rejected > 0) {
     warn(std::to_string(r.stats.rejected) +

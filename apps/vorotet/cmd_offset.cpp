@@ -139,8 +139,15 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
   if (!grid_fits(layout, false, name, opt.max_depth, g)) return;
   // Refinement stops at the budget too (an error, never an OOM kill).
   opt.max_cells = static_cast<std::uint64_t>(memory_budget(g) / kBytesPerCell);
+  if (show_progress(g)) {
+    opt.progress = [name](double f) {
+      std::fprintf(stderr, "\rvorotet %s: %3d%%", name, static_cast<int>(100 * f));
+      return true;
+    };
+  }
   const medial::OffsetResult r =
       is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
+  if (show_progress(g)) std::fprintf(stderr, "\n");
   if (!r.error.ok()) {
     voronoi::Error e = r.error;
     if (e.file.empty() && a.input.files.size() == 1) e.file = a.input.files[0];

@@ -1,7 +1,10 @@
 """vorotet.offset, shell, voronoi, convex_medial_axis: the same arrays as the vorotet program's
 files on the same input, and analytic answers (a cube's inward offset, shell and medial axis)."""
 import json
+import os
+import signal
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -195,3 +198,28 @@ def test_equidistant_between_two_boxes_is_their_mid_plane():
     assert (mid_normals(W2, G2)[:, 0] < 0).all()
     assert "two different objects" in str(pytest.raises(vorotet.Error, vorotet.equidistant,
                                                         [(A, F), (B, F)], b=0).value)
+
+
+def test_ctrl_c_cancels_an_offset(bracket):
+    class Interrupted(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Interrupted()
+
+    objects = vorotet.load(bracket)
+    start = time.perf_counter()
+    vorotet.offset(objects, 0.01, relative=True, tolerance=2.5e-4)  # about 1 s uninterrupted
+    full = time.perf_counter() - start
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+        start = time.perf_counter()
+        with pytest.raises(Interrupted):
+            timer.start()
+            vorotet.offset(objects, 0.01, relative=True, tolerance=2.5e-4)
+            timer.join()  # had the call ended first, the handler would raise here, late
+        elapsed = time.perf_counter() - start
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert elapsed < 0.5 * full, (elapsed, full)

@@ -819,6 +819,33 @@ TEST(OffsetSlow, EveryClosedDemoMesh) {
   EXPECT_GE(closed, 80u);
 }
 
+// OffsetOptions::progress: rising fractions from 0 to 1; a false answer cancels (kCancelled,
+// no mesh), in the grid (the first call) or in the extraction (past 0.6).
+TEST(Offset, ProgressRisesAndCancels) {
+  const auto rr = voronoi::read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
+  ASSERT_TRUE(rr.error.ok());
+  medial::OffsetOptions opt;
+  opt.tolerance = 4e-3;
+  std::vector<double> seen;
+  opt.progress = [&](double f) {
+    seen.push_back(f);
+    return true;
+  };
+  const medial::OffsetResult done = medial::offset(rr.scene, 0.2, opt);
+  ASSERT_TRUE(done.error.ok());
+  ASSERT_GE(seen.size(), 4u);
+  EXPECT_EQ(seen.front(), 0.0);
+  EXPECT_EQ(seen.back(), 1.0);
+  EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+  EXPECT_TRUE(std::any_of(seen.begin(), seen.end(), [](double f) { return f > 0.0 && f < 0.6; }));
+  for (double stop : {0.0, 0.6}) {
+    opt.progress = [stop](double f) { return f < stop; };
+    const medial::OffsetResult r = medial::offset(rr.scene, 0.2, opt);
+    EXPECT_EQ(r.error.status, voronoi::Status::kCancelled) << stop;
+    EXPECT_EQ(r.mesh.n_faces(), 0u) << stop;
+  }
+}
+
 TEST(Offset, BadArguments) {
   const Scene cube = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
   EXPECT_EQ(medial::offset(cube, 0.0).error.status, voronoi::Status::kInvalidArgument);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 
 #include "medial/mesh.h"
 #include "voronoi/scene.h"
@@ -43,6 +44,11 @@ struct OffsetOptions {
   /// an offset that would need more refinement fails with kInvalidArgument, before the memory
   /// runs out. 0: no limit.
   std::uint64_t max_cells = 0;
+  /// Called with the fraction done (rising, about every 1%, from any thread, one call at a
+  /// time); return false to cancel: the call returns kCancelled and no mesh. The grid's share
+  /// (0.6) follows its deepest leaf against max_depth, the leaves' extraction (to 0.8) their
+  /// blocks, then the simplification; 1 at the end.
+  std::function<bool(double)> progress;
 };
 
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk.

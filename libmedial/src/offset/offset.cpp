@@ -12,11 +12,13 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -88,6 +90,27 @@ using namespace detail;
 
 namespace {
 
+/// OffsetOptions::progress, reported rising and about every 1% from any thread; once it answers
+/// false, cancelled() stays true and nothing more is reported.
+class Progress {
+ public:
+  explicit Progress(const std::function<bool(double)>& f) : f_(f) {}
+  void report(double fraction) {
+    if (!f_ || cancelled()) return;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (fraction < next_ && fraction < 1.0) return;
+    next_ = fraction + 0.01;
+    if (!f_(fraction)) cancelled_.store(true, std::memory_order_relaxed);
+  }
+  bool cancelled() const { return cancelled_.load(std::memory_order_relaxed); }
+
+ private:
+  const std::function<bool(double)>& f_;
+  std::mutex mutex_;
+  double next_ = 0.0;  // guarded by mutex_
+  std::atomic<bool> cancelled_{false};
+};
+
 double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -147,6 +170,13 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     result.error = voronoi::make_error(Status::kInvalidArgument, message);
     return std::move(result);
   };
+  Progress progress(options.progress);
+  auto cancelled = [&] {
+    result = OffsetResult();
+    result.error = voronoi::make_error(Status::kCancelled, "cancelled by the progress callback");
+    return std::move(result);
+  };
+  progress.report(0.0);
   const double L = scene.diagonal();
   const SiteSet sites(scene);
   voronoi::DefectOptions dopt;
@@ -274,7 +304,9 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     for (int k = 0; k < 4; ++k) sides[k] = corner_side(*v.corners[k]);
     return sides;
   };
+  std::atomic<int> deepest{0};  // the grid's progress
   g.cull = [&](const voronoi::CellView& v) {
+    if (progress.cancelled()) return true;
     double lower, upper, D;
     bounds(v, lower, upper, D);
     if (R < lower || R > upper) return true;  // before the sides, which may cost more
@@ -318,6 +350,12 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     return true;
   };
   g.refine = [&](const voronoi::CellView& v) {
+    if (progress.cancelled()) return false;
+    if (int d = v.cell.depth, seen = deepest.load(std::memory_order_relaxed); d > seen) {
+      if (deepest.compare_exchange_strong(seen, d)) {
+        progress.report(0.6 * d / std::max(1, options.max_depth));
+      }
+    }
     double lower, upper, D;
     bounds(v, lower, upper, D);
     const std::array<int, 4> sides = corner_sides(v);
@@ -431,6 +469,8 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   };
   g.max_cells = options.max_cells;
   const voronoi::TetGrid grid(sites, g);
+  if (progress.cancelled()) return cancelled();
+  progress.report(0.6);
   result.stats.max_depth = grid.max_depth();
   result.stats.seconds_grid = elapsed(t0);
   if (grid.budget_reached()) {
@@ -461,8 +501,11 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   constexpr std::size_t kBlock = 512;
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
   std::vector<BlockOutput> blocks(nblocks);
+  std::atomic<std::size_t> blocks_done{0};
   voronoi::run_with_threads(options.threads, [&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
+      if (progress.cancelled()) return;
+      progress.report(0.6 + 0.2 * double(blocks_done.fetch_add(1)) / nblocks);
       BlockOutput& out = blocks[bi];
       std::unordered_map<Key, std::uint32_t, KeyHash> local;
       LeafMesh lm;
@@ -569,6 +612,8 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     result.stats.fallback_cells += b.fallback;
   }
   omerr().enable();
+  if (progress.cancelled()) return cancelled();
+  progress.report(0.8);
   flip_slivers(mesh);
   result.stats.seconds_extract = elapsed(t1);
   result.stats.triangles_before_simplify = mesh.n_faces();
@@ -615,6 +660,8 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   result.stats.triangles = mesh.n_faces();
   result.stats.seconds_simplify = elapsed(t2);
   result.stats.seconds_total = elapsed(t0);
+  progress.report(1.0);
+  if (progress.cancelled()) return cancelled();
   return result;
 }
 
