@@ -4,7 +4,10 @@ format descriptions, not with the library."""
 import csv
 import os
 import pathlib
+import signal
 import subprocess
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -126,3 +129,30 @@ def read_nrrd(path):
 def read_csv(path):
     with open(path) as f:
         return list(csv.DictReader(f))
+
+
+def assert_ctrl_c_cancels(call):
+    """A SIGINT 50 ms into call() raises its handler's exception from inside the call, in less
+    than half the time the call takes uninterrupted."""
+
+    class Interrupted(Exception):
+        pass
+
+    def handler(signum, frame):
+        raise Interrupted()
+
+    start = time.perf_counter()
+    call()
+    full = time.perf_counter() - start
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+        start = time.perf_counter()
+        with pytest.raises(Interrupted):
+            timer.start()
+            call()
+            timer.join()  # had the call ended first, the handler would raise here, late
+        elapsed = time.perf_counter() - start
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert elapsed < 0.5 * full, (elapsed, full)

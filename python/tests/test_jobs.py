@@ -1,16 +1,13 @@
 """vorotet.offset, shell, voronoi, convex_medial_axis: the same arrays as the vorotet program's
 files on the same input, and analytic answers (a cube's inward offset, shell and medial axis)."""
 import json
-import os
-import signal
 import threading
-import time
 
 import numpy as np
 import pytest
 
 import vorotet
-from conftest import cube, read_ply, write_off
+from conftest import assert_ctrl_c_cancels, cube, read_ply, write_off
 
 
 def signed_volume(V, F):
@@ -201,25 +198,7 @@ def test_equidistant_between_two_boxes_is_their_mid_plane():
 
 
 def test_ctrl_c_cancels_an_offset(bracket):
-    class Interrupted(Exception):
-        pass
-
-    def handler(signum, frame):
-        raise Interrupted()
-
     objects = vorotet.load(bracket)
-    start = time.perf_counter()
-    vorotet.offset(objects, 0.01, relative=True, tolerance=2.5e-4)  # about 1 s uninterrupted
-    full = time.perf_counter() - start
-    previous = signal.signal(signal.SIGINT, handler)
-    try:
-        timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
-        start = time.perf_counter()
-        with pytest.raises(Interrupted):
-            timer.start()
-            vorotet.offset(objects, 0.01, relative=True, tolerance=2.5e-4)
-            timer.join()  # had the call ended first, the handler would raise here, late
-        elapsed = time.perf_counter() - start
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    assert elapsed < 0.5 * full, (elapsed, full)
+    # about 1 s uninterrupted
+    assert_ctrl_c_cancels(
+        lambda: vorotet.offset(objects, 0.01, relative=True, tolerance=2.5e-4))

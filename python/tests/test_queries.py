@@ -2,16 +2,12 @@
 input, and against hand-computed answers on a unit cube."""
 import json
 import math
-import os
-import signal
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import vorotet
-from conftest import cube, read_csv, read_nrrd, write_off
+from conftest import assert_ctrl_c_cancels, cube, read_csv, read_nrrd, write_off
 
 
 def parse_off(path):
@@ -148,25 +144,6 @@ def test_distance_field_of_a_cube_is_the_analytic_one():
 
 
 def test_ctrl_c_cancels_a_distance_field(bracket):
-    class Interrupted(Exception):
-        pass
-
-    def handler(signum, frame):
-        raise Interrupted()
-
     objects = vorotet.load(bracket)
-    start = time.perf_counter()
-    vorotet.distance_field(objects, resolution=400)  # about 1 s uninterrupted
-    full = time.perf_counter() - start
-    previous = signal.signal(signal.SIGINT, handler)
-    try:
-        timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
-        start = time.perf_counter()
-        with pytest.raises(Interrupted):
-            timer.start()
-            vorotet.distance_field(objects, resolution=400)
-            timer.join()  # had the call ended first, the handler would raise here, late
-        elapsed = time.perf_counter() - start
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    assert elapsed < 0.5 * full, (elapsed, full)
+    # about 1 s uninterrupted
+    assert_ctrl_c_cancels(lambda: vorotet.distance_field(objects, resolution=400))
