@@ -161,6 +161,8 @@ struct Accuracy {
   double normal_max = 0.0;         // degrees
   double normal_p99 = 0.0;         // degrees
   std::size_t flipped = 0;         // faces whose normal deviates by more than 90 degrees
+  double needle_share = 0.0;       // share of faces whose smallest angle is under 5 degrees
+  double angle_p1 = 0.0;           // 1st percentile of the faces' smallest angle, degrees
 };
 
 /// Measures `s` against the offset at signed distance r of the scene that `q` answers for.
@@ -192,6 +194,7 @@ Accuracy evaluate(const voronoi::NearestQuery& q, const Soup& s, double r, doubl
 
   std::vector<double> face_err(a.faces, 0.0);
   std::vector<double> angle(a.faces, -1.0);  // -1: degenerate face
+  std::vector<double> smallest(a.faces, 0.0);  // the face's smallest angle, degrees
   tbb::parallel_for(std::size_t(0), a.faces, [&](std::size_t i) {
     const auto t = face(i);
     const Vec3 &A = s.points[t[0]], &B = s.points[t[1]], &C = s.points[t[2]];
@@ -207,6 +210,12 @@ Accuracy evaluate(const voronoi::NearestQuery& q, const Soup& s, double r, doubl
     // Edge midpoints.
     e = std::max({e, err(0.5 * (A + B)), err(0.5 * (B + C)), err(0.5 * (C + A))});
     face_err[i] = e;
+    // Shape: the smallest angle (0 for a degenerate face).
+    auto corner = [](const Vec3& p, const Vec3& q, const Vec3& w) {
+      return std::atan2((q - p).cross(w - p).norm(), (q - p).dot(w - p));
+    };
+    smallest[i] =
+        std::min({corner(A, B, C), corner(B, C, A), corner(C, A, B)}) * 180.0 / std::numbers::pi;
     // Normal deviation at the centroid.
     const Vec3 n = (B - A).cross(C - A);
     const Vec3 c = (A + B + C) / 3.0;
@@ -217,6 +226,14 @@ Accuracy evaluate(const voronoi::NearestQuery& q, const Soup& s, double r, doubl
     }
   });
   a.face_err = *std::max_element(face_err.begin(), face_err.end());
+  a.needle_share =
+      double(std::count_if(smallest.begin(), smallest.end(), [](double x) { return x < 5.0; })) /
+      double(a.faces);
+  {
+    const std::size_t k = std::size_t(0.01 * double(a.faces));
+    std::nth_element(smallest.begin(), smallest.begin() + std::ptrdiff_t(k), smallest.end());
+    a.angle_p1 = smallest[k];
+  }
   std::vector<double> angles;
   angles.reserve(a.faces);
   for (double x : angle) {
@@ -311,6 +328,8 @@ int run_child(const Options& o) {
     rec["normal_max"] = num(a.normal_max, 4);
     rec["normal_p99"] = num(a.normal_p99, 4);
     rec["flipped"] = std::to_string(a.flipped);
+    rec["needle_share"] = num(a.needle_share, 3);
+    rec["angle_p1"] = num(a.angle_p1, 3);
     std::cerr << "    evaluated in " << num(w.seconds(), 3) << " s\n";
   }
   emit_record(rec);
@@ -428,7 +447,9 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
         "points of the barycentric grid (i, j, k)/3 and the 3 edge midpoints); \"normal max / "
         "p99\" = max and 99th percentile over faces of the angle (degrees) between the face "
         "normal and the exact offset normal sign(d) (c - closest) / |c - closest| at the face "
-        "centroid c (zero-area faces skipped; notes count the faces deviating by more than 90°). "
+        "centroid c (zero-area faces skipped; notes count the faces deviating by more than 90°); "
+        "\"under 5°\" = share of faces whose smallest angle is under 5° (needles and caps, what a "
+        "mesher cannot use), \"angle p1\" = 1st percentile of the faces' smallest angle. "
         "Outputs with more than "
      << o.max_faces << " triangles are evaluated on an evenly strided subset of " << o.max_faces
      << " faces and their vertices (column \"evaluated\").\n";
@@ -455,8 +476,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
   md << "### Results\n\n";
   md << "| mesh | r | method | s | " << T
      << "t s | triangles | evaluated | vertex err | face err | normal max ° | normal p99 ° | "
-        "peak MiB | notes |\n";
-  md << "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
+        "under 5° | angle p1 ° | peak MiB | notes |\n";
+  md << "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|\n";
   for (const Case& c : cases) {
     auto row = [&](const std::string& method, const Result& r, const Result& mt, std::string note) {
       if (r.state.empty() && !r.rec.count("error") && get_number(r.rec, "triangles") == 0) {
@@ -469,7 +490,8 @@ std::string report(const Options& o, const std::vector<Case>& cases, const std::
          << cell(r, "seconds") << " | " << cell(mt, "seconds") << " | " << cell(r, "triangles", 9)
          << " | " << cell(r, "eval_faces", 9) << " | " << cell(r, "vertex_err", 2) << " | "
          << cell(r, "face_err", 2) << " | " << cell(r, "normal_max", 3) << " | "
-         << cell(r, "normal_p99", 3) << " | " << mib(r) << " | " << note << " |\n";
+         << cell(r, "normal_p99", 3) << " | " << cell(r, "needle_share", 2) << " | "
+         << cell(r, "angle_p1", 2) << " | " << mib(r) << " | " << note << " |\n";
     };
     std::string note;
     if (c.ours.rec.count("error")) {
