@@ -148,7 +148,7 @@ voronoi::Error simplify_mesh(TriMesh& mesh, const SimplifyOptions& o, SimplifySt
   };
   // Round-off floor of the deviation, as the offsets have: coplanar points are coplanar.
   const double deviation = std::max(o.deviation, 1e-12 * (box.max() - box.min()).norm());
-  detail::simplify(mesh, deviation, cos_deg(o.normal_angle), feature, normals, side, {});
+  detail::simplify(mesh, deviation, cos_deg(o.normal_angle), feature, normals, side, {}, {});
   mesh.remove_property(feature);
   mesh.remove_property(normals);
   st.vertices = mesh.n_vertices();

@@ -48,6 +48,15 @@ Point face_area_normal(const TriMesh& mesh, FH f) {
   return OpenMesh::cross(q[1] - q[0], q[2] - q[0]);
 }
 
+/// Whether triangle (a, b, c) turns more than 1 deg away from its plane's unit normal n: a
+/// sliver across points a round-off off the plane may face anywhere (the pipe at -5% got one
+/// facing into the offset).
+bool tilted(const Point& a, const Point& b, const Point& c, const Point& n) {
+  const Point m = OpenMesh::cross(b - a, c - a);
+  const double len = m.norm();
+  return !(len > 0.0) || OpenMesh::dot(m, n) < 0.9998476951563913 * len;  // cos(1 deg)
+}
+
 /// The shape of a set of triangles, as the flat merge judges it: the smallest angle and the
 /// triangles with an angle under 5 and under 20 deg.
 struct Quality {
@@ -85,7 +94,7 @@ OnPlane on_plane(const TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
                  const Point& n) {
   const auto& m = mesh.property(normal, v);
   if (m[0].sqrnorm() == 0.0 || m[0] != m[1]) return OnPlane::kUnknown;
-  constexpr double kParallel = 1.0 - 1e-9;
+  constexpr double kParallel = 1.0 - 1e-12;
   return OpenMesh::dot(m[0], n) >= kParallel ? OnPlane::kYes : OnPlane::kNo;
 }
 
@@ -378,7 +387,8 @@ std::vector<std::pair<std::array<VH, 3>, int>> vertex_replacement(const TriMesh&
 
 /// Removes removable vertices one at a time where that makes no triangle around them worse
 /// (Quality), in index order, until none goes. Returns how many went.
-std::size_t merge_vertices(TriMesh& mesh, Regions& r, double eps) {
+template <class FacesRight>
+std::size_t merge_vertices(TriMesh& mesh, Regions& r, double eps, const FacesRight& faces_right) {
   std::size_t removed = 0;
   for (int pass = 0; pass < 16; ++pass) {
     std::size_t now = 0;
@@ -393,10 +403,13 @@ std::size_t merge_vertices(TriMesh& mesh, Regions& r, double eps) {
         for (auto w : mesh.fv_range(f)) q[n++] = mesh.point(w);
         before.add(q[0], q[1], q[2]);
       }
+      bool flat = true;
       for (const auto& [t, id] : tris) {
         after.add(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]));
+        flat =
+            flat && faces_right(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), r.normal[id]);
       }
-      if (!after.no_worse_than(before)) continue;
+      if (!flat || !after.no_worse_than(before)) continue;
       mesh.delete_vertex(v, false);
       for (const auto& [t, id] : tris) {
         const FH f = mesh.add_face(t[0], t[1], t[2]);
@@ -415,7 +428,21 @@ std::size_t merge_vertices(TriMesh& mesh, Regions& r, double eps) {
 
 }  // namespace
 
-std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2>> normal) {
+std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2>> normal,
+                       const ExactNormal& exact, double min_cos) {
+  // A new face must face as the surface does at its centroid: a plane of the offset need not be
+  // the offset all over the polygon its vertices bound (the pipe at -5%: one sheet of a wall
+  // about 2|r| thick, where the other sheet's site is nearer; a face there faced into the
+  // offset).
+  const double least_cos = std::max(min_cos, 0.0);
+  auto faces_right = [&](const Point& a, const Point& b, const Point& c, const Point& n) {
+    if (tilted(a, b, c, n)) return false;
+    if (!exact) return true;
+    const Point m = (a + b + c) / 3.0;
+    voronoi::Vec3 g;
+    if (!exact(voronoi::Vec3(m[0], m[1], m[2]), g)) return false;
+    return g.x() * n[0] + g.y() * n[1] + g.z() * n[2] > least_cos;
+  };
   if (mesh.n_faces() == 0) return 0;
   mesh.garbage_collection();
   Eigen::AlignedBox3d box;
@@ -450,9 +477,13 @@ std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
         for (auto v : mesh.fv_range(f)) q[k++] = mesh.point(v);
         before.add(q[0], q[1], q[2]);
       }
-      for (const auto& t : made[id])
+      bool flat = true;
+      for (const auto& t : made[id]) {
         after.add(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]));
-      if (!made[id].empty() && after.no_worse_than(before)) continue;
+        flat =
+            flat && faces_right(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), r.normal[id]);
+      }
+      if (!made[id].empty() && flat && after.no_worse_than(before)) continue;
       kept[id] = 1;
       made[id].clear();
       for (FH f : r.faces[id]) {
@@ -492,7 +523,7 @@ std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
   mesh.garbage_collection();
   // Then vertex by vertex where a whole region would have been worse.
   Regions after = planar_regions(mesh, normal, eps);
-  removed += merge_vertices(mesh, after, eps);
+  removed += merge_vertices(mesh, after, eps, faces_right);
   mesh.garbage_collection();
   return removed;
 }

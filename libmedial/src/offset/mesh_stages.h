@@ -31,25 +31,32 @@ inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 using SideNormal = std::function<bool(
     const voronoi::Vec3& c, std::span<const std::uint32_t> candidates, voronoi::Vec3& normal)>;
 
+/// The exact outward unit normal of the surface the mesh approximates at a point near it (for an
+/// offset: the distance gradient there); false when it cannot tell. Empty: the mesh is the
+/// surface itself.
+using ExactNormal = std::function<bool(const voronoi::Vec3& c, voronoi::Vec3& normal)>;
+
 /// Half-edge collapses that keep every remaining vertex exact: each removed vertex stays within
 /// `deviation` of the result, faces within acos(min_cos) of the exact normals (`normal`: the
 /// offset solid's outward normals at each vertex, two at a crease point), sharp creases lose
 /// vertices only along themselves; a new face whose corners are all but one sharp crease points
 /// must follow `side`. Vertices whose entry in `frozen` is set are kept (an empty `frozen` keeps
-/// none). Garbage-collects the mesh.
+/// none). Then merge_flat with `exact`. Garbage-collects the mesh.
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
               OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SideNormal& side,
-              const std::vector<char>& frozen);
+              const ExactNormal& exact, const std::vector<char>& frozen);
 
 /// Flat regions from their corners: the mesh's maximal planar regions re-triangulated
 /// (constrained Delaunay) without their inner vertices and the vertices on straight creases
-/// between two of them; no new vertex, the same surface. A region whose smallest angle would
-/// drop below both its old one and 20 deg keeps its faces. A region's corners must have the
-/// plane's normal among their exact ones (`normal`; none: a junction). Locked vertices stay. Needs
-/// vertex, edge, halfedge and face status; garbage-collects. Returns the vertices removed.
-std::size_t merge_flat(TriMesh& mesh,
-                       OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal);
+/// between two of them; no new vertex, the same surface. A region keeps its faces when the new
+/// ones would be worse (smallest angle below both its old one and 20 deg, more under 5 or 20
+/// deg) or one would face otherwise than the `exact` normal at its centroid (farther than
+/// acos(min_cos), at least 90 deg). A region's smooth corners must have the plane's normal as
+/// theirs (`normal`). Locked vertices stay. Needs vertex, edge, halfedge and face status;
+/// garbage-collects. Returns the vertices removed.
+std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
+                       const ExactNormal& exact, double min_cos);
 
 /// The exact validity check of an offset mesh (closed, manifold, oriented, no self-intersection),
 /// keeping every intersecting triangle pair (face indices; up to 2^22).
@@ -62,6 +69,7 @@ voronoi::MeshCheck check_mesh(const TriMesh& mesh);
 voronoi::MeshCheck simplify_checked(TriMesh& mesh, double deviation, double min_cos,
                                     OpenMesh::VPropHandleT<std::uint64_t> feature,
                                     OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
-                                    const SideNormal& side, std::uint32_t& retries);
+                                    const SideNormal& side, const ExactNormal& exact,
+                                    std::uint32_t& retries);
 
 }  // namespace medial::detail

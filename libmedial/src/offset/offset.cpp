@@ -31,6 +31,7 @@
 #include "voronoi/defects.h"
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
+#include "voronoi/nearest.h"
 #include "voronoi/orient.h"
 #include "voronoi/solid_union.h"
 #include "voronoi/tet_grid.h"
@@ -639,9 +640,19 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     n = outward * (c - sites.closest_point(best, c)).normalized();
     return true;
   };
+  // The exact normal anywhere near the offset, for the flat regions' new faces: the nearest
+  // site over all of them (a hierarchy built on the first question).
+  std::unique_ptr<voronoi::NearestQuery> nearest;
+  const ExactNormal exact_normal = [&](const Vec3& c, Vec3& n) {
+    if (!nearest) nearest = std::make_unique<voronoi::NearestQuery>(sites, defects.sign_method);
+    const voronoi::Nearest q = nearest->nearest_unsigned(c);
+    if (!(q.distance > 0.0)) return false;
+    n = outward * (c - q.closest) / q.distance;
+    return true;
+  };
   const voronoi::MeshCheck check =
       options.simplify && mesh.n_faces() > 0
-          ? simplify_checked(mesh, deviation, min_cos, feature, normal, crease_side,
+          ? simplify_checked(mesh, deviation, min_cos, feature, normal, crease_side, exact_normal,
                              result.stats.simplify_retries)
           : check_mesh(mesh);
   mesh.remove_property(feature);

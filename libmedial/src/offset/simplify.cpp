@@ -463,7 +463,7 @@ class Simplifier {
 void simplify(TriMesh& mesh, double deviation, double min_cos,
               OpenMesh::VPropHandleT<std::uint64_t> feature,
               OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal, const SideNormal& side,
-              const std::vector<char>& frozen) {
+              const ExactNormal& exact, const std::vector<char>& frozen) {
   if (mesh.n_faces() == 0) return;
   mesh.request_vertex_status();
   mesh.request_edge_status();
@@ -474,7 +474,7 @@ void simplify(TriMesh& mesh, double deviation, double min_cos,
     if (keep || mesh.property(feature, vh) == kLocked) mesh.status(vh).set_locked(true);
   }
   Simplifier(mesh, deviation, min_cos, feature, normal, side).run();
-  merge_flat(mesh, normal);
+  merge_flat(mesh, normal, exact, min_cos);
   mesh.garbage_collection();
   mesh.release_face_status();
   mesh.release_halfedge_status();

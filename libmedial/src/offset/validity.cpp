@@ -67,10 +67,11 @@ void mark_inside(const TriMesh& mesh, std::vector<Eigen::AlignedBox3d> boxes,
 voronoi::MeshCheck simplify_checked(TriMesh& mesh, double deviation, double min_cos,
                                     OpenMesh::VPropHandleT<std::uint64_t> feature,
                                     OpenMesh::VPropHandleT<std::array<OpenMesh::Vec3d, 2>> normal,
-                                    const SideNormal& side, std::uint32_t& retries) {
+                                    const SideNormal& side, const ExactNormal& exact,
+                                    std::uint32_t& retries) {
   const TriMesh grid_mesh = mesh;
   std::vector<char> frozen;
-  simplify(mesh, deviation, min_cos, feature, normal, side, frozen);
+  simplify(mesh, deviation, min_cos, feature, normal, side, exact, frozen);
   voronoi::MeshCheck check = check_mesh(mesh);
   std::vector<Eigen::AlignedBox3d> around;  // of every intersecting pair seen so far
   double margin = 2.0 * deviation;
@@ -92,7 +93,7 @@ voronoi::MeshCheck simplify_checked(TriMesh& mesh, double deviation, double min_
     frozen.assign(mesh.n_vertices(), 0);
     mark_inside(mesh, around, frozen);
     // The last round keeps the grid's mesh as it is.
-    if (round < 3) simplify(mesh, deviation, min_cos, feature, normal, side, frozen);
+    if (round < 3) simplify(mesh, deviation, min_cos, feature, normal, side, exact, frozen);
     check = check_mesh(mesh);
     margin *= 2.0;
   }
