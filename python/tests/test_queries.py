@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import vorotet
-from conftest import assert_ctrl_c_cancels, cube, read_csv, read_nrrd, write_off
+from conftest import assert_ctrl_c_cancels, cube, read_csv, read_nrrd
 
 
 def parse_off(path):
