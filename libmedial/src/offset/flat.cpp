@@ -68,6 +68,15 @@ struct Quality {
     needles += m < kNeedleAngle;
     bad += m < kGoodAngle;
   }
+  void add(const TriMesh& mesh, const std::array<VH, 3>& t) {
+    add(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]));
+  }
+  void add(const TriMesh& mesh, FH f) {
+    std::array<VH, 3> t;
+    int n = 0;
+    for (auto v : mesh.fv_range(f)) t[n++] = v;
+    add(mesh, t);
+  }
   /// No new triangle worse than the worst old one (unless fine), and no more needles or bad
   /// triangles.
   bool no_worse_than(const Quality& old) const {
@@ -397,17 +406,11 @@ std::size_t merge_vertices(TriMesh& mesh, Regions& r, double eps, const FacesRig
       const auto tris = vertex_replacement(mesh, r, v, eps);
       if (tris.empty()) continue;
       Quality before, after;
-      for (auto f : mesh.vf_range(v)) {
-        std::array<Point, 3> q;
-        int n = 0;
-        for (auto w : mesh.fv_range(f)) q[n++] = mesh.point(w);
-        before.add(q[0], q[1], q[2]);
-      }
+      for (auto f : mesh.vf_range(v)) before.add(mesh, f);
       bool flat = true;
       for (const auto& [t, id] : tris) {
-        after.add(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]));
-        flat =
-            flat && faces_right(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), r.normal[id]);
+        after.add(mesh, t);
+        flat = flat && faces_right(t, r.normal[id]);
       }
       if (!flat || !after.no_worse_than(before)) continue;
       mesh.delete_vertex(v, false);
@@ -435,7 +438,8 @@ std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
   // about 2|r| thick, where the other sheet's site is nearer; a face there faced into the
   // offset).
   const double least_cos = std::max(min_cos, 0.0);
-  auto faces_right = [&](const Point& a, const Point& b, const Point& c, const Point& n) {
+  auto faces_right = [&](const std::array<VH, 3>& t, const Point& n) {
+    const Point &a = mesh.point(t[0]), &b = mesh.point(t[1]), &c = mesh.point(t[2]);
     if (tilted(a, b, c, n)) return false;
     if (!exact) return true;
     const Point m = (a + b + c) / 3.0;
@@ -456,8 +460,8 @@ std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
   std::vector<char> gone(mesh.n_vertices(), 0);
   for (auto v : mesh.vertices()) gone[v.idx()] = removable(mesh, r, v, eps);
   // Regions with a vertex to remove, re-triangulated until every one is accepted: a region
-  // whose triangles would be worse (smallest angle below both its old one and 20 deg) or that
-  // cannot be made keeps its faces, and its vertices stay (a crease vertex for both sides).
+  // whose triangles would be worse (Quality) or face wrong (faces_right), or that cannot be
+  // made, keeps its faces, and its vertices stay (a crease vertex for both sides).
   const std::size_t nr = r.faces.size();
   std::vector<std::vector<std::array<VH, 3>>> made(nr);
   std::vector<char> wanted(nr, 0), kept(nr, 0);
@@ -471,17 +475,11 @@ std::size_t merge_flat(TriMesh& mesh, OpenMesh::VPropHandleT<std::array<Point, 2
       if (!wanted[id] || kept[id]) continue;
       made[id] = retriangulate(mesh, r, static_cast<int>(id), gone);
       Quality before, after;
-      for (FH f : r.faces[id]) {
-        std::array<Point, 3> q;
-        int k = 0;
-        for (auto v : mesh.fv_range(f)) q[k++] = mesh.point(v);
-        before.add(q[0], q[1], q[2]);
-      }
+      for (FH f : r.faces[id]) before.add(mesh, f);
       bool flat = true;
       for (const auto& t : made[id]) {
-        after.add(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]));
-        flat =
-            flat && faces_right(mesh.point(t[0]), mesh.point(t[1]), mesh.point(t[2]), r.normal[id]);
+        after.add(mesh, t);
+        flat = flat && faces_right(t, r.normal[id]);
       }
       if (!made[id].empty() && flat && after.no_worse_than(before)) continue;
       kept[id] = 1;

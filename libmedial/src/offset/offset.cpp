@@ -313,43 +313,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     if (R < lower || R > upper) return true;  // before the sides, which may cost more
     return holds_none(v, lower, upper, D, corner_sides(v));
   };
-  // Whether balls around exactly evaluated samples (y, sd) of a leaf cover it, each a ball no
-  // point p of a pocket farther than R on side `far_side` can be in: p is farther than R - d(y)
-  // from y (d is 1-Lipschitz), and than R + d(y) from a y on the other side where sides change
-  // across the input only. Each corner's part of the leaf (the points nearer to it in
-  // barycentric coordinates: the hull of the corner, its edges' midpoints, its faces'
-  // centroids and the centroid) is tested against each ball.
   const bool sides_exact = cx.method == voronoi::SignMethod::kPseudonormal || cx.wn_integer;
-  auto balls_cover = [&](const voronoi::CellView& v,
-                         const std::array<std::pair<Vec3, double>, 11>& samples, int nsamples,
-                         int far_side) {
-    std::array<Vec3, 4> x;
-    for (int k = 0; k < 4; ++k) x[k] = v.corners[k]->position;
-    const Vec3 c = 0.25 * (x[0] + x[1] + x[2] + x[3]);
-    for (int k = 0; k < 4; ++k) {
-      std::array<Vec3, 8> part;
-      int n = 0;
-      part[n++] = x[k];
-      part[n++] = c;
-      for (int l = 0; l < 4; ++l) {
-        if (l == k) continue;
-        part[n++] = 0.5 * (x[k] + x[l]);
-        part[n++] = (c * 4.0 - x[l]) / 3.0;  // the centroid of the face opposite l
-      }
-      bool covered = false;
-      for (int i = 0; i < nsamples && !covered; ++i) {
-        const auto& [y, sd] = samples[i];
-        const bool other = (sd < 0.0 ? -1 : 1) != far_side;
-        if (other && !sides_exact) continue;
-        const double rho = other ? R + std::abs(sd) : R - std::abs(sd);
-        covered = std::all_of(part.begin(), part.end(),
-                              [&](const Vec3& q) { return (q - y).squaredNorm() <= rho * rho; });
-        covered = covered && rho > 0.0;
-      }
-      if (!covered) return false;
-    }
-    return true;
-  };
   g.refine = [&](const voronoi::CellView& v) {
     if (progress.cancelled()) return false;
     if (int d = v.cell.depth, seen = deepest.load(std::memory_order_relaxed); d > seen) {
@@ -439,7 +403,9 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
         const bool mixed =
             std::any_of(sides.begin(), sides.end(), [&](int s) { return s != far_side; });
         if (mixed && !(D > R)) return false;
-        if (balls_cover(v, samples, nsamples, far_side)) return false;
+        if (balls_cover(v, std::span(samples.data(), nsamples), R, far_side, sides_exact)) {
+          return false;
+        }
         if (mixed && !may_meet_input(sites, v, cx.tol)) return false;
       }
       return may_exceed(sites, v, R);

@@ -76,6 +76,36 @@ bool may_meet_input(const voronoi::SiteSet& sites, const voronoi::CellView& leaf
   return false;
 }
 
+bool balls_cover(const voronoi::CellView& leaf, std::span<const std::pair<Vec3, double>> samples,
+                 double R, int far_side, bool sides_exact) {
+  std::array<Vec3, 4> x;
+  for (int k = 0; k < 4; ++k) x[k] = leaf.corners[k]->position;
+  const Vec3 c = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+  for (int k = 0; k < 4; ++k) {
+    std::array<Vec3, 8> part;
+    int n = 0;
+    part[n++] = x[k];
+    part[n++] = c;
+    for (int l = 0; l < 4; ++l) {
+      if (l == k) continue;
+      part[n++] = 0.5 * (x[k] + x[l]);
+      part[n++] = (c * 4.0 - x[l]) / 3.0;  // the centroid of the face opposite l
+    }
+    bool covered = false;
+    for (const auto& [y, sd] : samples) {
+      const bool other = (sd < 0.0 ? -1 : 1) != far_side;
+      if (other && !sides_exact) continue;
+      const double rho = other ? R + std::abs(sd) : R - std::abs(sd);
+      covered = rho > 0.0 && std::all_of(part.begin(), part.end(), [&](const Vec3& q) {
+                  return (q - y).squaredNorm() <= rho * rho;
+                });
+      if (covered) break;
+    }
+    if (!covered) return false;
+  }
+  return true;
+}
+
 bool may_exceed(const voronoi::SiteSet& sites, const voronoi::CellView& leaf, double R) {
   // The rows: each corner's nearest site's distances at the four corners (distinct sites).
   std::array<std::array<double, 4>, 4> a;

@@ -5,6 +5,9 @@
 // offsets.
 #pragma once
 
+#include <span>
+#include <utility>
+
 #include "voronoi/sites.h"
 #include "voronoi/tet_grid.h"
 
@@ -15,6 +18,17 @@ namespace medial::detail {
 /// inside a leaf whose samples are all farther than R either holds input or reaches the leaf
 /// through its faces (where a neighbour holds it).
 bool may_meet_input(const voronoi::SiteSet& sites, const voronoi::CellView& leaf, double eps);
+
+/// Whether balls around exactly evaluated samples (y, signed distance sd) cover the leaf, each
+/// a ball no point p of a pocket farther than R on side `far_side` (+1 outside, -1 inside) can
+/// be in: p is farther than R - d(y) from y (d is 1-Lipschitz), and than R + d(y) from a y on
+/// the other side when `sides_exact` (sides change across the input only: the segment from p
+/// to y crosses it). Each corner's part of the leaf (the points nearer to it in barycentric
+/// coordinates: the hull of the corner, its edges' midpoints, its faces' centroids and the
+/// centroid) must lie in one ball.
+bool balls_cover(const voronoi::CellView& leaf,
+                 std::span<const std::pair<voronoi::Vec3, double>> samples, double R, int far_side,
+                 bool sides_exact);
 
 /// Whether d may exceed R somewhere in the leaf: false only when an upper bound of d does not.
 /// The bound: d <= min_s sum_k lambda_k d_s(x_k) over the corners' nearest sites s at the point
