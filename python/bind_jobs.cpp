@@ -70,6 +70,8 @@ py::dict offset_stats(const medial::OffsetResult& r, const medial::OffsetOptions
   d["crease_cells"] = s.crease_cells;
   d["fallback_cells"] = s.fallback_cells;
   d["inexact_vertices"] = s.inexact_vertices;
+  d["folds"] = s.folds;
+  d["folds_left"] = s.folds_left;
   d["rejected_triangles"] = s.rejected;
   d["vertices"] = s.vertices;
   d["triangles_before_simplify"] = s.triangles_before_simplify;

@@ -71,6 +71,8 @@ std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
       .value("crease_cells", s.crease_cells)
       .value("fallback_cells", s.fallback_cells)
       .value("inexact_vertices", s.inexact_vertices)
+      .value("folds", s.folds)
+      .value("folds_left", s.folds_left)
       .value("rejected_triangles", s.rejected)
       .value("vertices", s.vertices)
       .value("triangles_before_simplify", s.triangles_before_simplify)

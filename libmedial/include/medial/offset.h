@@ -79,6 +79,10 @@ struct OffsetStats {
   std::uint64_t fallback_cells = 0;    ///< of those, with an estimated (inexact) point or a missed
                                        ///< crease (face or cell solve failed, or the depth limit)
   std::uint64_t inexact_vertices = 0;  ///< vertices not solved exactly (cell centroids)
+  /// Triangles a leaf too small to refine turned over against the exact offset normal (a crease
+  /// it could not resolve), and of those the ones no flip or collapse repaired (left as made).
+  std::uint64_t folds = 0;
+  std::uint64_t folds_left = 0;
   /// Triangles OpenMesh refused (an edge would get a third face): the mesh has holes there.
   /// 0 on every test shape, CGAL demo mesh and benchmark part measured (docs/offset.md); a
   /// non-zero count is a bug. Callers should check it.

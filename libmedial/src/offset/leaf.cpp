@@ -121,8 +121,9 @@ class Leaf {
   /// or an edge with three faces; it happens when a face carries a crease chain A -> M -> B),
   /// then a fold: in crease or fallback cells a triangle whose normal is more than 90 degrees
   /// from the exact offset normal at its centroid, elsewhere from the one at a corner
-  /// (turned_at_corners), then an inexact centre.
-  void triangulate(std::vector<std::array<int, 3>>& out) {
+  /// (turned_at_corners), then an inexact centre. The triangles of `out` the taken one has
+  /// turned over are appended to `folded` (their indices in `out`).
+  void triangulate(std::vector<std::array<int, 3>>& out, std::vector<std::size_t>& folded) {
     const int n = static_cast<int>(items_.size());
     std::vector<int> creases;
     for (int i = 0; i < n; ++i) {
@@ -132,21 +133,21 @@ class Leaf {
     Item c;
     bool have_centre = false;
     auto point = [&](int i) -> const Vec3& { return i < n ? items_[i].x : c.x; };
+    auto turned = [&](const std::array<int, 3>& t) {
+      const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
+      if (!check_normals) return turned_at_corners(t, (q - p).cross(r - p));
+      const Vec3 m = (p + q + r) / 3.0;
+      const SiteCandidate near = nearest(m);
+      const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq, v_) : s_[0];
+      return (q - p).cross(r - p).dot(side * (m - near.point)) <= 0.0;
+    };
     auto faults = [&](const std::vector<std::array<int, 3>>& tris) {
       long flat = 0, folds = 0;
       for (const auto& t : tris) {
         if (t[0] < n && t[1] < n && t[2] < n && (faces_[t[0]] & faces_[t[1]] & faces_[t[2]]) != 0) {
           ++flat;
         }
-        const Vec3 &p = point(t[0]), &q = point(t[1]), &r = point(t[2]);
-        if (!check_normals) {
-          folds += turned_at_corners(t, (q - p).cross(r - p));
-          continue;
-        }
-        const Vec3 m = (p + q + r) / 3.0;
-        const SiteCandidate near = nearest(m);
-        const int side = touching_ ? cx_.side(m, near.site, near.point, near.sq, v_) : s_[0];
-        if ((q - p).cross(r - p).dot(side * (m - near.point)) <= 0.0) ++folds;
+        folds += turned(t);
       }
       return flat * 1000000 + folds * 2;
     };
@@ -202,6 +203,9 @@ class Leaf {
     }
     if (best_faults > 0) fallback_ = true;
     folds_ = (best_faults % 1000000) / 2 > 0;
+    for (std::size_t k = 0; folds_ && k < best.size(); ++k) {
+      if (turned(best[k])) folded.push_back(out.size() + k);
+    }
     out.insert(out.end(), best.begin(), best.end());
   }
 
@@ -660,8 +664,10 @@ void polygonize_piece(const Context& cx, const voronoi::CellView& view, std::uin
   Leaf leaf(cx, view, v, cell, sub);
   if (!leaf.build(caches.items)) return;
   std::vector<std::array<int, 3>> tris;
-  leaf.triangulate(tris);
+  std::vector<std::size_t> folded;
+  leaf.triangulate(tris, folded);
   const int base = static_cast<int>(out.items.size());
+  for (std::size_t k : folded) out.folded.push_back(out.tris.size() + k);
   out.items.insert(out.items.end(), leaf.items().begin(), leaf.items().end());
   for (const auto& t : tris) out.tris.push_back({t[0] + base, t[1] + base, t[2] + base});
   out.crossed = true;

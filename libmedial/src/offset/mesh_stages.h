@@ -19,6 +19,26 @@ namespace medial::detail {
 /// Delaunay flips on nearly flat diamonds (slivers of marching tetrahedra); no vertex moves.
 void flip_slivers(TriMesh& mesh);
 
+/// The exact outward unit normal of the surface the mesh approximates at a point near it (for an
+/// offset: the distance gradient there); false when it cannot tell. Empty: the mesh is the
+/// surface itself.
+using ExactNormal = std::function<bool(const voronoi::Vec3& c, voronoi::Vec3& normal)>;
+
+struct FoldRepairs {
+  std::size_t found = 0;  ///< suspects turned over
+  std::size_t left = 0;   ///< of those, not repaired
+};
+
+/// Repairs triangles turned over against the `exact` normal at their centroid (from
+/// `suspects`; the others are not looked at): each is removed by the first edge flip, else
+/// the first half-edge collapse of a vertex off the boundary (shortest edge first), after which
+/// every triangle it makes faces within 90 deg of the exact normal at its centroid, and no edge
+/// it makes or removes is longer than `max_edge`, so the surface moves by at most that. No vertex
+/// moves; removed ones were exact as the kept ones are. Garbage-collects after a collapse (the
+/// suspects' handles then die).
+FoldRepairs unfold(TriMesh& mesh, std::span<const TriMesh::FaceHandle> suspects,
+                   const ExactNormal& exact, double max_edge);
+
 /// What the simplification may not blur (vertex property `feature`): 0 for a smooth vertex, else
 /// the crease pair (A, B) a sharp crease point lies on (A < B, packed), or kLocked (a crease
 /// junction or a crease point whose pair is unknown).
@@ -30,11 +50,6 @@ inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 /// when it cannot tell (the face is then refused).
 using SideNormal = std::function<bool(
     const voronoi::Vec3& c, std::span<const std::uint32_t> candidates, voronoi::Vec3& normal)>;
-
-/// The exact outward unit normal of the surface the mesh approximates at a point near it (for an
-/// offset: the distance gradient there); false when it cannot tell. Empty: the mesh is the
-/// surface itself.
-using ExactNormal = std::function<bool(const voronoi::Vec3& c, voronoi::Vec3& normal)>;
 
 /// Half-edge collapses that keep every remaining vertex exact: each removed vertex stays within
 /// `deviation` of the result, faces within acos(min_cos) of the exact normals (`normal`: the

@@ -487,6 +487,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
         for (int k = 0; k < 4; ++k) sides[k] = side[v.cell.corner[k]];
         lm.items.clear();
         lm.tris.clear();
+        lm.folded.clear();
         lm.crossed = lm.crease = lm.fallback = lm.folds = false;
         polygonize_leaf(cx, v, l, sides, caches, lm);
         if (!lm.crossed) continue;
@@ -494,7 +495,8 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
         out.crease += lm.crease;
         out.fallback += lm.fallback;
         const auto& items = lm.items;
-        for (const auto& t : lm.tris) {
+        for (std::size_t ti = 0; ti < lm.tris.size(); ++ti) {
+          const auto& t = lm.tris[ti];
           const Key& a = items[t[0]].key;
           const Key& b = items[t[1]].key;
           const Key& c = items[t[2]].key;
@@ -506,6 +508,9 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
                 local.try_emplace(it.key, static_cast<std::uint32_t>(out.points.size()));
             if (inserted) out.points.push_back(it);
             T[k] = pos->second;
+          }
+          if (std::find(lm.folded.begin(), lm.folded.end(), ti) != lm.folded.end()) {
+            out.folded.push_back(static_cast<std::uint32_t>(out.triangles.size()));
           }
           out.triangles.push_back(T);
         }
@@ -553,6 +558,7 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     return std::uint64_t(A) << 32 | B;
   };
   std::unordered_map<Key, TriMesh::VertexHandle, KeyHash> global;
+  std::vector<TriMesh::FaceHandle> folded;  // turned over in their leaves (too small to refine)
   std::vector<TriMesh::VertexHandle> remap;
   omerr().disable();  // refused faces are counted, not printed one by one
   for (const BlockOutput& b : blocks) {
@@ -569,9 +575,14 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
       }
       remap[i] = it->second;
     }
-    for (const auto& t : b.triangles) {
-      if (!mesh.add_face(remap[t[0]], remap[t[1]], remap[t[2]]).is_valid()) {
-        ++result.stats.rejected;
+    std::size_t next_folded = 0;
+    for (std::size_t ti = 0; ti < b.triangles.size(); ++ti) {
+      const auto& t = b.triangles[ti];
+      const auto f = mesh.add_face(remap[t[0]], remap[t[1]], remap[t[2]]);
+      if (!f.is_valid()) ++result.stats.rejected;
+      if (next_folded < b.folded.size() && b.folded[next_folded] == ti) {
+        if (f.is_valid()) folded.push_back(f);
+        ++next_folded;
       }
     }
     result.stats.surface_cells += b.surface;
@@ -581,6 +592,19 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   omerr().enable();
   if (progress.cancelled()) return cancelled();
   progress.report(0.8);
+  // The exact normal anywhere near the offset, for the folds' repairs and the flat regions' new
+  // faces: the nearest site over all of them (a hierarchy built on the first question).
+  std::unique_ptr<voronoi::NearestQuery> nearest;
+  const ExactNormal exact_normal = [&](const Vec3& c, Vec3& n) {
+    if (!nearest) nearest = std::make_unique<voronoi::NearestQuery>(sites, defects.sign_method);
+    const voronoi::Nearest q = nearest->nearest_unsigned(c);
+    if (!(q.distance > 0.0)) return false;
+    n = outward * (c - q.closest) / q.distance;
+    return true;
+  };
+  const FoldRepairs repairs = unfold(mesh, folded, exact_normal, 0.1 * tol_abs);
+  result.stats.folds = repairs.found;
+  result.stats.folds_left = repairs.left;
   flip_slivers(mesh);
   result.stats.seconds_extract = elapsed(t1);
   result.stats.triangles_before_simplify = mesh.n_faces();
@@ -604,16 +628,6 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     }
     if (!(best_sq > 0.0)) return false;
     n = outward * (c - sites.closest_point(best, c)).normalized();
-    return true;
-  };
-  // The exact normal anywhere near the offset, for the flat regions' new faces: the nearest
-  // site over all of them (a hierarchy built on the first question).
-  std::unique_ptr<voronoi::NearestQuery> nearest;
-  const ExactNormal exact_normal = [&](const Vec3& c, Vec3& n) {
-    if (!nearest) nearest = std::make_unique<voronoi::NearestQuery>(sites, defects.sign_method);
-    const voronoi::Nearest q = nearest->nearest_unsigned(c);
-    if (!(q.distance > 0.0)) return false;
-    n = outward * (c - q.closest) / q.distance;
     return true;
   };
   const voronoi::MeshCheck check =

@@ -118,6 +118,7 @@ using ItemMap = SharedMap<Item>;
 struct BlockOutput {
   std::vector<Item> points;
   std::vector<std::array<std::uint32_t, 3>> triangles;
+  std::vector<std::uint32_t> folded;  ///< the triangles turned over (indices into triangles)
   std::uint64_t surface = 0, crease = 0, fallback = 0;
 };
 
@@ -137,6 +138,7 @@ struct Caches {
 struct LeafMesh {
   std::vector<Item> items;
   std::vector<std::array<int, 3>> tris;
+  std::vector<std::size_t> folded;  ///< the triangles turned over (indices into tris)
   bool crossed = false, crease = false, fallback = false, folds = false;
 };
 

@@ -1,0 +1,118 @@
+// The offsets' fold repair (libmedial/src/offset/slivers.cpp, unfold; docs/offset.md): planar
+// meshes with a face turned over against the plane's normal, checked against the plane's own
+// answer: every face up, the faces covering the outline exactly once, no vertex moved.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "offset/mesh_stages.h"
+
+namespace {
+
+using medial::TriMesh;
+using medial::detail::ExactNormal;
+using medial::detail::unfold;
+
+const ExactNormal kUp = [](const voronoi::Vec3&, voronoi::Vec3& n) {
+  n = voronoi::Vec3(0.0, 0.0, 1.0);
+  return true;
+};
+
+/// The signed area of each face against +z.
+std::vector<double> signed_areas(const TriMesh& mesh) {
+  std::vector<double> out;
+  for (auto f : mesh.faces()) {
+    std::vector<TriMesh::Point> p;
+    for (auto v : mesh.fv_range(f)) p.push_back(mesh.point(v));
+    out.push_back(0.5 * OpenMesh::cross(p[1] - p[0], p[2] - p[0])[2]);
+  }
+  return out;
+}
+
+std::vector<TriMesh::FaceHandle> all_faces(const TriMesh& mesh) {
+  std::vector<TriMesh::FaceHandle> out;
+  for (auto f : mesh.faces()) out.push_back(f);
+  return out;
+}
+
+/// Every face up and their areas summing to `area` (the outline's): covered once.
+void expect_covers_once(const TriMesh& mesh, double area) {
+  double sum = 0.0;
+  for (double a : signed_areas(mesh)) {
+    EXPECT_GT(a, 0.0);
+    sum += a;
+  }
+  EXPECT_NEAR(sum, area, 1e-12);
+}
+
+/// A dart A, B, C with its reflex corner R triangulated across the wrong diagonal, A C.
+TriMesh wrong_dart() {
+  TriMesh mesh;
+  const auto A = mesh.add_vertex({0, 0, 0}), B = mesh.add_vertex({4, 0, 0});
+  const auto C = mesh.add_vertex({2, 3, 0}), R = mesh.add_vertex({2, 1, 0});
+  mesh.add_face(A, B, C);
+  mesh.add_face(A, C, R);
+  return mesh;
+}
+
+// A dart (reflex corner R) triangulated across the wrong diagonal: (A, C, R) is turned over and
+// overlaps (A, B, C). Its signed area still sums to the dart's, so only the signs tell.
+TEST(Unfold, FlipRepairsADartsWrongDiagonal) {
+  TriMesh mesh = wrong_dart();
+  const double dart = 4.0;  // (A, B, R) 2 + (B, C, R) 2
+  ASSERT_LT(signed_areas(mesh)[1], 0.0);
+  const auto suspects = all_faces(mesh);
+  const auto r = unfold(mesh, suspects, kUp, 10.0);
+  EXPECT_EQ(r.found, 1u);
+  EXPECT_EQ(r.left, 0u);
+  EXPECT_EQ(mesh.n_vertices(), 4u);
+  EXPECT_EQ(mesh.n_faces(), 2u);
+  expect_covers_once(mesh, dart);
+}
+
+// A hexagon fanned from a point P outside it (beyond corner 0): no flip gives every face up,
+// collapsing P onto corner 0 does (a fan from a corner of a convex polygon).
+TEST(Unfold, CollapseRepairsAFanFromOutside) {
+  TriMesh mesh;
+  std::vector<TriMesh::VertexHandle> ring;
+  const double pi = std::numbers::pi;
+  for (int k = 0; k < 6; ++k) {
+    ring.push_back(mesh.add_vertex({std::cos(k * pi / 3), std::sin(k * pi / 3), 0.0}));
+  }
+  const auto P = mesh.add_vertex({1.2, 0.0, 0.0});
+  for (int k = 0; k < 6; ++k) mesh.add_face(P, ring[k], ring[(k + 1) % 6]);
+  std::vector<TriMesh::Point> before;
+  for (auto v : ring) before.push_back(mesh.point(v));
+  int turned = 0;
+  for (double a : signed_areas(mesh)) turned += a < 0.0;
+  ASSERT_GT(turned, 0);
+  const double hexagon = 1.5 * std::sqrt(3.0);
+  const auto suspects = all_faces(mesh);
+  const auto r = unfold(mesh, suspects, kUp, 10.0);
+  EXPECT_EQ(r.found, static_cast<std::size_t>(turned));
+  EXPECT_EQ(r.left, 0u);
+  expect_covers_once(mesh, hexagon);
+  // No vertex moved: the six corners are all that is left, where they were.
+  ASSERT_EQ(mesh.n_vertices(), 6u);
+  for (auto v : mesh.vertices()) {
+    bool found = false;
+    for (const auto& p : before) found = found || (mesh.point(v) - p).norm() == 0.0;
+    EXPECT_TRUE(found);
+  }
+}
+
+// The repairs stay within max_edge: with edges longer than it, nothing changes.
+TEST(Unfold, NothingLongerThanMaxEdgeChanges) {
+  TriMesh mesh = wrong_dart();
+  const auto before = signed_areas(mesh);
+  const auto suspects = all_faces(mesh);
+  const auto r = unfold(mesh, suspects, kUp, 1.0);
+  EXPECT_EQ(r.found, 1u);
+  EXPECT_EQ(r.left, 1u);
+  EXPECT_EQ(signed_areas(mesh), before);
+}
+
+}  // namespace
