@@ -4,6 +4,7 @@ project(vorotet VERSION 0.1.0 DESCRIPTION "Voronoi diagrams of triangles in 3D" 
 option(VOROTET_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(VOROTET_BUILD_BENCH "Build the benchmark programs (need OpenVDB, Embree)" ON)
 option(VOROTET_BUILD_APPS "Build the vorotet command-line program" ON)
+option(VOROTET_BUILD_MESH "Build vorotet-mesh (TetGen, AGPL-3.0: its own program)" ON)
 option(VOROTET_SANITIZE "Build every Vorotet target with ASan+UBSan" OFF)
 option(VOROTET_BUILD_PYTHON "Build the Python module vorotet (pybind11, python3-numpy)" ON)
 # libFuzzer targets of the readers and the scene build (tests/fuzz/, docs/RELIABILITY.md);

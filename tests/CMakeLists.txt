@@ -44,6 +44,15 @@ vorotet_test(test_winding_number LABEL unit SOURCES voronoi/test_winding_number.
 vorotet_test(test_nrrd LABEL unit SOURCES voronoi/test_nrrd.cpp)
 vorotet_test(test_read_scene LABEL unit SOURCES voronoi/test_read_scene.cpp LIBS CGAL::CGAL)
 target_include_directories(test_read_scene PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
+# vorotet-mesh's TetGen meshes (AGPL-3.0 like the program: this test links TetGen too).
+if(TARGET vorotet_tetmesh)
+  vorotet_test(test_tetmesh LABEL unit SOURCES mesh/test_tetmesh.cpp LIBS vorotet_tetmesh)
+endif()
+if(TARGET vorotet-mesh)
+  add_test(NAME cli.mesh COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh.sh
+           $<TARGET_FILE:vorotet-mesh> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  set_tests_properties(cli.mesh PROPERTIES LABELS unit)
+endif()
 if(TARGET vorotet)
   add_test(NAME cli.bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_inputs.sh
            $<TARGET_FILE:vorotet> ${CMAKE_CURRENT_SOURCE_DIR}/data)

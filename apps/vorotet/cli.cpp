@@ -89,13 +89,15 @@ fs::path resolved(const fs::path& path) {
 
 }  // namespace
 
+const char* program_name = "vorotet";
+
 int report(const voronoi::Error& error) {
   if (error.status == voronoi::Status::kInvalidArgument && error.file.empty()) {
-    std::cerr << "vorotet: " << as_typed(error.message) << " (" << voronoi::to_string(error.status)
-              << ")\n";
+    std::cerr << program_name << ": " << as_typed(error.message) << " ("
+              << voronoi::to_string(error.status) << ")\n";
     return kExitBadInput;
   }
-  std::cerr << "vorotet: " << error.describe() << "\n";
+  std::cerr << program_name << ": " << error.describe() << "\n";
   if (error.status == voronoi::Status::kIoError) return kExitCannotWrite;
   return voronoi::is_input_error(error.status) ? kExitBadInput : kExitInternal;
 }
@@ -207,6 +209,18 @@ bool Outputs::commit() {
   return true;
 }
 
+std::optional<double> parse_length(const std::string& text, double L) {
+  if (text.empty()) return std::nullopt;
+  const bool percent = text.back() == '%';
+  const std::string number = percent ? text.substr(0, text.size() - 1) : text;
+  char* end = nullptr;
+  const double v = std::strtod(number.c_str(), &end);
+  if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return percent ? v / 100.0 * L : v;
+}
+
 bool show_progress(const Global& g) { return !g.quiet && ::isatty(STDERR_FILENO); }
 
 void add_global_options(CLI::App& sub, Global& g) {
@@ -268,9 +282,9 @@ bool grid_fits(const voronoi::GridLayout& layout, bool uniform, const char* comm
   }
   if (layout.max_depth != asked_depth && !g.quiet) {
     std::fprintf(stderr,
-                 "vorotet %s: --max-depth %d lowered to %d, the most the grid's lattice allows "
+                 "%s %s: --max-depth %d lowered to %d, the most the grid's lattice allows "
                  "at this --resolution\n",
-                 command, asked_depth, layout.max_depth);
+                 program_name, command, asked_depth, layout.max_depth);
   }
   return true;
 }

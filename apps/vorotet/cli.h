@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -23,6 +24,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitInternal = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitCannotWrite = 3;  ///< an output cannot be written (kIoError)
+
+/// The program's name in messages ("vorotet"; vorotet-mesh sets its own).
+extern const char* program_name;
 
 /// Options every subcommand has.
 struct Global {
@@ -76,6 +80,10 @@ class Outputs {
   Global& g_;
   std::vector<Output> outputs_;
 };
+
+/// A length option's text: "0.5" -> 0.5 (absolute); "2%" -> 0.02 L. nullopt when it is not a
+/// finite number.
+std::optional<double> parse_length(const std::string& text, double L);
 
 /// True when stderr is a terminal and --quiet is off (progress is shown then).
 bool show_progress(const Global& g);

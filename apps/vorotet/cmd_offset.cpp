@@ -1,7 +1,7 @@
 // vorotet offset FILE... --distance R|P% [--tolerance T] [--resolution N] [--max-depth D]
 //                [--threads T] -o OUT.ply|off|obj|stl : the offset surface (docs/offset.md).
-// vorotet shell FILE --thickness T|P% [...] -o OUT : the hollow shell between a part and its
-// inward offset, as one closed mesh.
+// vorotet shell FILE --thickness T|P% [--outward] [...] -o OUT : the shell between a part and
+// its inward (or outward) offset, as one closed mesh.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,25 +24,13 @@ struct OffsetArgs {
   medial::OffsetOptions options;  // the library's defaults; the flags below set its fields
   bool no_simplify = false;
   bool no_union = false;
+  bool outward = false;  // shell: on the part's outside
   std::string output;
 };
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-/// "0.5" -> 0.5 (absolute); "2%" -> 0.02 L. nullopt when it is not a finite number.
-std::optional<double> parse_length(const std::string& text, double L) {
-  if (text.empty()) return std::nullopt;
-  const bool percent = text.back() == '%';
-  const std::string number = percent ? text.substr(0, text.size() - 1) : text;
-  char* end = nullptr;
-  const double v = std::strtod(number.c_str(), &end);
-  if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(v)) {
-    return std::nullopt;
-  }
-  return percent ? v / 100.0 * L : v;
 }
 
 std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
@@ -136,8 +124,9 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
     g.exit_code = report(usage(std::string(what) + " is 0: the input's bbox diagonal is 0"));
     return;
   }
-  const voronoi::GridLayout layout = voronoi::grid_layout(
-      medial::offset_domain(scene, is_shell ? -length : length), opt.resolution, opt.max_depth);
+  const voronoi::GridLayout layout =
+      voronoi::grid_layout(medial::offset_domain(scene, is_shell && !a.outward ? -length : length),
+                           opt.resolution, opt.max_depth);
   if (!grid_fits(layout, false, name, opt.max_depth, g)) return;
   // Refinement stops at the budget too (an error, never an OOM kill).
   opt.max_cells = static_cast<std::uint64_t>(memory_budget(g) / kBytesPerCell);
@@ -148,7 +137,9 @@ void run(const OffsetArgs& a, Global& g, bool is_shell) {
     };
   }
   const medial::OffsetResult r =
-      is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
+      is_shell ? medial::shell(scene, length, opt,
+                               a.outward ? medial::ShellSide::kOutward : medial::ShellSide::kInward)
+               : medial::offset(scene, length, opt);
   if (show_progress(g)) std::fprintf(stderr, "\n");
   if (!r.error.ok()) {
     voronoi::Error e = r.error;
@@ -237,11 +228,15 @@ void register_offset(CLI::App& app, Global& g) {
 
   auto sargs = std::make_shared<OffsetArgs>();
   CLI::App* ssub = app.add_subcommand(
-      "shell", "Hollow shell of a closed solid: its surface and its inward offset, one mesh");
+      "shell",
+      "Shell of a closed solid: its surface and its inward (or --outward) offset, one mesh");
   add_scene_input(*ssub, sargs->input);
   ssub->add_option("--thickness", sargs->distance,
                    "Wall thickness: a length, or a percentage of the bbox diagonal (2%)")
       ->required();
+  ssub->add_flag("--outward", sargs->outward,
+                 "The shell on the part's outside (its surface and its outward offset), not "
+                 "inside it");
   add_common(ssub, *sargs);
   add_memory_option(*ssub, g);
   add_global_options(*ssub, g);

@@ -16,25 +16,9 @@ mkdir "$out"
 fail=0
 count=0
 
-# check CODE NEEDLE ARGS...: `vorotet ARGS` exits CODE with one stderr line holding NEEDLE, and
-# leaves $out empty.
-check() {
-  local want="$1" needle="$2"
-  shift 2
-  count=$((count + 1))
-  local err code lines left
-  err="$("$vorotet" "$@" 2>&1 >/dev/null)"
-  code=$?
-  lines=$(printf '%s\n' "$err" | grep -c .)
-  left="$(ls -A "$out")"
-  if [[ $code -ne $want || $lines -ne 1 || "$err" != *"$needle"* || -n "$left" ]]; then
-    echo "FAIL: vorotet $*: exit $code (want $want, message with '$needle'), stderr: $err," \
-      "left: ${left:-nothing}"
-    fail=1
-  fi
-  rm -rf "$out"
-  mkdir "$out"
-}
+program="$vorotet"
+# shellcheck source=check.sh
+source "$(dirname "${BASH_SOURCE[0]}")/check.sh"
 
 # Usage errors: exit 2 before the input is read.
 check 2 "--weld-tolerance" info "$missing" --weld-tolerance -1

@@ -115,10 +115,14 @@ struct OffsetResult {
 OffsetResult offset(const voronoi::Scene& scene, double distance,
                     const OffsetOptions& options = {});
 
-/// The hollow shell of a closed solid: its surface and its inward offset at `thickness` (> 0),
-/// the latter reversed so every normal points out of the shell's material. Fails with
-/// kInvalidArgument for an open input or a non-positive thickness.
-OffsetResult shell(const voronoi::Scene& scene, double thickness,
-                   const OffsetOptions& options = {});
+/// Which side of the part a shell lies on.
+enum class ShellSide { kInward, kOutward };
+
+/// The shell of a closed solid, as one closed mesh: its surface and its offset at `thickness`
+/// (> 0) inward (a hollow part) or outward (a coating, a mould's wall), the inner of the two
+/// reversed so every normal points out of the shell's material. Fails with kInvalidArgument for
+/// an open input or a non-positive thickness.
+OffsetResult shell(const voronoi::Scene& scene, double thickness, const OffsetOptions& options = {},
+                   ShellSide side = ShellSide::kInward);
 
 }  // namespace medial

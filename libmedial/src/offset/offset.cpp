@@ -665,7 +665,8 @@ OffsetResult offset_of(const voronoi::Scene& input, double distance, const Offse
   return offset_prepared(input, prepare(input, options), distance, options, t0);
 }
 
-OffsetResult shell_of(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
+OffsetResult shell_of(const voronoi::Scene& input, double thickness, const OffsetOptions& options,
+                      ShellSide side) {
   const auto t0 = std::chrono::steady_clock::now();
   if (!(thickness > 0.0) || !std::isfinite(thickness)) {
     return invalid_argument("the shell thickness must be a finite number > 0");
@@ -674,13 +675,16 @@ OffsetResult shell_of(const voronoi::Scene& input, double thickness, const Offse
   // The outer surface is the prepared scene's too: the part oriented and merged, made once.
   const Prepared p = prepare(input, options);
   const voronoi::Scene& scene = p.scene(input);
-  OffsetResult inner = offset_prepared(input, p, -thickness, options, t0);
+  const bool outward = side == ShellSide::kOutward;
+  OffsetResult inner = offset_prepared(input, p, outward ? thickness : -thickness, options, t0);
   if (!inner.error.ok()) return inner;
-  if (inner.stats.tube) {  // offset_prepared() refuses this already; kept for clarity
+  if (inner.stats.tube) {  // open input: an outward offset is a tube, an inward one is refused
     inner.error = voronoi::make_error(Status::kInvalidArgument, "a shell needs a closed solid");
+    inner.mesh = TriMesh();
     return inner;
   }
-  // The part's own surface, then the inner offset reversed (normals into the cavity).
+  // The part's own surface, then the offset; the inner of the two reversed (normals out of the
+  // shell's material: into the cavity, or into the part for an outward shell).
   OffsetResult r;
   r.stats = inner.stats;
   r.stats.rejected = 0;  // counts the part's triangles below; the offset's stay in `inner`
@@ -695,7 +699,9 @@ OffsetResult shell_of(const voronoi::Scene& input, double thickness, const Offse
   }
   for (const voronoi::Tri& t : scene.triangles) {
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
-    if (!r.mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]).is_valid()) ++r.stats.rejected;
+    const auto f = outward ? r.mesh.add_face(vh[t[0]], vh[t[2]], vh[t[1]])
+                           : r.mesh.add_face(vh[t[0]], vh[t[1]], vh[t[2]]);
+    if (!f.is_valid()) ++r.stats.rejected;
   }
   OpenMesh::VPropHandleT<int> inner_exact;
   inner.mesh.get_property_handle(inner_exact, "exact");
@@ -708,7 +714,9 @@ OffsetResult shell_of(const voronoi::Scene& input, double thickness, const Offse
     std::array<int, 3> v;
     int k = 0;
     for (auto fv : inner.mesh.fv_range(f)) v[k++] = fv.idx();
-    if (!r.mesh.add_face(ih[v[0]], ih[v[2]], ih[v[1]]).is_valid()) ++r.stats.rejected;
+    const auto g = outward ? r.mesh.add_face(ih[v[0]], ih[v[1]], ih[v[2]])
+                           : r.mesh.add_face(ih[v[0]], ih[v[2]], ih[v[1]]);
+    if (!g.is_valid()) ++r.stats.rejected;
   }
   r.stats.vertices = r.mesh.n_vertices();
   r.stats.triangles = r.mesh.n_faces();
@@ -729,8 +737,9 @@ OffsetResult offset(const voronoi::Scene& input, double distance, const OffsetOp
   return voronoi::no_throw<OffsetResult>([&] { return offset_of(input, distance, options); });
 }
 
-OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options) {
-  return voronoi::no_throw<OffsetResult>([&] { return shell_of(input, thickness, options); });
+OffsetResult shell(const voronoi::Scene& input, double thickness, const OffsetOptions& options,
+                   ShellSide side) {
+  return voronoi::no_throw<OffsetResult>([&] { return shell_of(input, thickness, options, side); });
 }
 
 }  // namespace medial
