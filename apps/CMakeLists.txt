@@ -20,7 +20,8 @@ install(TARGETS vorotet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(VOROTET_BUILD_MESH)
   find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
   find_library(TETGEN_LIBRARY tet REQUIRED)
-  add_library(vorotet_tetmesh STATIC mesh/tetmesh.cpp mesh/quality.cpp mesh/tet_io.cpp)
+  add_library(vorotet_tetmesh STATIC mesh/tetmesh.cpp mesh/quality.cpp mesh/tet_io.cpp
+              mesh/shell_surface.cpp)
   vorotet_target_defaults(vorotet_tetmesh)
   target_include_directories(vorotet_tetmesh PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/mesh
                              PRIVATE ${TETGEN_INCLUDE_DIR})

@@ -75,6 +75,7 @@ vorotet_test(test_offset LABEL unit SOURCES medial/test_offset.cpp)
 vorotet_test(test_pockets LABEL unit SOURCES medial/test_pockets.cpp LIBS CGAL::CGAL)
 target_include_directories(test_pockets PRIVATE ${PROJECT_SOURCE_DIR}/libmedial/src)
 vorotet_test(test_simplify LABEL unit SOURCES medial/test_simplify.cpp)
+vorotet_test(test_refine LABEL unit SOURCES medial/test_refine.cpp)
 # The offsets' fold repair: an internal stage (the library's private headers).
 vorotet_test(test_unfold LABEL unit SOURCES medial/test_unfold.cpp)
 target_include_directories(test_unfold PRIVATE ${PROJECT_SOURCE_DIR}/libmedial/src)

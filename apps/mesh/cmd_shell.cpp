@@ -14,6 +14,7 @@
 #include "mesh_commands.h"
 #include "quality.h"
 #include "scene_loading.h"
+#include "shell_surface.h"
 #include "tet_io.h"
 #include "tetmesh.h"
 
@@ -23,6 +24,7 @@ namespace {
 struct ShellArgs {
   SceneInput input;
   std::string thickness;
+  std::string surface_edge;  // empty: the thickness
   bool outward = false;
   medial::OffsetOptions offset;
   vorotet_mesh::TetgenOptions tetgen;
@@ -51,6 +53,16 @@ void run(const ShellArgs& a, Global& g) {
                      "greater than 0 (e.g. 0.5 or 2%), got '" +
                      a.thickness + "'"));
     return;
+  }
+  if (!a.surface_edge.empty()) {
+    const std::optional<double> h = parse_length(a.surface_edge, 1.0);
+    if (!h || !(*h >= 0.0)) {
+      g.exit_code =
+          report(usage("--surface-edge wants a length or a percentage of the bbox "
+                       "diagonal, >= 0 (0: the offset's triangles as they are), got '" +
+                       a.surface_edge + "'"));
+      return;
+    }
   }
   if (!check_vtu_path(a.output, g)) return;
   const TetgenPaths files(a.tetgen_prefix);
@@ -84,10 +96,19 @@ void run(const ShellArgs& a, Global& g) {
     g.exit_code = report(e);
     return;
   }
+  // The boundary refined to edges of about the thickness, every new vertex on the part or
+  // projected onto the exact offset: TetGen keeps the boundary as given (-Y), and a tet between
+  // two walls cannot be better shaped than the walls' triangles are small.
+  medial::TriMesh boundary = shell.mesh;
+  const double surface_edge = a.surface_edge.empty() ? thickness : *parse_length(a.surface_edge, L);
+  medial::RefineStats refined;
+  if (surface_edge > 0.0 && a.tetgen.keep_surface) {
+    refined = vorotet_mesh::refine_shell_surface(boundary, scene, thickness, surface_edge);
+  }
   const double seconds_offset = since(t0);
   const auto t1 = Clock::now();
   vorotet_mesh::TetMesh tets;
-  if (const voronoi::Error e = vorotet_mesh::tetrahedralize(shell.mesh, a.tetgen, tets); !e.ok()) {
+  if (const voronoi::Error e = vorotet_mesh::tetrahedralize(boundary, a.tetgen, tets); !e.ok()) {
     g.exit_code = report(e);
     return;
   }
@@ -105,8 +126,13 @@ void run(const ShellArgs& a, Global& g) {
       .value("L", L)
       .value("tolerance", opt.tolerance)
       .value("tetgen_switches", vorotet_mesh::tetgen_switches(a.tetgen))
-      .value("surface_triangles", shell.mesh.n_faces())
-      .value("surface_vertices", shell.mesh.n_vertices())
+      .value("offset_triangles", shell.mesh.n_faces())
+      .value("surface_edge", surface_edge)
+      .value("surface_splits", refined.splits)
+      .value("surface_inexact", refined.inexact)
+      .value("surface_flips", refined.flips)
+      .value("surface_triangles", boundary.n_faces())
+      .value("surface_vertices", boundary.n_vertices())
       .value("points", tets.points.size())
       .value("boundary_triangles", tets.boundary.size());
   add_quality_json(j, q);
@@ -122,7 +148,7 @@ void run(const ShellArgs& a, Global& g) {
                  "vorotet-mesh shell: thickness %.6g (%.3g%% of L) %s: %zu surface triangles -> "
                  "%zu tetrahedra, %zu points, volume %.6g\n",
                  thickness, 100.0 * thickness / L, a.outward ? "outward" : "inward",
-                 static_cast<std::size_t>(shell.mesh.n_faces()), q.tets, tets.points.size(),
+                 static_cast<std::size_t>(boundary.n_faces()), q.tets, tets.points.size(),
                  q.volume);
     print_quality(q);
     std::fprintf(stderr, "  -> %s in %.3f s (offset %.3f s, TetGen %.3f s)\n", a.output.c_str(),
@@ -149,6 +175,10 @@ void register_shell(CLI::App& app, Global& g) {
       ->capture_default_str();
   sub->add_option("--threads", a->offset.threads, "Worker threads of the offset (0: all cores)")
       ->capture_default_str();
+  sub->add_option("--surface-edge", a->surface_edge,
+                  "Longest edge of the boundary handed to TetGen: a length or a percentage of L "
+                  "(default: the thickness; 0: the offset's triangles as they are). New vertices "
+                  "lie on the part or on the exact offset");
   add_tetgen_options(*sub, a->tetgen);
   sub->add_option("-o,--output", a->output, "Output tetrahedral mesh (.vtu, for ParaView)")
       ->required();

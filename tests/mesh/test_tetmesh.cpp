@@ -16,6 +16,7 @@
 #include "medial/offset.h"
 #include "quality.h"
 #include "shapes/shapes.h"
+#include "shell_surface.h"
 #include "tetmesh.h"
 
 namespace {
@@ -129,6 +130,30 @@ TEST(TetMesh, CubeInwardShellHasItsVolumeAndBoundary) {
   EXPECT_EQ(boundary_of(m.tets), triangles_of(m.shell.mesh));
   expect_on_cube_or_offset(m.tets, 0.1);
   for (std::int32_t r : m.tets.region) EXPECT_EQ(r, 1);
+}
+
+// The cube's shell with its boundary refined for TetGen (edges at most the thickness, new
+// vertices on the cube or projected onto the exact offset): the same volume, the boundary still
+// the refined shell's triangles, every boundary vertex at 0 or t, and tets better shaped than
+// over the unrefined boundary (whose faces are the cube's and the inner cube's 12 triangles).
+TEST(TetMesh, RefinedSurfaceKeepsTheShellAndImprovesTheTets) {
+  const auto cube = vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Meshed plain = mesh_shell(cube, 0.1, medial::ShellSide::kInward);
+  ASSERT_TRUE(plain.error.ok()) << plain.error.describe();
+  medial::TriMesh boundary = plain.shell.mesh;
+  const auto s = vorotet_mesh::refine_shell_surface(boundary, cube, 0.1, 0.1);
+  EXPECT_GT(s.splits, 0u);
+  EXPECT_EQ(s.inexact, 0u);
+  TetMesh tets;
+  const voronoi::Error e = vorotet_mesh::tetrahedralize(boundary, {}, tets);
+  ASSERT_TRUE(e.ok()) << e.describe();
+  EXPECT_NEAR(checked_volume(tets), 0.488, 1e-9 * 0.488);
+  EXPECT_EQ(boundary_of(tets), triangles_of(boundary));
+  expect_on_cube_or_offset(tets, 0.1);
+  const auto before = vorotet_mesh::mesh_quality(plain.tets);
+  const auto after = vorotet_mesh::mesh_quality(tets);
+  EXPECT_LT(after.share_radius_edge_over_2, before.share_radius_edge_over_2);
+  EXPECT_LT(after.share_dihedral_under_10, before.share_dihedral_under_10);
 }
 
 // Outward (a coating): the part's inside is dropped, the tets fill the offset solid less the
