@@ -65,6 +65,7 @@ std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
       .value("vertices", s.vertices)
       .value("triangles_before_simplify", s.triangles_before_simplify)
       .value("simplify_retries", s.simplify_retries)
+      .value("shape_flips", s.shape_flips)
       .value("triangles", s.triangles);
   j.begin_object("seconds")
       .value("grid", s.seconds_grid)

@@ -6,55 +6,9 @@
 #include <vector>
 
 #include "medial/refine.h"
+#include "mesh_flips.h"
 
 namespace medial {
-
-namespace {
-
-double angle_at(const TriMesh::Point& p, const TriMesh::Point& q, const TriMesh::Point& r) {
-  const TriMesh::Point u = q - p, v = r - p;
-  return std::atan2(OpenMesh::cross(u, v).norm(), OpenMesh::dot(u, v));
-}
-
-/// Distance from x to the plane of (a, b, c); infinite for a degenerate triangle.
-double height(const TriMesh::Point& a, const TriMesh::Point& b, const TriMesh::Point& c,
-              const TriMesh::Point& x) {
-  const TriMesh::Point n = OpenMesh::cross(b - a, c - a);
-  const double len = n.norm();
-  return len > 0.0 ? std::abs(OpenMesh::dot(n, x - a)) / len
-                   : std::numeric_limits<double>::infinity();
-}
-
-/// Delaunay flips of coplanar diamonds, in passes; returns the flips.
-std::uint64_t flip_coplanar(TriMesh& mesh) {
-  std::uint64_t flips = 0;
-  for (int pass = 0; pass < 16; ++pass) {
-    std::uint64_t now = 0;
-    for (auto e : mesh.edges()) {
-      if (mesh.is_boundary(e) || !mesh.is_flip_ok(e)) continue;
-      const auto h0 = mesh.halfedge_handle(e, 0), h1 = mesh.halfedge_handle(e, 1);
-      const auto& a = mesh.point(mesh.to_vertex_handle(h0));
-      const auto& b = mesh.point(mesh.to_vertex_handle(h1));
-      const auto& c = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h0)));
-      const auto& d = mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h1)));
-      if (angle_at(c, a, b) + angle_at(d, a, b) <= std::numbers::pi + 1e-12) continue;
-      const double len = (a - b).norm();
-      if (height(a, b, c, d) > 1e-9 * len || height(a, b, d, c) > 1e-9 * len) continue;
-      // The new triangles keep the old orientation and have area. The old ones are (b, a, c)
-      // (h0 runs b -> a) and (a, b, d).
-      const TriMesh::Point n_old = OpenMesh::cross(a - b, c - b) + OpenMesh::cross(b - a, d - a);
-      const TriMesh::Point n1 = OpenMesh::cross(d - c, a - c), n2 = OpenMesh::cross(c - d, b - d);
-      if (OpenMesh::dot(n1, n_old) <= 0.0 || OpenMesh::dot(n2, n_old) <= 0.0) continue;
-      mesh.flip(e);
-      ++now;
-    }
-    flips += now;
-    if (now == 0) break;
-  }
-  return flips;
-}
-
-}  // namespace
 
 RefineStats refine_edges(TriMesh& mesh, double max_edge, const PlaceVertex& place) {
   RefineStats stats;
@@ -93,7 +47,9 @@ RefineStats refine_edges(TriMesh& mesh, double max_edge, const PlaceVertex& plac
       stats.inexact += !exact;
     }
   }
-  stats.flips = flip_coplanar(mesh);
+  // Coplanar diamonds only: their flips move nothing.
+  stats.flips = detail::delaunay_flips(
+      mesh, [](const detail::Diamond& d) { return detail::nearly_flat(d, 1e-9); });
   return stats;
 }
 

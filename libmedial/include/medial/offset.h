@@ -96,6 +96,8 @@ struct OffsetStats {
   /// Times the simplification ran again because its result self-intersected (its faces near
   /// the intersections kept as the grid made them; the fourth time it merges nothing).
   std::uint32_t simplify_retries = 0;
+  /// Edge flips for shape after the simplification (within its deviation; docs/offset.md).
+  std::uint64_t shape_flips = 0;
   double seconds_total = 0.0;
 };
 

@@ -16,9 +16,6 @@
 
 namespace medial::detail {
 
-/// Delaunay flips on nearly flat diamonds (slivers of marching tetrahedra); no vertex moves.
-void flip_slivers(TriMesh& mesh);
-
 /// The exact outward unit normal of the surface the mesh approximates at a point near it (for an
 /// offset: the distance gradient there); false when it cannot tell. Empty: the mesh is the
 /// surface itself.
@@ -50,6 +47,16 @@ inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 /// when it cannot tell (the face is then refused).
 using SideNormal = std::function<bool(
     const voronoi::Vec3& c, std::span<const std::uint32_t> candidates, voronoi::Vec3& normal)>;
+
+/// Delaunay flips for shape (delaunay_flips: each raises its pair's smallest angle), each
+/// only where the edge is not on a sharp crease (its two ends' `feature`s), both new triangles
+/// face within acos(min_cos) of the exact normal at their centroids, and the surface's `error`
+/// (|d - |r||) is at most `deviation` at the new edge's midpoint and the new centroids. No
+/// vertex moves. Returns the flips.
+std::uint64_t flip_for_shape(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64_t> feature,
+                             const ExactNormal& exact,
+                             const std::function<double(const voronoi::Vec3&)>& error,
+                             double deviation, double min_cos);
 
 /// Half-edge collapses that keep every remaining vertex exact: each removed vertex stays within
 /// `deviation` of the result, faces within acos(min_cos) of the exact normals (`normal`: the

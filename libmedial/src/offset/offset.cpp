@@ -605,7 +605,6 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
   const FoldRepairs repairs = unfold(mesh, folded, exact_normal, 0.1 * tol_abs);
   result.stats.folds = repairs.found;
   result.stats.folds_left = repairs.left;
-  flip_slivers(mesh);
   result.stats.seconds_extract = elapsed(t1);
   result.stats.triangles_before_simplify = mesh.n_faces();
   const auto t2 = std::chrono::steady_clock::now();
@@ -630,11 +629,31 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
     n = outward * (c - sites.closest_point(best, c)).normalized();
     return true;
   };
-  const voronoi::MeshCheck check =
+  voronoi::MeshCheck check =
       options.simplify && mesh.n_faces() > 0
           ? simplify_checked(mesh, deviation, min_cos, feature, normal, crease_side, exact_normal,
                              result.stats.simplify_retries)
           : check_mesh(mesh);
+  // Then flips for shape within the same deviation (needles and caps the collapses left);
+  // undone as a whole if the result would not be valid.
+  if (options.simplify && check.valid() && mesh.n_faces() > 0) {
+    const TriMesh before = mesh;
+    const double R = std::abs(distance);
+    const auto error = [&](const Vec3& x) {
+      if (!nearest) nearest = std::make_unique<voronoi::NearestQuery>(sites, defects.sign_method);
+      return std::abs(nearest->nearest_unsigned(x).distance - R);
+    };
+    result.stats.shape_flips =
+        flip_for_shape(mesh, feature, exact_normal, error, deviation, min_cos);
+    if (result.stats.shape_flips > 0) {
+      check = check_mesh(mesh);
+      if (!check.valid()) {
+        mesh = before;
+        check = check_mesh(mesh);
+        result.stats.shape_flips = 0;
+      }
+    }
+  }
   mesh.remove_property(feature);
   mesh.remove_property(normal);
   if (!check.valid()) {
