@@ -1,6 +1,8 @@
-// The offsets' fold repair (libmedial/src/offset/slivers.cpp, unfold; docs/offset.md): planar
-// meshes with a face turned over against the plane's normal, checked against the plane's own
-// answer: every face up, the faces covering the outline exactly once, no vertex moved.
+// The offsets' local mesh changes that move no vertex (libmedial/src/offset/slivers.cpp;
+// docs/offset.md). The fold repair (unfold): planar meshes with a face turned over against the
+// plane's normal, checked against the plane's own answer: every face up, the faces covering
+// the outline exactly once, no vertex moved. Flips for shape (flip_for_shape): a thin diamond
+// on the unit sphere, whose errors are known in closed form.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +16,7 @@ namespace {
 
 using medial::TriMesh;
 using medial::detail::ExactNormal;
+using medial::detail::flip_for_shape;
 using medial::detail::unfold;
 
 const ExactNormal kUp = [](const voronoi::Vec3&, voronoi::Vec3& n) {
@@ -113,6 +116,59 @@ TEST(Unfold, NothingLongerThanMaxEdgeChanges) {
   EXPECT_EQ(r.found, 1u);
   EXPECT_EQ(r.left, 1u);
   EXPECT_EQ(signed_areas(mesh), before);
+}
+
+/// Two triangles on the unit sphere around the long edge a b = (+-0.1, 0, z): (b, a, c) and
+/// (a, b, d) with c, d = (0, +-0.02, z'), far from Delaunay (the angles at c and d are near
+/// 180 deg). Flipping to c d puts the new edge's midpoint 1 - sqrt(1 - 0.02^2) = 2e-4 inside the
+/// sphere, and the old edge's midpoint sqrt(1 - 0.02^2) - sqrt(1 - 0.1^2) = 4.8e-3 from the new
+/// faces.
+struct SphereDiamond {
+  TriMesh mesh;
+  OpenMesh::VPropHandleT<std::uint64_t> feature;
+  TriMesh::VertexHandle a, b;
+  SphereDiamond() {
+    auto on_sphere = [](double x, double y) {
+      return TriMesh::Point(x, y, std::sqrt(1.0 - x * x - y * y));
+    };
+    a = mesh.add_vertex(on_sphere(0.1, 0));
+    b = mesh.add_vertex(on_sphere(-0.1, 0));
+    const auto c = mesh.add_vertex(on_sphere(0, 0.02)), d = mesh.add_vertex(on_sphere(0, -0.02));
+    mesh.add_face(b, a, c);
+    mesh.add_face(a, b, d);
+    mesh.add_property(feature);
+    for (auto v : mesh.vertices()) mesh.property(feature, v) = 0;
+  }
+  /// Whether the edge a b is still there.
+  bool has_ab() const { return mesh.find_halfedge(a, b).is_valid(); }
+};
+
+const ExactNormal kRadial = [](const voronoi::Vec3& c, voronoi::Vec3& n) {
+  n = c.normalized();
+  return true;
+};
+const auto kSphereError = [](const voronoi::Vec3& x) { return std::abs(x.norm() - 1.0); };
+
+TEST(FlipsForShape, FlipWithinTheDeviation) {
+  SphereDiamond s;
+  EXPECT_EQ(flip_for_shape(s.mesh, s.feature, kRadial, kSphereError, 0.01, std::cos(0.3)), 1u);
+  EXPECT_FALSE(s.has_ab());
+}
+
+TEST(FlipsForShape, NoFlipBeyondTheDeviation) {
+  SphereDiamond s;
+  // 4.8e-3 of the old edge's midpoint to the new faces is more than 1e-3.
+  EXPECT_EQ(flip_for_shape(s.mesh, s.feature, kRadial, kSphereError, 1e-3, std::cos(0.3)), 0u);
+  EXPECT_TRUE(s.has_ab());
+}
+
+TEST(FlipsForShape, NoFlipAlongASharpCrease) {
+  SphereDiamond s;
+  const std::uint64_t pair = std::uint64_t(3) << 32 | 7;
+  s.mesh.property(s.feature, s.a) = pair;
+  s.mesh.property(s.feature, s.b) = pair;
+  EXPECT_EQ(flip_for_shape(s.mesh, s.feature, kRadial, kSphereError, 0.01, std::cos(0.3)), 0u);
+  EXPECT_TRUE(s.has_ab());
 }
 
 }  // namespace
