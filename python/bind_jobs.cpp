@@ -77,6 +77,7 @@ py::dict offset_stats(const medial::OffsetResult& r, const medial::OffsetOptions
   d["triangles_before_simplify"] = s.triangles_before_simplify;
   d["simplify_retries"] = s.simplify_retries;
   d["shape_flips"] = s.shape_flips;
+  d["needle_collapses"] = s.needle_collapses;
   d["triangles"] = s.triangles;
   py::dict seconds;
   seconds["grid"] = s.seconds_grid;

@@ -66,6 +66,7 @@ std::string stats_json(const OffsetArgs& a, const medial::OffsetOptions& opt,
       .value("triangles_before_simplify", s.triangles_before_simplify)
       .value("simplify_retries", s.simplify_retries)
       .value("shape_flips", s.shape_flips)
+      .value("needle_collapses", s.needle_collapses)
       .value("triangles", s.triangles);
   j.begin_object("seconds")
       .value("grid", s.seconds_grid)

@@ -15,6 +15,7 @@
 namespace {
 
 using medial::TriMesh;
+using medial::detail::collapse_needles;
 using medial::detail::ExactNormal;
 using medial::detail::flip_for_shape;
 using medial::detail::unfold;
@@ -169,6 +170,88 @@ TEST(FlipsForShape, NoFlipAlongASharpCrease) {
   s.mesh.property(s.feature, s.b) = pair;
   EXPECT_EQ(flip_for_shape(s.mesh, s.feature, kRadial, kSphereError, 0.01, std::cos(0.3)), 0u);
   EXPECT_TRUE(s.has_ab());
+}
+
+/// A flat fan around P = (0, 0) over a hexagon of radius 1, with a vertex N at (1 + 1e-3, 0.01)
+/// next to corner 0 and in the ring between corners 0 and 1: the triangle (P, corner 0, N) and
+/// its neighbour (P, N, corner 1) are needles, whose short edge corner 0 -- N is 0.01 long.
+struct FlatNeedle {
+  TriMesh mesh;
+  OpenMesh::VPropHandleT<std::uint64_t> feature;
+  std::vector<TriMesh::VertexHandle> ring;
+  TriMesh::VertexHandle n;
+  FlatNeedle() {
+    const double pi = std::numbers::pi;
+    const auto p = mesh.add_vertex({0, 0, 0});
+    for (int k = 0; k < 6; ++k) {
+      ring.push_back(mesh.add_vertex({std::cos(k * pi / 3), std::sin(k * pi / 3), 0.0}));
+    }
+    n = mesh.add_vertex({1.001, 0.01, 0.0});
+    mesh.add_face(p, ring[0], n);
+    mesh.add_face(p, n, ring[1]);
+    for (int k = 1; k < 6; ++k) mesh.add_face(p, ring[k], ring[(k + 1) % 6]);
+    mesh.add_property(feature);
+    for (auto v : mesh.vertices()) mesh.property(feature, v) = 0;
+  }
+};
+
+const double kFiveDegrees = 5.0 * std::numbers::pi / 180.0;
+
+// N is not interior (a boundary vertex), so only corner 0 could go, onto N; corner 0 is on the
+// boundary too: nothing may collapse. Interior needles: the same fan closed by a cone apex.
+TEST(CollapseNeedles, BoundaryVerticesStay) {
+  FlatNeedle s;
+  EXPECT_EQ(collapse_needles(s.mesh, s.feature, kUp, 0.1, kFiveDegrees), 0u);
+  EXPECT_EQ(s.mesh.n_vertices(), 8u);
+}
+
+/// The hexagon fan closed below by a cone to (0, 0, -1), so every vertex is interior; the
+/// exact normal of the top is +z.
+struct ClosedNeedle : FlatNeedle {
+  ClosedNeedle() {
+    const auto apex = mesh.add_vertex({0, 0, -1});
+    mesh.add_face(apex, n, ring[0]);
+    mesh.add_face(apex, ring[1], n);
+    for (int k = 1; k < 6; ++k) mesh.add_face(apex, ring[(k + 1) % 6], ring[k]);
+  }
+};
+
+/// +z on the top, the cone's own outward normal below.
+const ExactNormal kConeNormal = [](const voronoi::Vec3& c, voronoi::Vec3& n) {
+  n = c.z() > -1e-12 ? voronoi::Vec3(0, 0, 1) : voronoi::Vec3(c.x(), c.y(), -0.5).normalized();
+  return true;
+};
+
+TEST(CollapseNeedles, ShortEdgeCollapses) {
+  ClosedNeedle s;
+  EXPECT_EQ(collapse_needles(s.mesh, s.feature, kConeNormal, 0.1, kFiveDegrees), 1u);
+  EXPECT_EQ(s.mesh.n_vertices(), 8u);  // 9 - 1
+  // The top is a fan of up-facing triangles without a needle.
+  for (auto f : s.mesh.faces()) {
+    std::vector<TriMesh::Point> p;
+    for (auto v : s.mesh.fv_range(f)) p.push_back(s.mesh.point(v));
+    if (p[0][2] < 0.0 || p[1][2] < 0.0 || p[2][2] < 0.0) continue;
+    EXPECT_GT(OpenMesh::cross(p[1] - p[0], p[2] - p[0])[2], 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const auto u = p[(k + 1) % 3] - p[k], w = p[(k + 2) % 3] - p[k];
+      EXPECT_GT(std::atan2(OpenMesh::cross(u, w).norm(), OpenMesh::dot(u, w)), kFiveDegrees);
+    }
+  }
+}
+
+TEST(CollapseNeedles, LongerThanMaxMoveStays) {
+  ClosedNeedle s;
+  EXPECT_EQ(collapse_needles(s.mesh, s.feature, kConeNormal, 0.005, kFiveDegrees), 0u);
+  EXPECT_EQ(s.mesh.n_vertices(), 9u);
+}
+
+TEST(CollapseNeedles, SharpCreasePointsStay) {
+  ClosedNeedle s;
+  // Corner 0 and N on two different creases: neither may go.
+  s.mesh.property(s.feature, s.ring[0]) = std::uint64_t(1) << 32 | 2;
+  s.mesh.property(s.feature, s.n) = std::uint64_t(3) << 32 | 4;
+  EXPECT_EQ(collapse_needles(s.mesh, s.feature, kConeNormal, 0.1, kFiveDegrees), 0u);
+  EXPECT_EQ(s.mesh.n_vertices(), 9u);
 }
 
 }  // namespace

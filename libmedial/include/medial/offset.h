@@ -98,6 +98,8 @@ struct OffsetStats {
   std::uint32_t simplify_retries = 0;
   /// Edge flips for shape after the simplification (within its deviation; docs/offset.md).
   std::uint64_t shape_flips = 0;
+  /// Needles collapsed before those flips (edges under 0.1 tolerances; docs/offset.md).
+  std::uint64_t needle_collapses = 0;
   double seconds_total = 0.0;
 };
 

@@ -48,6 +48,15 @@ inline constexpr std::uint64_t kLocked = ~std::uint64_t(0);
 using SideNormal = std::function<bool(
     const voronoi::Vec3& c, std::span<const std::uint32_t> candidates, voronoi::Vec3& normal)>;
 
+/// Needles removed by half-edge collapses: for each triangle with an angle under `min_angle`
+/// (radians) whose shortest edge is at most `max_move` long, that edge collapsed (either way)
+/// when the removed vertex is smooth or on the kept one's own sharp crease, and every triangle
+/// left faces within 90 deg of the exact normal at its centroid with no angle smaller than the
+/// needle's. The kept vertex is exact; the surface moves by at most the edge's length.
+/// Garbage-collects. Returns the collapses.
+std::uint64_t collapse_needles(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64_t> feature,
+                               const ExactNormal& exact, double max_move, double min_angle);
+
 /// Delaunay flips for shape (delaunay_flips: each raises its pair's smallest angle), each
 /// only where the edge is not on a sharp crease (its two ends' `feature`s), both new triangles
 /// face within acos(min_cos) of the exact normal at their centroids, and the surface's `error`

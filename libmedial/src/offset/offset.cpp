@@ -643,14 +643,16 @@ OffsetResult offset_prepared(const voronoi::Scene& input, const Prepared& p, dou
       if (!nearest) nearest = std::make_unique<voronoi::NearestQuery>(sites, defects.sign_method);
       return std::abs(nearest->nearest_unsigned(x).distance - R);
     };
+    result.stats.needle_collapses =
+        collapse_needles(mesh, feature, exact_normal, 0.1 * tol_abs, 5.0 * std::acos(-1.0) / 180);
     result.stats.shape_flips =
         flip_for_shape(mesh, feature, exact_normal, error, deviation, min_cos);
-    if (result.stats.shape_flips > 0) {
+    if (result.stats.shape_flips + result.stats.needle_collapses > 0) {
       check = check_mesh(mesh);
       if (!check.valid()) {
         mesh = before;
         check = check_mesh(mesh);
-        result.stats.shape_flips = 0;
+        result.stats.shape_flips = result.stats.needle_collapses = 0;
       }
     }
   }

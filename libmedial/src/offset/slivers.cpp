@@ -100,7 +100,79 @@ bool collapse_unfolds(TriMesh& mesh, TriMesh::HalfedgeHandle h, const ExactNorma
   return true;
 }
 
+double smallest_angle(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b,
+                      const OpenMesh::Vec3d& c) {
+  auto at = [](const OpenMesh::Vec3d& p, const OpenMesh::Vec3d& q, const OpenMesh::Vec3d& r) {
+    const OpenMesh::Vec3d u = q - p, v = r - p;
+    return std::atan2(OpenMesh::cross(u, v).norm(), OpenMesh::dot(u, v));
+  };
+  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
+}
+
 }  // namespace
+
+std::uint64_t collapse_needles(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64_t> feature,
+                               const ExactNormal& exact, double max_move, double min_angle) {
+  mesh.request_vertex_status();
+  mesh.request_edge_status();
+  mesh.request_halfedge_status();
+  mesh.request_face_status();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto corners = [&](TriMesh::FaceHandle f) {
+    std::array<OpenMesh::Vec3d, 3> p;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v);
+    return p;
+  };
+  // Collapses h when its from-vertex may go (smooth, or on the to-vertex's own crease) and
+  // every triangle left around the to-vertex faces right with no angle under `floor`.
+  auto try_collapse = [&](TriMesh::HalfedgeHandle h, double floor) {
+    const auto from = mesh.from_vertex_handle(h), to = mesh.to_vertex_handle(h);
+    const std::uint64_t ff = mesh.property(feature, from), ft = mesh.property(feature, to);
+    if (ff != 0 && (ff != ft || ff == kLocked)) return false;
+    if (mesh.is_boundary(from) || !mesh.is_collapse_ok(h)) return false;
+    const auto f0 = mesh.face_handle(h), f1 = mesh.face_handle(mesh.opposite_halfedge_handle(h));
+    for (auto f : mesh.vf_range(from)) {
+      if (f == f0 || f == f1) continue;
+      std::array<OpenMesh::Vec3d, 3> p;
+      int k = 0;
+      for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v == from ? to : v);
+      if (!faces_right(p[0], p[1], p[2], exact, inf) || smallest_angle(p[0], p[1], p[2]) < floor) {
+        return false;
+      }
+    }
+    mesh.collapse(h);
+    return true;
+  };
+  std::uint64_t collapses = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    std::uint64_t now = 0;
+    for (auto f : mesh.faces()) {
+      if (mesh.status(f).deleted()) continue;
+      const auto p = corners(f);
+      const double angle = smallest_angle(p[0], p[1], p[2]);
+      if (!(angle < min_angle)) continue;
+      TriMesh::HalfedgeHandle shortest;
+      double len = inf;
+      for (auto h : mesh.fh_range(f)) {
+        const double l = mesh.calc_edge_length(h);
+        if (l < len) {
+          len = l;
+          shortest = h;
+        }
+      }
+      if (!(len <= max_move)) continue;
+      if (try_collapse(shortest, angle) ||
+          try_collapse(mesh.opposite_halfedge_handle(shortest), angle)) {
+        ++now;
+      }
+    }
+    collapses += now;
+    if (now == 0) break;
+  }
+  if (collapses > 0) mesh.garbage_collection();
+  return collapses;
+}
 
 FoldRepairs unfold(TriMesh& mesh, std::span<const TriMesh::FaceHandle> suspects,
                    const ExactNormal& exact, double max_edge) {
