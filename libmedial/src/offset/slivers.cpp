@@ -78,23 +78,37 @@ bool flip_unfolds(TriMesh& mesh, TriMesh::HalfedgeHandle h, const ExactNormal& e
   return true;
 }
 
+using Corners = std::array<OpenMesh::Vec3d, 3>;
+
+/// Whether `ok` holds for every triangle collapsing h (its from-vertex onto its to-vertex)
+/// would leave around the to-vertex (the from-vertex's faces but the two on h, moved).
+bool all_left(const TriMesh& mesh, TriMesh::HalfedgeHandle h,
+              const std::function<bool(const Corners&)>& ok) {
+  const auto from = mesh.from_vertex_handle(h), to = mesh.to_vertex_handle(h);
+  const auto f0 = mesh.face_handle(h), f1 = mesh.face_handle(mesh.opposite_halfedge_handle(h));
+  for (auto f : mesh.vf_range(from)) {
+    if (f == f0 || f == f1) continue;
+    Corners p;
+    int k = 0;
+    for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v == from ? to : v);
+    if (!ok(p)) return false;
+  }
+  return true;
+}
+
 /// Collapses h (its from-vertex, not on a boundary, onto its to-vertex) when the from-vertex's
 /// edges are at most `max_edge` long and every triangle the collapse leaves around the
 /// to-vertex faces right; true when it did.
 bool collapse_unfolds(TriMesh& mesh, TriMesh::HalfedgeHandle h, const ExactNormal& exact,
                       double max_edge) {
-  const auto from = mesh.from_vertex_handle(h), to = mesh.to_vertex_handle(h);
+  const auto from = mesh.from_vertex_handle(h);
   if (mesh.is_boundary(from) || !mesh.is_collapse_ok(h)) return false;
   for (auto out : mesh.voh_range(from)) {
     if (mesh.calc_edge_length(out) > max_edge) return false;
   }
-  const auto f0 = mesh.face_handle(h), f1 = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-  for (auto f : mesh.vf_range(from)) {
-    if (f == f0 || f == f1) continue;
-    std::array<OpenMesh::Vec3d, 3> p;
-    int k = 0;
-    for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v == from ? to : v);
-    if (!faces_right(p[0], p[1], p[2], exact, max_edge)) return false;
+  if (!all_left(mesh, h,
+                [&](const Corners& p) { return faces_right(p[0], p[1], p[2], exact, max_edge); })) {
+    return false;
   }
   mesh.collapse(h);
   return true;
@@ -131,15 +145,11 @@ std::uint64_t collapse_needles(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64
     const std::uint64_t ff = mesh.property(feature, from), ft = mesh.property(feature, to);
     if (ff != 0 && (ff != ft || ff == kLocked)) return false;
     if (mesh.is_boundary(from) || !mesh.is_collapse_ok(h)) return false;
-    const auto f0 = mesh.face_handle(h), f1 = mesh.face_handle(mesh.opposite_halfedge_handle(h));
-    for (auto f : mesh.vf_range(from)) {
-      if (f == f0 || f == f1) continue;
-      std::array<OpenMesh::Vec3d, 3> p;
-      int k = 0;
-      for (auto v : mesh.fv_range(f)) p[k++] = mesh.point(v == from ? to : v);
-      if (!faces_right(p[0], p[1], p[2], exact, inf) || smallest_angle(p[0], p[1], p[2]) < floor) {
-        return false;
-      }
+    if (!all_left(mesh, h, [&](const Corners& p) {
+          return faces_right(p[0], p[1], p[2], exact, inf) &&
+                 smallest_angle(p[0], p[1], p[2]) >= floor;
+        })) {
+      return false;
     }
     mesh.collapse(h);
     return true;
