@@ -17,10 +17,6 @@ double angle_at(const P& p, const P& q, const P& r) {
   return std::atan2(OpenMesh::cross(u, v).norm(), OpenMesh::dot(u, v));
 }
 
-double smallest_angle(const P& p, const P& q, const P& r) {
-  return std::min({angle_at(p, q, r), angle_at(q, r, p), angle_at(r, p, q)});
-}
-
 /// Distance from x to the plane of (a, b, c); infinite for a degenerate triangle.
 double height(const P& a, const P& b, const P& c, const P& x) {
   const P n = OpenMesh::cross(b - a, c - a);
@@ -30,6 +26,10 @@ double height(const P& a, const P& b, const P& c, const P& x) {
 }
 
 }  // namespace
+
+double smallest_angle(const P& p, const P& q, const P& r) {
+  return std::min({angle_at(p, q, r), angle_at(q, r, p), angle_at(r, p, q)});
+}
 
 bool nearly_flat(const Diamond& d, double share) {
   const double len = (d.a - d.b).norm();

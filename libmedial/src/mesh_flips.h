@@ -24,6 +24,9 @@ struct Diamond {
 std::uint64_t delaunay_flips(TriMesh& mesh, const std::function<bool(const Diamond&)>& accept,
                              int passes = 16);
 
+/// The smallest angle of the triangle p q r (radians).
+double smallest_angle(const TriMesh::Point& p, const TriMesh::Point& q, const TriMesh::Point& r);
+
 /// Each far corner of the diamond within `share` of the edge's length of the other triangle's
 /// plane: a nearly flat diamond.
 bool nearly_flat(const Diamond& d, double share);

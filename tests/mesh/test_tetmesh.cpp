@@ -24,16 +24,22 @@ namespace {
 using voronoi::Vec3;
 using vorotet_mesh::TetMesh;
 
+/// The corners of face f, in its order.
+std::array<Vec3, 3> corners_of(const medial::TriMesh& m, medial::TriMesh::FaceHandle f) {
+  std::array<Vec3, 3> p;
+  int k = 0;
+  for (auto h : m.fv_range(f)) {
+    const auto& q = m.point(h);
+    p[k++] = Vec3(q[0], q[1], q[2]);
+  }
+  return p;
+}
+
 /// The volume a closed oriented triangle mesh encloses (divergence theorem).
 double enclosed_volume(const medial::TriMesh& m) {
   double v = 0.0;
   for (auto f : m.faces()) {
-    std::array<Vec3, 3> p;
-    int k = 0;
-    for (auto h : m.fv_range(f)) {
-      const auto& q = m.point(h);
-      p[k++] = Vec3(q[0], q[1], q[2]);
-    }
+    const std::array<Vec3, 3> p = corners_of(m, f);
     v += p[0].dot(p[1].cross(p[2])) / 6.0;
   }
   return v;
@@ -53,12 +59,7 @@ Corners key(std::array<Vec3, 3> p) {
 std::multiset<Corners> triangles_of(const medial::TriMesh& m) {
   std::multiset<Corners> out;
   for (auto f : m.faces()) {
-    std::array<Vec3, 3> p;
-    int k = 0;
-    for (auto h : m.fv_range(f)) {
-      const auto& q = m.point(h);
-      p[k++] = Vec3(q[0], q[1], q[2]);
-    }
+    const std::array<Vec3, 3> p = corners_of(m, f);
     out.insert(key(p));
   }
   return out;

@@ -11,6 +11,24 @@
 
 namespace medial::detail {
 
+namespace {
+
+/// The cosine between the normal of the triangle a, b, c and the exact normal at its centroid;
+/// -infinity when the triangle has no area or `exact` cannot tell.
+double facing(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenMesh::Vec3d& c,
+              const ExactNormal& exact) {
+  const OpenMesh::Vec3d n = OpenMesh::cross(b - a, c - a);
+  const double len = n.norm();
+  const OpenMesh::Vec3d g = (a + b + c) / 3.0;
+  voronoi::Vec3 e;
+  if (!(len > 0.0) || !exact(voronoi::Vec3(g[0], g[1], g[2]), e)) {
+    return -std::numeric_limits<double>::infinity();
+  }
+  return (n[0] * e.x() + n[1] * e.y() + n[2] * e.z()) / len;
+}
+
+}  // namespace
+
 std::uint64_t flip_for_shape(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64_t> feature,
                              const ExactNormal& exact,
                              const std::function<double(const voronoi::Vec3&)>& error,
@@ -18,10 +36,7 @@ std::uint64_t flip_for_shape(TriMesh& mesh, OpenMesh::VPropHandleT<std::uint64_t
   auto vec = [](const TriMesh::Point& p) { return voronoi::Vec3(p[0], p[1], p[2]); };
   // The new triangle p q r faces within acos(min_cos) of the exact normal at its centroid.
   auto faces_well = [&](const TriMesh::Point& p, const TriMesh::Point& q, const TriMesh::Point& r) {
-    const voronoi::Vec3 n = vec(OpenMesh::cross(q - p, r - p));
-    voronoi::Vec3 e;
-    if (!exact(vec((p + q + r) / 3.0), e)) return false;
-    return n.dot(e) >= min_cos * n.norm();
+    return facing(p, q, r, exact) >= min_cos;
   };
   return delaunay_flips(mesh, [&](const Diamond& d) {
     // Never across a sharp crease: its edges join two of its points.
@@ -51,12 +66,7 @@ bool faces_right(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b, const OpenM
   if ((b - a).norm() > max_edge || (c - b).norm() > max_edge || (a - c).norm() > max_edge) {
     return false;
   }
-  const OpenMesh::Vec3d n = OpenMesh::cross(b - a, c - a);
-  if (!(n.sqrnorm() > 0.0)) return false;
-  const OpenMesh::Vec3d g = (a + b + c) / 3.0;
-  voronoi::Vec3 e;
-  if (!exact(voronoi::Vec3(g[0], g[1], g[2]), e)) return false;
-  return n[0] * e.x() + n[1] * e.y() + n[2] * e.z() > 0.0;
+  return facing(a, b, c, exact) > 0.0;
 }
 
 /// Flips the edge of h when both new triangles face right (so the diamond's edges are at most
@@ -112,15 +122,6 @@ bool collapse_unfolds(TriMesh& mesh, TriMesh::HalfedgeHandle h, const ExactNorma
   }
   mesh.collapse(h);
   return true;
-}
-
-double smallest_angle(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d& b,
-                      const OpenMesh::Vec3d& c) {
-  auto at = [](const OpenMesh::Vec3d& p, const OpenMesh::Vec3d& q, const OpenMesh::Vec3d& r) {
-    const OpenMesh::Vec3d u = q - p, v = r - p;
-    return std::atan2(OpenMesh::cross(u, v).norm(), OpenMesh::dot(u, v));
-  };
-  return std::min({at(a, b, c), at(b, c, a), at(c, a, b)});
 }
 
 }  // namespace
