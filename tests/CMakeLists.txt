@@ -63,9 +63,12 @@ if(TARGET vorotet)
 endif()
 vorotet_test(test_tet_grid LABEL unit SOURCES voronoi/test_tet_grid.cpp LIBS TBB::tbb)
 vorotet_test(test_polygonize LABEL unit SOURCES voronoi/test_polygonize.cpp)
-# The in-cell model is internal to libvoronoi: its test reads the library's private headers.
+# The in-cell model and complex are internal to libvoronoi: their tests read the library's
+# private headers.
 vorotet_test(test_cell_model LABEL unit SOURCES voronoi/test_cell_model.cpp)
 target_include_directories(test_cell_model PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
+vorotet_test(test_cell_complex LABEL unit SOURCES voronoi/test_cell_complex.cpp)
+target_include_directories(test_cell_complex PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
 vorotet_test(test_cell_analysis LABEL unit SOURCES voronoi/test_cell_analysis.cpp)
 target_include_directories(test_cell_analysis PRIVATE ${PROJECT_SOURCE_DIR}/libvoronoi/src)
 vorotet_test(test_equidistant LABEL unit SOURCES medial/test_equidistant.cpp)

@@ -72,6 +72,7 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
       .value("surface_cells", s.surface_cells)
       .value("canonical_cells", s.canonical_cells)
       .value("fallback_cells", s.fallback_cells)
+      .value("complex_cells", s.complex_cells)
       .value("failed_face_solves", s.failed_face_solves)
       .value("failed_cell_solves", s.failed_cell_solves)
       .value("points", surface.points.size())
@@ -131,14 +132,8 @@ void run(VoronoiArgs& a, Global& g) {
   const voronoi::Scene& scene = rr->scene;
   const voronoi::SiteSet sites(scene);
 
-  // The grid voronoi_diagram builds (the same TetGridOptions fields as it sets), for the budget
-  // and the depth it refines to.
-  voronoi::TetGridOptions grid;
-  grid.domain = opt.domain;
-  grid.margin = opt.margin;
-  grid.base_cubes = opt.resolution;
-  grid.max_depth = opt.max_depth;
-  const voronoi::GridLayout layout = voronoi::grid_layout(sites, grid);
+  // The grid voronoi_diagram builds, for the budget and the depth it refines to.
+  const voronoi::GridLayout layout = voronoi::grid_layout(sites, voronoi::grid_options(opt));
   if (!grid_fits(layout, opt.uniform, "voronoi", opt.max_depth, g)) return;
   // Refinement stops at the budget too (an error, never an OOM kill).
   opt.max_cells = static_cast<std::uint64_t>(memory_budget(g) / kBytesPerCell);

@@ -123,24 +123,10 @@ double site_diagonal(const voronoi::SiteSet& sites) {
 
 Eigen::AlignedBox3d grid_domain(const voronoi::SiteSet& sites,
                                 const voronoi::VoronoiOptions& options) {
-  Eigen::AlignedBox3d box = options.domain;
-  if (box.isEmpty()) {
-    for (SiteId v = 0; v < sites.num_vertices(); ++v) box.extend(sites.point(v));
-    if (box.isEmpty()) box.extend(Vec3::Zero());
-    const double L = (box.max() - box.min()).norm();
-    const double pad =
-        std::max(options.margin * L, 1e-9 * (1.0 + box.max().cwiseAbs().maxCoeff()));
-    box.min() -= Vec3::Constant(pad);
-    box.max() += Vec3::Constant(pad);
-  }
-  const Vec3 ext = box.max() - box.min();
-  const double h0 = ext.maxCoeff() / std::max(1, options.resolution);
-  Vec3 hi = box.min();
-  for (int k = 0; k < 3; ++k) {
-    const double cubes = std::max(1.0, std::ceil(ext[k] / h0 - 1e-9));
-    hi[k] = box.min()[k] + h0 * cubes;
-  }
-  return Eigen::AlignedBox3d(box.min(), hi);
+  // The library's own layout: where the grid lies is an input of the checks, not a result.
+  const voronoi::GridLayout g = voronoi::grid_layout(sites, voronoi::grid_options(options));
+  const Vec3 cubes(g.cubes[0], g.cubes[1], g.cubes[2]);
+  return Eigen::AlignedBox3d(g.origin, g.origin + g.h0 * cubes);
 }
 
 DiagramOracle::DiagramOracle(const voronoi::SiteSet& sites, const Eigen::AlignedBox3d& domain,

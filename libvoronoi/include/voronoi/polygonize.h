@@ -214,6 +214,7 @@ struct PolygonizeStats {
   std::uint64_t surface_cells = 0;    ///< leaves with a kept pair among their corner labels
   std::uint64_t canonical_cells = 0;  ///< of those, canonical (exact output)
   std::uint64_t fallback_cells = 0;   ///< of those, polygonized by corner labels at the depth limit
+  std::uint64_t complex_cells = 0;    ///< of the canonical ones, by their in-cell complex (exact)
   std::uint64_t failed_face_solves = 0;  ///< face points estimated (no solution on the face)
   std::uint64_t failed_cell_solves = 0;  ///< cell points estimated
   std::uint64_t triangles = 0;
@@ -266,6 +267,10 @@ struct VoronoiOptions {
   std::uint64_t max_cells = 0;
   PolygonizeOptions polygonize;
 };
+/// The grid voronoi_diagram builds for these options (without its refinement predicate): the
+/// domain, margin, resolution, depth and threads.
+TetGridOptions grid_options(const VoronoiOptions& options);
+
 /// kInvalidArgument naming the first option out of its range (by its field name), else kOk:
 /// resolution >= 1, max_depth in [0, 60], margin >= 0, domain empty or finite with min < max,
 /// threads in [0, 1024], facet_angle_tolerance >= 0, tolerance > 0, tolerances.residual > 0

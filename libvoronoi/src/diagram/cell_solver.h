@@ -35,13 +35,19 @@ double scene_diagonal(const SiteSet& sites);
 struct PointKey {
   std::uint8_t dim = 0;
   std::array<CornerKey, 4> k{};
-  bool operator==(const PointKey& o) const { return dim == o.dim && k == o.k; }
+  /// The generators (ascending) of a point that is not the one its element's corner labels call
+  /// for (diagram/cell_complex.h: one element may hold several); else all kNoSite.
+  std::array<SiteId, 4> g{kNoSite, kNoSite, kNoSite, kNoSite};
+  bool operator==(const PointKey& o) const { return dim == o.dim && k == o.k && g == o.g; }
 };
 struct PointKeyHash {
   std::size_t operator()(const PointKey& p) const {
     std::uint64_t h = 0x9E3779B97F4A7C15ull * (p.dim + 1);
     for (int i = 0; i <= p.dim; ++i) {
       h ^= p.k[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    }
+    if (p.g[0] != kNoSite) {
+      for (SiteId s : p.g) h ^= s + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
     }
     return static_cast<std::size_t>(h);
   }

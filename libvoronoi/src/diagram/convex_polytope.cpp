@@ -62,18 +62,22 @@ void ConvexPolytope::range(const Halfspace& h, double& lo, double& hi) const {
   }
 }
 
+void plane_basis(const Vec3& n, Vec3& u, Vec3& v) {
+  int axis = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(n[k]) < std::abs(n[axis])) axis = k;
+  }
+  u = n.cross(Vec3::Unit(axis)).normalized();
+  v = n.normalized().cross(u);
+}
+
 Polygon3 order_on_plane(std::vector<Vec3> points, const Vec3& n, double eps) {
   if (points.size() < 3) return {};
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : points) centre += p;
   centre /= static_cast<double>(points.size());
-  // A basis of the plane: u along the normal's smallest component's axis crossed with n.
-  int axis = 0;
-  for (int k = 1; k < 3; ++k) {
-    if (std::abs(n[k]) < std::abs(n[axis])) axis = k;
-  }
-  const Vec3 u = n.cross(Vec3::Unit(axis)).normalized();
-  const Vec3 v = n.normalized().cross(u);
+  Vec3 u, v;
+  plane_basis(n, u, v);
   std::vector<std::pair<double, Vec3>> by_angle;
   by_angle.reserve(points.size());
   for (const Vec3& p : points) {

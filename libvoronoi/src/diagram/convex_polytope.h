@@ -48,6 +48,10 @@ class ConvexPolytope {
   std::vector<Polygon3> faces_;
 };
 
+/// An orthonormal basis (u, v) of the plane with normal n, u x v along n: u is n crossed with
+/// the axis of n's smallest component.
+void plane_basis(const Vec3& n, Vec3& u, Vec3& v);
+
 /// Orders points lying on one plane (normal n) around their centroid, dropping points within
 /// eps of the previous one: the convex polygon they span when they are its vertices.
 Polygon3 order_on_plane(std::vector<Vec3> points, const Vec3& n, double eps);

@@ -13,6 +13,7 @@
 #include <tbb/parallel_for.h>
 
 #include "diagram/cell_analysis.h"
+#include "diagram/cell_complex.h"
 #include "diagram/planar_sheets.h"
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
@@ -24,6 +25,7 @@ namespace voronoi {
 namespace {
 
 using diagram::CellAnalysis;
+using diagram::CellComplex;
 using diagram::CellPoint;
 using diagram::CellStatus;
 using diagram::ElementCache;
@@ -44,6 +46,7 @@ struct BlockOutput {
   std::vector<VoronoiSurface::Segment> segments;
   std::vector<VoronoiSurface::Vertex> vertices;
   std::uint64_t surface = 0, canonical = 0, fallback = 0, failed_faces = 0, failed_cells = 0;
+  std::uint64_t complex = 0;  // of the canonical ones, polygonized by their in-cell complex
 };
 
 // The medial filter's inside test, sheet component by sheet component. A true sheet never
@@ -93,6 +96,137 @@ void keep_inside_sheets(VoronoiSurface& s, const PairFilter& filter, double tol)
   diagram::drop_unused_points(s);
 }
 
+// A leaf whose corner labels fail it (not canonical, or a kept pair hidden from its corners):
+// refined, or at the depth limit polygonized from its in-cell complex or as a fallback.
+bool corners_fail(const CellAnalysis& cell, CellStatus status) {
+  if (status == CellStatus::kNotCanonical) return true;
+  // No kept pair among the corner labels: a hidden one fails, unless one label is all the cell
+  // holds (extras_dominated needs the points of two or more).
+  return status == CellStatus::kNoSurface && !cell.corners_complete() &&
+         !(cell.distinct() == 1 && cell.extras_dominated());
+}
+
+// A leaf the corner labels fail whose in-cell complex was accepted (or finds no kept sheet).
+struct Candidate {
+  std::uint32_t leaf = 0;  // index into grid.leaves()
+  unsigned char incompatible = 0;
+  std::array<std::array<CornerKey, 3>, 4> faces{};
+};
+
+// Which candidates polygonize by their complex: all, except one with a face where its complex
+// differs from what its corner labels call for that no other such candidate shares (a corner-
+// label neighbour would crack along it). Dropping one can drop a neighbour in turn, so the rule
+// runs to its fixpoint (the largest set that satisfies it, whatever the order).
+std::vector<char> usable_complexes(const std::vector<Candidate>& cands) {
+  struct FaceHash {
+    std::size_t operator()(const std::array<CornerKey, 3>& k) const {
+      std::uint64_t h = 0x9E3779B97F4A7C15ull;
+      for (CornerKey c : k) h ^= c + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      return static_cast<std::size_t>(h);
+    }
+  };
+  std::vector<char> usable(cands.size(), 1);
+  std::unordered_map<std::array<CornerKey, 3>, int, FaceHash> on_face;
+  for (const Candidate& c : cands) {
+    for (const auto& f : c.faces) ++on_face[f];
+  }
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < cands.size(); ++i) {
+      const Candidate& c = cands[i];
+      if (!usable[i] || c.incompatible == 0) continue;
+      bool ok = true;
+      for (int f = 0; f < 4 && ok; ++f) {
+        if ((c.incompatible >> f & 1u) && on_face[c.faces[f]] < 2) ok = false;
+      }
+      if (ok) continue;
+      usable[i] = 0;
+      for (const auto& f : c.faces) --on_face[f];
+      changed = true;
+    }
+  }
+  return usable;
+}
+
+// A leaf polygonized by its corner labels into its block.
+template <typename Add>
+void emit_cell(const CellAnalysis& cell, CellStatus status, int failed_faces, int failed_cells,
+               const PairFilter& filter, Add& add, std::vector<LocalTriangle>& tris,
+               BlockOutput& out) {
+  ++out.surface;
+  const bool fallback = status != CellStatus::kCanonical;
+  if (fallback) {
+    ++out.fallback;
+  } else {
+    ++out.canonical;
+  }
+  out.failed_faces += failed_faces;
+  out.failed_cells += failed_cells;
+  tris.clear();
+  cell.triangles(tris);
+  for (const LocalTriangle& t : tris) {
+    VoronoiSurface::Triangle T;
+    for (int k = 0; k < 3; ++k) T.v[k] = add(cell.point(t.v[k]));
+    T.a = t.a;
+    T.b = t.b;
+    T.fallback = fallback || !cell.point(t.v[0]).exact || !cell.point(t.v[1]).exact ||
+                 !cell.point(t.v[2]).exact;
+    out.triangles.push_back(T);
+  }
+  cell.segments([&](int x, int y, const std::array<SiteId, 3>& g) {
+    if (!cell.keeps_any_of(g)) return;
+    if (filter.kind() == VoronoiFilter::kMedial &&
+        !filter.inside(0.5 * (cell.point(x).position + cell.point(y).position))) {
+      return;
+    }
+    VoronoiSurface::Segment s;
+    s.v = {add(cell.point(x)), add(cell.point(y))};
+    s.sites = g;
+    s.fallback = fallback || !cell.point(x).exact || !cell.point(y).exact;
+    out.segments.push_back(s);
+  });
+  if (cell.distinct() == 4) {
+    const auto g = cell.all_labels_sorted();
+    const CellPoint& p = cell.point(CellAnalysis::kCellIndex);
+    bool kept = false;
+    for (int x = 0; x < 4; ++x) {
+      for (int y = x + 1; y < 4; ++y) kept = kept || filter.keep(g[x], g[y]);
+    }
+    if (kept && filter.inside(p.position)) {
+      out.vertices.push_back({add(p), g, fallback || !p.exact});
+    }
+  }
+}
+
+// A leaf's in-cell complex into its block: the same records a canonical cell gives.
+template <typename Add>
+void emit_complex(const CellComplex& complex, const PairFilter& filter, Add& add,
+                  BlockOutput& out) {
+  ++out.surface;
+  ++out.canonical;
+  ++out.complex;
+  const auto& pts = complex.points();
+  for (const LocalTriangle& t : complex.triangles()) {
+    VoronoiSurface::Triangle T;
+    for (int k = 0; k < 3; ++k) T.v[k] = add(pts[t.v[k]]);
+    T.a = t.a;
+    T.b = t.b;
+    out.triangles.push_back(T);
+  }
+  const bool medial = filter.kind() == VoronoiFilter::kMedial;
+  for (const CellComplex::Segment& s : complex.segments()) {
+    if (medial && !filter.inside(0.5 * (pts[s.a].position + pts[s.b].position))) continue;
+    VoronoiSurface::Segment seg;
+    seg.v = {add(pts[s.a]), add(pts[s.b])};
+    seg.sites = s.sites;
+    out.segments.push_back(seg);
+  }
+  for (const CellComplex::Vertex& v : complex.vertices()) {
+    if (medial && !filter.inside(pts[v.v].position)) continue;
+    out.vertices.push_back({add(pts[v.v]), v.sites, false});
+  }
+}
+
 }  // namespace
 
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
@@ -106,15 +240,17 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
     if (!filter.cell_may_hold(v)) return false;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
     CellAnalysis cell(solver, filter, v.corners, v.labels);
-    if (!cell.extras_may_be_dominated()) return true;
-    const CellStatus status = cell.solve();
-    if (status == CellStatus::kNotCanonical) return true;
-    if (status == CellStatus::kNoSurface) {
-      // No kept pair among the corner labels: a hidden one refines, unless one label is all
-      // the cell holds (extras_dominated needs the points of two or more).
-      return !cell.corners_complete() && !(cell.distinct() == 1 && cell.extras_dominated());
+    if (cell.extras_may_be_dominated()) {
+      const CellStatus status = cell.solve();
+      if (!corners_fail(cell, status)) {
+        return status == CellStatus::kCanonical && cell.sheet_deviation() > sheet_tol;
+      }
     }
-    return cell.sheet_deviation() > sheet_tol;
+    // The corner labels fail the cell: its in-cell complex, when accepted, is exact (its
+    // sheets are planes) and nothing is left to refine for.
+    const CellComplex complex(filter, v.corners, v.labels, abs_tol);
+    return complex.status() != CellComplex::Status::kAccepted &&
+           complex.status() != CellComplex::Status::kNoSurface;
   };
 }
 
@@ -128,18 +264,27 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   const auto leaves = grid.leaves();
   constexpr std::size_t kBlock = 512;
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
+  // Blocks of leaves, then blocks of the candidates for the complex (deferred until their
+  // neighbours are known): both in leaf order, so the welded numbering is the grid's.
   std::vector<BlockOutput> blocks(nblocks);
-
+  std::vector<std::vector<Candidate>> block_cands(nblocks);
+  auto block_add = [](BlockOutput& out,
+                      std::unordered_map<PointKey, std::uint32_t, PointKeyHash>& local) {
+    return [&out, &local](const CellPoint& p) {
+      auto [it, inserted] = local.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
+      if (inserted) {
+        out.points.push_back(p);
+      } else if (p.exact && !out.points[it->second].exact) {
+        out.points[it->second] = p;  // a neighbour's estimate of a point this cell solved
+      }
+      return it->second;
+    };
+  };
   auto work = [&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
       BlockOutput& out = blocks[bi];
       std::unordered_map<PointKey, std::uint32_t, PointKeyHash> local;
-      auto add = [&](const CellPoint& p) {
-        auto [it, inserted] =
-            local.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
-        if (inserted) out.points.push_back(p);
-        return it->second;
-      };
+      auto add = block_add(out, local);
       std::vector<LocalTriangle> tris;
       ElementCache cache;
       const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
@@ -148,54 +293,54 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
         CellAnalysis cell(solver, filter, v.corners, v.labels, &cache);
         int ff = 0, fc = 0;
         const CellStatus status = cell.solve(&ff, &fc);
+        if (corners_fail(cell, status)) {
+          const CellComplex complex(filter, v.corners, v.labels, solver.tol());
+          if (complex.status() == CellComplex::Status::kAccepted ||
+              complex.status() == CellComplex::Status::kNoSurface) {
+            Candidate c;
+            c.leaf = static_cast<std::uint32_t>(li);
+            c.incompatible = static_cast<unsigned char>(complex.incompatible_faces());
+            for (int f = 0; f < 4; ++f) c.faces[f] = complex.face_key(f);
+            block_cands[bi].push_back(c);
+            continue;
+          }
+        }
         if (status == CellStatus::kNoSurface) continue;
-        ++out.surface;
-        const bool fallback = status != CellStatus::kCanonical;
-        if (fallback) {
-          ++out.fallback;
-        } else {
-          ++out.canonical;
-        }
-        out.failed_faces += ff;
-        out.failed_cells += fc;
-        tris.clear();
-        cell.triangles(tris);
-        for (const LocalTriangle& t : tris) {
-          VoronoiSurface::Triangle T;
-          for (int k = 0; k < 3; ++k) T.v[k] = add(cell.point(t.v[k]));
-          T.a = t.a;
-          T.b = t.b;
-          T.fallback = fallback || !cell.point(t.v[0]).exact || !cell.point(t.v[1]).exact ||
-                       !cell.point(t.v[2]).exact;
-          out.triangles.push_back(T);
-        }
-        cell.segments([&](int x, int y, const std::array<SiteId, 3>& g) {
-          if (!cell.keeps_any_of(g)) return;
-          if (filter.kind() == VoronoiFilter::kMedial &&
-              !filter.inside(0.5 * (cell.point(x).position + cell.point(y).position))) {
-            return;
-          }
-          VoronoiSurface::Segment s;
-          s.v = {add(cell.point(x)), add(cell.point(y))};
-          s.sites = g;
-          s.fallback = fallback || !cell.point(x).exact || !cell.point(y).exact;
-          out.segments.push_back(s);
-        });
-        if (cell.distinct() == 4) {
-          const auto g = cell.all_labels_sorted();
-          const CellPoint& p = cell.point(CellAnalysis::kCellIndex);
-          bool kept = false;
-          for (int x = 0; x < 4; ++x) {
-            for (int y = x + 1; y < 4; ++y) kept = kept || filter.keep(g[x], g[y]);
-          }
-          if (kept && filter.inside(p.position)) {
-            out.vertices.push_back({add(p), g, fallback || !p.exact});
-          }
-        }
+        emit_cell(cell, status, ff, fc, filter, add, tris, out);
       }
     });
   };
   run_with_threads(options.threads, work);
+  std::vector<Candidate> cands;
+  for (auto& bc : block_cands) cands.insert(cands.end(), bc.begin(), bc.end());
+  const std::vector<char> usable = usable_complexes(cands);
+  const std::size_t ncblocks = (cands.size() + kBlock - 1) / kBlock;
+  blocks.resize(nblocks + ncblocks);
+  auto deferred = [&] {
+    tbb::parallel_for(std::size_t(0), ncblocks, [&](std::size_t bi) {
+      BlockOutput& out = blocks[nblocks + bi];
+      std::unordered_map<PointKey, std::uint32_t, PointKeyHash> local;
+      auto add = block_add(out, local);
+      std::vector<LocalTriangle> tris;
+      const std::size_t end = std::min(cands.size(), (bi + 1) * kBlock);
+      for (std::size_t ci = bi * kBlock; ci < end; ++ci) {
+        const CellView v = grid.view(leaves[cands[ci].leaf]);
+        if (usable[ci]) {
+          const CellComplex complex(filter, v.corners, v.labels, solver.tol());
+          if (complex.status() == CellComplex::Status::kAccepted) {
+            emit_complex(complex, filter, add, out);
+          }
+          continue;
+        }
+        CellAnalysis cell(solver, filter, v.corners, v.labels);
+        int ff = 0, fc = 0;
+        const CellStatus status = cell.solve(&ff, &fc);
+        if (status != CellStatus::kNoSurface)
+          emit_cell(cell, status, ff, fc, filter, add, tris, out);
+      }
+    });
+  };
+  run_with_threads(options.threads, deferred);
 
   // Weld blocks in leaf order by global keys: the numbering depends only on the grid.
   VoronoiSurface surface;
@@ -208,7 +353,11 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
       const CellPoint& p = b.points[i];
       auto [it, inserted] =
           global.try_emplace(p.key, static_cast<std::uint32_t>(surface.points.size()));
-      if (inserted) surface.points.push_back({p.position, p.distance, p.origin, p.exact});
+      if (inserted) {
+        surface.points.push_back({p.position, p.distance, p.origin, p.exact});
+      } else if (p.exact && !surface.points[it->second].exact) {
+        surface.points[it->second] = {p.position, p.distance, p.origin, p.exact};
+      }
       remap[i] = it->second;
     }
     for (VoronoiSurface::Triangle t : b.triangles) {
@@ -225,6 +374,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
     }
     st.surface_cells += b.surface;
     st.canonical_cells += b.canonical;
+    st.complex_cells += b.complex;
     st.fallback_cells += b.fallback;
     st.failed_face_solves += b.failed_faces;
     st.failed_cell_solves += b.failed_cells;
@@ -258,12 +408,7 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
     failed.error = std::move(e);
     return failed;
   }
-  TetGridOptions g;
-  g.domain = options.domain;
-  g.margin = options.margin;
-  g.base_cubes = std::max(1, options.resolution);
-  g.max_depth = options.max_depth;
-  g.threads = options.polygonize.threads;
+  TetGridOptions g = grid_options(options);
   // What the options ask the memory to hold: the root tetrahedra, 6 per base cube, times the
   // 2^max_depth leaves per root of a uniform grid.
   const GridLayout layout = grid_layout(sites, g);
@@ -308,6 +453,16 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
 }
 
 }  // namespace
+
+TetGridOptions grid_options(const VoronoiOptions& options) {
+  TetGridOptions g;
+  g.domain = options.domain;
+  g.margin = options.margin;
+  g.base_cubes = std::max(1, options.resolution);
+  g.max_depth = options.max_depth;
+  g.threads = options.polygonize.threads;
+  return g;
+}
 
 Error check_options(const VoronoiOptions& o) {
   auto bad = [](std::string message) {
