@@ -89,7 +89,7 @@ py::dict offset_stats(const medial::OffsetResult& r, const medial::OffsetOptions
 }
 
 py::object offset_job(ReadResult rr, double distance, bool relative, bool is_shell,
-                      medial::OffsetOptions opt) {
+                      medial::OffsetOptions opt, bool outward = false) {
   check(medial::check_options(opt));
   const voronoi::Scene& scene = rr.scene;
   const double length = relative ? distance * scene.diagonal() : distance;
@@ -97,7 +97,9 @@ py::object offset_job(ReadResult rr, double distance, bool relative, bool is_she
   {
     py::gil_scoped_release release;
     opt.progress = interruptible();  // Ctrl-C in Python stops the offset (KeyboardInterrupt)
-    r = is_shell ? medial::shell(scene, length, opt) : medial::offset(scene, length, opt);
+    r = is_shell ? medial::shell(scene, length, opt,
+                                 outward ? medial::ShellSide::kOutward : medial::ShellSide::kInward)
+                 : medial::offset(scene, length, opt);
   }
   rethrow_interrupt(r.error);
   check_job(r.error, scene);
@@ -110,12 +112,11 @@ py::object offset_job(ReadResult rr, double distance, bool relative, bool is_she
   return py::make_tuple(mesh[0], mesh[1], offset_stats(r, opt, scene, length, is_shell));
 }
 
-// offset (kShell false) or shell: the options as keyword arguments, by OffsetOptions' fields.
-template <bool kShell>
-py::object offset_or_shell(ReadResult rr, double length, bool relative, double tolerance,
-                           int resolution, int max_depth, int threads, bool merge_overlapping,
-                           bool simplify, double simplify_share, double feature_angle,
-                           double simplify_angle, double facet_angle_tolerance) {
+// The options of offset and shell as keyword arguments, by OffsetOptions' fields.
+medial::OffsetOptions offset_options(double tolerance, int resolution, int max_depth, int threads,
+                                     bool merge_overlapping, bool simplify, double simplify_share,
+                                     double feature_angle, double simplify_angle,
+                                     double facet_angle_tolerance) {
   medial::OffsetOptions o;
   o.tolerance = tolerance;
   o.resolution = resolution;
@@ -127,7 +128,28 @@ py::object offset_or_shell(ReadResult rr, double length, bool relative, double t
   o.feature_angle = feature_angle;
   o.simplify_angle = simplify_angle;
   o.facet_angle_tolerance = facet_angle_tolerance;
-  return offset_job(std::move(rr), length, relative, kShell, o);
+  return o;
+}
+
+py::object offset_fn(ReadResult rr, double distance, bool relative, double tolerance,
+                     int resolution, int max_depth, int threads, bool merge_overlapping,
+                     bool simplify, double simplify_share, double feature_angle,
+                     double simplify_angle, double facet_angle_tolerance) {
+  return offset_job(
+      std::move(rr), distance, relative, false,
+      offset_options(tolerance, resolution, max_depth, threads, merge_overlapping, simplify,
+                     simplify_share, feature_angle, simplify_angle, facet_angle_tolerance));
+}
+
+py::object shell_fn(ReadResult rr, double thickness, bool relative, double tolerance,
+                    int resolution, int max_depth, int threads, bool merge_overlapping,
+                    bool simplify, double simplify_share, double feature_angle,
+                    double simplify_angle, double facet_angle_tolerance, bool outward) {
+  return offset_job(
+      std::move(rr), thickness, relative, true,
+      offset_options(tolerance, resolution, max_depth, threads, merge_overlapping, simplify,
+                     simplify_share, feature_angle, simplify_angle, facet_angle_tolerance),
+      outward);
 }
 
 // The options of voronoi and equidistant as keyword arguments, checked.
@@ -295,19 +317,19 @@ py::object convex_medial_axis(ReadResult rr) {
 
 void bind_jobs(py::module_& m) {
   const medial::OffsetOptions o;
-  auto offset_kwargs = [&](auto... leading) {
+  auto offset_kwargs = [&](auto leading, auto... trailing) {
     return std::make_tuple(
-        leading..., py::kw_only(), py::arg("relative") = false, py::arg("tolerance") = o.tolerance,
+        leading, py::kw_only(), py::arg("relative") = false, py::arg("tolerance") = o.tolerance,
         py::arg("resolution") = o.resolution, py::arg("max_depth") = o.max_depth,
         py::arg("threads") = o.threads, py::arg("merge_overlapping") = o.merge_overlapping,
         py::arg("simplify") = o.simplify, py::arg("simplify_share") = o.simplify_share,
         py::arg("feature_angle") = o.feature_angle, py::arg("simplify_angle") = o.simplify_angle,
-        py::arg("facet_angle_tolerance") = o.facet_angle_tolerance);
+        py::arg("facet_angle_tolerance") = o.facet_angle_tolerance, trailing...);
   };
   std::apply(
       [&](const auto&... args) {
         def_over_meshes(
-            m, "offset", &offset_or_shell<false>,
+            m, "offset", &offset_fn,
             "Offset surface at signed `distance` (scene units; with relative=True a fraction of\n"
             "the bbox diagonal L, so 0.02 is `vorotet offset --distance 2%`): outward (> 0) or\n"
             "inward (< 0) for closed solids, the tube of radius |distance| around open\n"
@@ -320,13 +342,14 @@ void bind_jobs(py::module_& m) {
   std::apply(
       [&](const auto&... args) {
         def_over_meshes(
-            m, "shell", &offset_or_shell<true>,
+            m, "shell", &shell_fn,
             "Hollow shell of a closed solid: its surface and its inward offset at `thickness`\n"
             "(> 0; relative=True: a fraction of L), as one closed mesh (V, F, stats), as\n"
-            "`vorotet shell`. Options as for offset.",
+            "`vorotet shell`; outward=True: the solid between the surface and its outward\n"
+            "offset (`vorotet shell --outward`). Options as for offset.",
             args...);
       },
-      offset_kwargs(py::arg("thickness")));
+      offset_kwargs(py::arg("thickness"), py::arg("outward") = false));
   const voronoi::VoronoiOptions v;
   // The grid options voronoi and equidistant share, after their own leading keywords.
   auto voronoi_kwargs = [&](auto... leading) {

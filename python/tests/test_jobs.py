@@ -73,6 +73,27 @@ def test_shell_of_a_cube(cli, tmp_path):
     assert signed_volume(W, G) == pytest.approx(8.0 - 1.5**3, rel=1e-12)
 
 
+def test_outward_shell_of_a_cube(cli, tmp_path):
+    V, F = cube(-1.0, 1.0)
+    write_off(tmp_path / "cube.off", V, F)
+    cli("shell", tmp_path / "cube.off", "--thickness", 0.25, "--outward", "-o",
+        tmp_path / "s.ply")
+    V0, F0, _ = mesh_ply(tmp_path / "s.ply")
+    W, G, s = vorotet.shell(V, F, 0.25, outward=True)
+    assert np.array_equal(W, V0) and np.array_equal(G, F0)
+    assert_closed_oriented(G)
+    # Between the cube and its outward offset: the rounded box (faces pushed out by r, quarter
+    # cylinders along the 12 edges, eighth balls at the corners) minus the cube. The rounded
+    # parts are chords of the exact offset (its vertices are on it, it is convex), each within
+    # the default tolerance (1e-3 L) of it: the volume is below the exact one by at most that
+    # times their area.
+    r = 0.25
+    exact = 6 * 4.0 * r + 12 * 2.0 * (np.pi * r * r / 4) + 4.0 / 3.0 * np.pi * r**3
+    curved = 12 * 2.0 * (np.pi * r / 2) + 4.0 * np.pi * r * r
+    tol = 1e-3 * np.linalg.norm(V.max(axis=0) - V.min(axis=0))
+    assert exact - tol * curved <= signed_volume(W, G) < exact
+
+
 def test_several_objects_offset_as_the_cli_offsets_several_files(cli, tmp_path):
     A, FA = cube()
     B = A + [2.0, 0.5, 0.0]
