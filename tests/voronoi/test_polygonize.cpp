@@ -633,6 +633,11 @@ TEST(Polygonize, DeterministicBytes) {
     EXPECT_TRUE(r.edges_equal) << r.edge_bytes_1 << " vs " << r.edge_bytes_2;
     EXPECT_GT(r.sheet_bytes_1, 200u);
   }
+  // The box medial case has leaves polygonized by their in-cell complex (deferred in the
+  // extraction), so the comparison covers them.
+  const Diagram d(vorotet_shapes::subdivided_box(Vec3(0, 0, 0), Vec3(1, 1.3, 0.8), 2),
+                  opts(VoronoiFilter::kMedial, 8, 6));
+  EXPECT_GT(d.stats.complex_cells, 0u);
 }
 
 // The PLY soups carry the pairs: face properties site_a/site_b match the triangles.
