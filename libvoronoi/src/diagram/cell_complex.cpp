@@ -329,23 +329,6 @@ void CellComplex::split(const ConvexPolytope& piece, const std::vector<int>& can
   std::vector<std::pair<int, int>> cut;     // (domain, crossing wall)
   for (int di : candidates) {
     const Domain& d = domains_[di];
-    bool meets = false;
-    for (const auto& walls : d.faces) {
-      bool out = false;
-      for (const Halfspace& w : walls) {
-        double lo, hi;
-        piece.range(w, lo, hi);
-        if (hi <= eps_) {
-          out = true;
-          break;
-        }
-      }
-      if (!out) {
-        meets = true;
-        break;
-      }
-    }
-    if (!meets) continue;
     int crossing = -1;
     for (std::size_t k = 0; k < d.walls.size() && crossing < 0; ++k) {
       double lo, hi;
@@ -353,9 +336,28 @@ void CellComplex::split(const ConvexPolytope& piece, const std::vector<int>& can
       if (lo < -eps_ && hi > eps_) crossing = static_cast<int>(k);
     }
     if (crossing >= 0) {
-      cut.emplace_back(di, crossing);
+      // Split by the wall only if one of the facet's prisms may meet the piece at all (no
+      // single wall of it keeps the piece off).
+      bool meets = false;
+      for (const auto& walls : d.faces) {
+        bool out = false;
+        for (const Halfspace& w : walls) {
+          double lo, hi;
+          piece.range(w, lo, hi);
+          if (hi <= eps_) {
+            out = true;
+            break;
+          }
+        }
+        if (!out) {
+          meets = true;
+          break;
+        }
+      }
+      if (meets) cut.emplace_back(di, crossing);
       continue;
     }
+    // No wall crosses: the piece is inside the facet's prisms or outside all of them.
     const int carrier = d.carrier[d.plane.at(centre) >= 0.0 ? 0 : 1];
     if (carrier < 0) continue;
     for (const auto& walls : d.faces) {
