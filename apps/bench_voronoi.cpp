@@ -205,6 +205,7 @@ int run_child(const Options& o) {
              {"surface_cells", std::to_string(stats.surface_cells)},
              {"canonical_cells", std::to_string(stats.canonical_cells)},
              {"fallback_cells", std::to_string(stats.fallback_cells)},
+             {"complex_cells", std::to_string(stats.complex_cells)},
              {"failed_face_solves", std::to_string(stats.failed_face_solves)},
              {"failed_cell_solves", std::to_string(stats.failed_cell_solves)},
              {"triangles", std::to_string(stats.triangles)},
