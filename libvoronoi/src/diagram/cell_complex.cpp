@@ -36,15 +36,29 @@ Halfspace minus(const Halfspace& a, const Halfspace& b) { return {a.n - b.n, a.c
 CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner*, 4>& corners,
                          std::span<const SiteId> labels, double tol)
     : filter_(filter), tol_(tol) {
+  // The cheap refusals first (most leaves the corner labels fail are refused here): an edge or
+  // vertex nearest at a corner owns part of T (not affine), and more than kMaxFacets facets.
+  const Carriers& carriers = filter.carriers();
+  for (const Corner* c : corners) {
+    if (!filter.flat(c->site) && filter.sites().kind(c->site) != SiteKind::kFace) return;
+  }
+  {
+    std::array<SiteId, kMaxFacets> seen{};
+    int n = 0;
+    for (SiteId s : labels) {
+      if (filter.flat(s) || filter.sites().kind(s) != SiteKind::kFace) continue;
+      const SiteId r = carriers.representative(s);
+      if (std::find(seen.begin(), seen.begin() + n, r) != seen.begin() + n) continue;
+      if (n == kMaxFacets) return;
+      seen[n++] = r;
+    }
+  }
   std::array<int, 4> order{0, 1, 2, 3};
   std::sort(order.begin(), order.end(),
             [&](int a, int b) { return corners[a]->key < corners[b]->key; });
-  const Carriers& carriers = filter.carriers();
   for (int i = 0; i < 4; ++i) {
     c_[i] = corners[order[i]];
     lab_[i] = carriers.representative(c_[i]->site);
-    // An edge or vertex nearest at a corner owns part of T: not affine.
-    if (!filter.flat(c_[i]->site) && filter.sites().kind(c_[i]->site) != SiteKind::kFace) return;
   }
   origin_ = c_[0]->position;
   for (int i = 0; i < 4; ++i) p_[i] = c_[i]->position - origin_;
@@ -66,11 +80,6 @@ CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner
     }
   }
   std::sort(faces.begin(), faces.end());
-  std::size_t facets = 0;
-  for (std::size_t i = 0; i < faces.size(); ++i) {
-    facets += i == 0 || faces[i].first != faces[i - 1].first;
-  }
-  if (facets > static_cast<std::size_t>(kMaxFacets)) return;
   // Cheap tests first: a corner inside a domain meets it, one plane with every corner outside
   // misses it; the others are clipped after, when no label met T on the cheap test.
   std::vector<SiteId> undecided;
