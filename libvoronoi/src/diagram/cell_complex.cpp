@@ -104,8 +104,9 @@ CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner
       while (k < n && domain[k].at(p_[i]) >= -slack) ++k;
       if (k == n) return;  // kNotExact
     }
-    // Many undecided edges and vertices: one of them nearly always meets T (measured on
-    // fandisk: 98% past 8), and clipping them all costs more than the complex saves.
+    // Many undecided edges and vertices: one of them nearly always meets T (on fandisk, 98% of
+    // the leaves with more than 8 had one), and clipping them costs more than the complex saves
+    // (kMaxUndecided is where the CAD parts' time and fallback balanced).
     if (undecided.size() == static_cast<std::size_t>(kMaxUndecided)) return;
     undecided.push_back(s);
   }
