@@ -207,10 +207,7 @@ unsigned CellComplex::compare_faces() const {
     }
     if (A != B && A != C && B != C &&
         (filter_.keep(A, B) || filter_.keep(A, C) || filter_.keep(B, C))) {
-      PointKey k;
-      k.dim = 2;
-      k.k = {c_[fc[0]]->key, c_[fc[1]]->key, c_[fc[2]]->key, 0};
-      expected.push_back(k);
+      expected.push_back(face_key(f));
     }
     std::size_t found = 0;
     bool same = true;

@@ -66,9 +66,12 @@ class CellComplex {
   /// meet face f other than a corner-label cell would have them (a region crossing it with no
   /// corner on it): a neighbour across it must then use its complex too, or the sheets crack.
   unsigned incompatible_faces() const { return incompatible_; }
-  /// The ascending corner keys of face f.
-  std::array<CornerKey, 3> face_key(int f) const {
-    return {c_[kFaces[f][0]]->key, c_[kFaces[f][1]]->key, c_[kFaces[f][2]]->key};
+  /// The element key of face f (its ascending corner keys), as a face point's plain key.
+  PointKey face_key(int f) const {
+    PointKey k;
+    k.dim = 2;
+    k.k = {c_[kFaces[f][0]]->key, c_[kFaces[f][1]]->key, c_[kFaces[f][2]]->key, 0};
+    return k;
   }
 
  private:

@@ -110,7 +110,7 @@ bool corners_fail(const CellAnalysis& cell, CellStatus status) {
 struct Candidate {
   std::uint32_t leaf = 0;  // index into grid.leaves()
   unsigned char incompatible = 0;
-  std::array<std::array<CornerKey, 3>, 4> faces{};
+  std::array<PointKey, 4> faces{};  // the faces' element keys (CellComplex::face_key)
 };
 
 // Which candidates polygonize by their complex: all, except one with a face where its complex
@@ -118,15 +118,8 @@ struct Candidate {
 // label neighbour would crack along it). Dropping one can drop a neighbour in turn, so the rule
 // runs to its fixpoint (the largest set that satisfies it, whatever the order).
 std::vector<char> usable_complexes(const std::vector<Candidate>& cands) {
-  struct FaceHash {
-    std::size_t operator()(const std::array<CornerKey, 3>& k) const {
-      std::uint64_t h = 0x9E3779B97F4A7C15ull;
-      for (CornerKey c : k) h ^= c + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      return static_cast<std::size_t>(h);
-    }
-  };
   std::vector<char> usable(cands.size(), 1);
-  std::unordered_map<std::array<CornerKey, 3>, int, FaceHash> on_face;
+  std::unordered_map<PointKey, int, PointKeyHash> on_face;
   for (const Candidate& c : cands) {
     for (const auto& f : c.faces) ++on_face[f];
   }
