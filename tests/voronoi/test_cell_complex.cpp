@@ -89,7 +89,7 @@ TEST(CellComplex, DrawsARegionWithoutACorner) {
   CellAnalysis corners_only(solver, filter, l.ptr, l.labels);
   EXPECT_EQ(corners_only.solve(), CellStatus::kNotCanonical);
 
-  const CellComplex complex(filter, l.ptr, l.labels, 1e-11 * L);
+  const CellComplex complex(filter, Solver(sites, 1e-11 * L, &filter.carriers()), l.ptr, l.labels);
   ASSERT_EQ(complex.status(), CellComplex::Status::kAccepted);
   // Every point on its generators' bisector, no site nearer (brute force over all sites).
   const auto& pts = complex.points();
@@ -150,7 +150,7 @@ TEST(CellComplex, VoronoiEdgeThroughTheLeaf) {
                               Vec3(0.48, -0.05, 0.63), Vec3(0.53, 0.25, 0.46)};
   const Leaf l = leaf(sites, p);
   const double L = voronoi::diagram::scene_diagonal(sites);
-  const CellComplex complex(filter, l.ptr, l.labels, 1e-11 * L);
+  const CellComplex complex(filter, Solver(sites, 1e-11 * L, &filter.carriers()), l.ptr, l.labels);
   ASSERT_EQ(complex.status(), CellComplex::Status::kAccepted);
   ASSERT_EQ(complex.segments().size(), 1u);
   const auto& s = complex.segments()[0];
@@ -167,6 +167,73 @@ TEST(CellComplex, VoronoiEdgeThroughTheLeaf) {
   EXPECT_EQ(pairs.size(), 3u);
 }
 
+// A face A at z = 0 below a face C at z = 1 whose edge E runs along x = 1 (C covers x <= 1):
+// near (1, 0, 0.5) the sheet of A and C is the plane z = 0.5 for x <= 1, and beyond C's prism
+// wall the sheet of A and E is the parabolic cylinder z = ((x - 1)^2 + 1) / 2; they meet on the
+// Voronoi edge x = 1, z = 0.5, where E's model (the interpolant of its line distance) does not
+// meet C's plane, but the wall they share does. Under the non-incident filter (C and E are
+// incident) the complex must give both sheets with exact points, one Voronoi edge on that line,
+// and a deviation that measures how far its chords are from the cylinder.
+TEST(CellComplex, CurvedSheetMeetsAPlaneOnAWall) {
+  const voronoi::Scene scene =
+      vorotet_shapes::make_scene({Vec3(-10, -10, 0), Vec3(10, -10, 0), Vec3(0, 10, 0),
+                                  Vec3(1, -5, 1), Vec3(1, 5, 1), Vec3(-5, 0, 1)},
+                                 {{0, 1, 2}, {3, 4, 5}}, "face under a face with an edge");
+  const voronoi::SiteSet sites(scene);
+  const voronoi::PairFilter filter(sites, voronoi::VoronoiFilter::kNonIncident);
+  const SiteId A = sites.first_face(), C = A + 1;
+  SiteId E = voronoi::kNoSite;
+  for (SiteId s = 0; s < sites.size(); ++s) {
+    if (sites.kind(s) != voronoi::SiteKind::kEdge) continue;
+    const auto& st = sites.site(s);
+    if (sites.point(st.v[0]).x() == 1.0 && sites.point(st.v[1]).x() == 1.0) E = s;
+  }
+  ASSERT_NE(E, voronoi::kNoSite);
+  // The Voronoi edge enters through the face at y = -0.1 and leaves through a side face.
+  const std::array<Vec3, 4> p{Vec3(0.9, -0.1, 0.4), Vec3(1.1, -0.1, 0.4), Vec3(0.987, -0.1, 0.6),
+                              Vec3(1.013, 0.1, 0.517)};
+  const Leaf l = leaf(sites, p);
+  const double L = voronoi::diagram::scene_diagonal(sites);
+  const CellComplex complex(filter, Solver(sites, 1e-11 * L, &filter.carriers()), l.ptr, l.labels);
+  ASSERT_EQ(complex.status(), CellComplex::Status::kAccepted);
+  const auto& pts = complex.points();
+  std::set<std::pair<SiteId, SiteId>> pairs;
+  double chord = 0.0;  // the farthest the (A, E) triangles get from the cylinder
+  for (const auto& t : complex.triangles()) {
+    pairs.insert({t.a, t.b});
+    for (auto v : t.v) {
+      const Vec3& x = pts[v].position;
+      const double da = std::sqrt(sites.squared_distance(t.a, x));
+      const double db = std::sqrt(sites.squared_distance(t.b, x));
+      EXPECT_LE(std::abs(da - db), 1e-12 * L);
+      EXPECT_GE(nearest_distance(sites, l.labels, x), da - 1e-12 * L);
+      EXPECT_NEAR(pts[v].distance, da, 1e-12 * L);
+    }
+    if (t.b != E && t.a != E) continue;
+    const Vec3 &a = pts[t.v[0]].position, &b = pts[t.v[1]].position, &c = pts[t.v[2]].position;
+    for (const Vec3& q :
+         {Vec3((a + b) / 2), Vec3((b + c) / 2), Vec3((c + a) / 2), Vec3((a + b + c) / 3)}) {
+      // Along z the cylinder's slope is at most 0.1 here: the vertical gap is the distance
+      // within 1%.
+      chord = std::max(chord, std::abs(q.z() - ((q.x() - 1) * (q.x() - 1) + 1) / 2));
+    }
+  }
+  EXPECT_EQ(pairs, (std::set<std::pair<SiteId, SiteId>>{{std::min(A, C), std::max(A, C)},
+                                                        {std::min(A, E), std::max(A, E)}}));
+  ASSERT_EQ(complex.segments().size(), 1u);
+  const auto& s = complex.segments()[0];
+  std::array<SiteId, 3> want{A, C, E};
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(s.sites, want);
+  for (auto v : {s.a, s.b}) {
+    EXPECT_NEAR(pts[v].position.x(), 1.0, 1e-12);
+    EXPECT_NEAR(pts[v].position.z(), 0.5, 1e-12);
+  }
+  EXPECT_GT(chord, 0.0);
+  EXPECT_GT(complex.deviation(), 0.9 * chord);
+  EXPECT_LT(complex.deviation(), 1.1 * chord);
+}
+
 // What the complex does not take: an edge nearest at a corner (its distance is not affine), and
 // a corner where a kept pair ties (a sheet through a corner, which corner-label neighbours break
 // by label order).
@@ -180,15 +247,17 @@ TEST(CellComplex, NotExactOrDegenerate) {
     const Leaf l = leaf(sites, {Vec3(0.8, -3, 0.5), Vec3(0.9, -3, 0.5), Vec3(0.85, -2.9, 0.5),
                                 Vec3(0.85, -2.95, 0.6)});
     ASSERT_EQ(sites.kind(l.corner[0].site), voronoi::SiteKind::kEdge);
-    EXPECT_EQ(CellComplex(filter, l.ptr, l.labels, 1e-11 * L).status(),
-              CellComplex::Status::kNotExact);
+    EXPECT_EQ(
+        CellComplex(filter, Solver(sites, 1e-11 * L, &filter.carriers()), l.ptr, l.labels).status(),
+        CellComplex::Status::kNotExact);
   }
   {
     // A corner on the bisector z = 0.5 of A and B, C farther.
     const Leaf l = leaf(sites, {Vec3(0.3, 0.05, 0.5), Vec3(0.35, 0.0, 0.45), Vec3(0.32, 0.1, 0.42),
                                 Vec3(0.28, 0.02, 0.58)});
-    EXPECT_EQ(CellComplex(filter, l.ptr, l.labels, 1e-11 * L).status(),
-              CellComplex::Status::kRejected);
+    EXPECT_EQ(
+        CellComplex(filter, Solver(sites, 1e-11 * L, &filter.carriers()), l.ptr, l.labels).status(),
+        CellComplex::Status::kRejected);
   }
 }
 

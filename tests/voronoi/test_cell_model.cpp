@@ -26,8 +26,8 @@ using voronoi::diagram::Halfspace;
 // The distinct vertices of a polytope (within 1e-12), sorted.
 std::vector<Vec3> vertices(const ConvexPolytope& p) {
   std::vector<Vec3> out;
-  for (const auto& f : p.faces()) {
-    for (const Vec3& x : f) {
+  for (std::size_t f = 0; f < p.num_faces(); ++f) {
+    for (const Vec3& x : p.face(f)) {
       bool seen = false;
       for (const Vec3& y : out) seen = seen || (x - y).norm() < 1e-12;
       if (!seen) out.push_back(x);
@@ -51,13 +51,13 @@ TEST(ConvexPolytope, ClipKeepsTheCornerTetrahedron) {
   const auto got = vertices(p);
   ASSERT_EQ(got.size(), expected.size());
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_LT((got[i] - expected[i]).norm(), 1e-15);
-  EXPECT_EQ(p.faces().size(), 4u);
+  EXPECT_EQ(p.num_faces(), 4u);
 }
 
 TEST(ConvexPolytope, ClipOffTheCornerLeavesAPrism) {
   ConvexPolytope p = unit_tet();
   p.clip({Vec3(-1, 0, 0), 0.5}, 1e-12);  // x <= 0.5: five faces, six vertices
-  EXPECT_EQ(p.faces().size(), 5u);
+  EXPECT_EQ(p.num_faces(), 5u);
   EXPECT_EQ(vertices(p).size(), 6u);
   double lo, hi;
   p.range({Vec3(1, 0, 0), 0.0}, lo, hi);

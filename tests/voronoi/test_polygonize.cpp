@@ -738,8 +738,9 @@ TEST(PolygonizeSlow, FandiskNonIncident) {
 
 // A flat facet is one site: on the bundled L bracket (10 rectangles, each two triangles), every
 // sheet generator that is a face is its facet's lowest face, the exact triangles pass the
-// validators against the facets, and the fallback share stays below what per-triangle sites gave
-// (12.8% of surface cells before, 7.1% at commit time: the diagonals' prisms no longer cut sheets).
+// validators against the facets, and the fallback triangles cover at most 2% of the sheets' area
+// (per-triangle sites gave 12.8% of surface cells; the in-cell complex leaves fallback only in
+// thin bands along the curved Voronoi edges of the reflex edge).
 TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
   auto rr = read_scene(std::vector<std::string>{VOROTET_DATA "/l_bracket.off"});
   ASSERT_TRUE(rr.error.ok()) << rr.error.message;
@@ -756,7 +757,17 @@ TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
       }
     }
   }
-  EXPECT_LE(d.stats.fallback_cells, d.stats.surface_cells * 8 / 100) << stats_line(d);
+  // The fallback's share of the sheets' area (the share of surface cells says little once exact
+  // leaves stop refining early and fallback ones go to the depth limit).
+  double fallback_area = 0, area = 0;
+  for (const auto& t : d.surface.triangles) {
+    const double a = vorotet_test::triangle_area(d.surface, t);
+    area += a;
+    if (t.fallback) fallback_area += a;
+  }
+  std::cout << "[l_bracket] fallback area share " << fallback_area / area << ", " << stats_line(d)
+            << "\n";
+  EXPECT_LE(fallback_area, 0.02 * area) << stats_line(d);
   const DiagramReport r = d.check();
   const std::string why = stats_line(d) + "\n" + vorotet_test::summary(r);
   EXPECT_EQ(r.bisectors.violations, 0u) << why;
@@ -1029,26 +1040,30 @@ TEST(PolygonizePlanar, MergedSheetsKeepTheRegion) {
 
 // ---------------------------------------------------------------------------------------------
 // The validators themselves must be able to fail: corrupt a good diagram and see each one react.
-// Fallback cells lie along Voronoi edges (1D) while canonical cells stop refining: one more
-// halving of the finest cells (3 bisections) must shrink the area of the fallback triangles
-// (a band along the sheet boundary, about half as wide) and grow the exact area. Fails if
-// fallback cells spread over sheets (a labeler or solver defect) instead of hugging their
-// boundary.
-TEST(PolygonizeAnalytic, FallbackShrinksWithDepth) {
+// Where the in-cell complex takes the leaves along a sheet's boundary (diagram/cell_complex.h),
+// the faces filter's sheet of two parallel triangles is exact at every depth: no fallback
+// triangle, the exact area is the small triangle's (the sheet is its prism cut at the mid-plane),
+// and a handful of triangles however deep the grid goes. Fails if the sheet's boundary leaves
+// fall back to corner labels (the band along the boundary the corner-label polygonizer leaves
+// at any depth).
+TEST(PolygonizeAnalytic, ParallelTrianglesExactAtEveryDepth) {
   const double h = 0.83;
   const std::vector<Vec3> V = parallel_triangle_vertices(h);
-  double fallback_area[2], exact_area[2];
-  for (int k = 0; k < 2; ++k) {
+  const double area = 0.5 * (V[4] - V[3]).cross(V[5] - V[3]).norm();
+  for (int depth : {3, 6, 9}) {
+    SCOPED_TRACE(depth);
     Diagram d(vorotet_shapes::make_scene(V, {{0, 1, 2}, {3, 5, 4}}),
-              opts(VoronoiFilter::kFaces, 8, 6 + 3 * k));
-    exact_area[k] = fallback_area[k] = 0;
+              opts(VoronoiFilter::kFaces, 8, depth));
+    double fallback_area = 0, exact_area = 0;
     for (const auto& t : d.surface.triangles) {
-      (t.fallback ? fallback_area : exact_area)[k] += vorotet_test::triangle_area(d.surface, t);
+      (t.fallback ? fallback_area : exact_area) += vorotet_test::triangle_area(d.surface, t);
+      for (auto v : t.v) EXPECT_NEAR(d.surface.points[v].position.z(), h / 2, 1e-12 * d.L());
     }
-    std::cout << "[depth " << 6 + 3 * k << "] " << stats_line(d) << "\n";
+    std::cout << "[depth " << depth << "] " << stats_line(d) << "\n";
+    EXPECT_EQ(fallback_area, 0.0);
+    EXPECT_NEAR(exact_area, area, 1e-9 * area);
+    EXPECT_LE(d.surface.triangles.size(), 4u);
   }
-  EXPECT_LT(fallback_area[1], 0.7 * fallback_area[0]);
-  EXPECT_GT(exact_area[1], exact_area[0]);
 }
 
 TEST(PolygonizeValidators, DetectCorruption) {

@@ -167,9 +167,14 @@ inline constexpr double kDefaultSheetTolerance = 1e-3;
 /// with a sheet triangle farther than `tolerance` L from its bisector (at its edge midpoints and
 /// centroid; planar sheets never refine for it). Pure function of the cell view. `filter` must
 /// outlive it.
+/// A leaf whose in-cell complex is accepted but differs from its corner labels on a face (a
+/// region crossing it with no corner there) refines while its depth is below `settle_depth`:
+/// the extraction keeps such a complex only where the neighbour across uses its complex too, and
+/// one that falls back should be a small estimate, not a large one.
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol = {},
-                                                        double tolerance = kDefaultSheetTolerance);
+                                                        double tolerance = kDefaultSheetTolerance,
+                                                        int settle_depth = 0);
 
 /// Where a welded output point came from.
 enum class PointOrigin : std::uint8_t {
@@ -258,6 +263,9 @@ struct VoronoiOptions {
   double tolerance = kDefaultSheetTolerance;
   double margin = 0.05;        ///< domain = bbox grown by margin * L (ignored when `domain` is set)
   Eigen::AlignedBox3d domain;  ///< empty: from margin
+  /// With the default domain, shift the lattice off the input's round coordinates and symmetry
+  /// planes (TetGridOptions::stagger): on CAD parts it takes a tenth to a third of the cells.
+  bool stagger = true;
   /// Refine to max_depth everywhere (a uniform grid, the paper's non-adaptive setting).
   bool uniform = false;
   double facet_angle_tolerance = 1e-6;

@@ -62,6 +62,10 @@ struct TetGridOptions {
   /// Domain box; empty (the default) means the scene bbox grown by `margin` * L.
   Eigen::AlignedBox3d domain;
   double margin = 0.05;  ///< relative to the bbox diagonal L
+  /// With the default domain: grow its min corner by (0.10355, 0.18301, 0.11803) base cubes, so
+  /// the lattice is off the planes that round input coordinates and symmetric parts put it on
+  /// (a grid corner on a bisector is a degenerate tie for the polygonizer).
+  bool stagger = false;
   int base_cubes = 1;    ///< cubes along the longest domain axis at depth 0 (>= 1)
   int max_depth = 24;    ///< bisections below a root tet (3 per halving), <= 60
   /// Refine a leaf while this says yes (and depth < max_depth). Default: refine until exact.

@@ -262,16 +262,8 @@ double CellAnalysis::sheet_deviation() const {
       tris.clear();
       sheet(V_[x], V_[y], tris);
       for (const LocalTriangle& t : tris) {
-        const Vec3& p0 = pt_[t.v[0]].position;
-        const Vec3& p1 = pt_[t.v[1]].position;
-        const Vec3& p2 = pt_[t.v[2]].position;
-        for (const Vec3& q : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
-                              Vec3((p0 + p1 + p2) / 3.0)}) {
-          Vec3 ga, gb;
-          const double f = solver_.phi(t.a, q, &ga) - solver_.phi(t.b, q, &gb);
-          const double g = (ga - gb).norm();
-          worst = std::max(worst, g > 1e-3 ? std::abs(f) / g : std::abs(f) * 1e3);
-        }
+        worst = std::max(worst, chord_deviation(solver_, t.a, t.b, pt_[t.v[0]].position,
+                                                pt_[t.v[1]].position, pt_[t.v[2]].position));
       }
     }
   }

@@ -1,5 +1,5 @@
-// The in-cell complex of a leaf whose labels owning volume are all faces: the exact restricted
-// diagram from halfspace clips, its vertices solved on their elements.
+// The in-cell complex of a leaf: the restricted diagram of the piecewise-linear model from
+// halfspace clips, its vertices solved on their elements from the exact distances.
 #include "diagram/cell_complex.h"
 
 #include <algorithm>
@@ -13,11 +13,11 @@
 namespace voronoi::diagram {
 namespace {
 
-// Facets past which the complex is not built: its pieces multiply (tessellated hole rims), and
-// on CAD parts those leaves were rejected more often than accepted.
-constexpr int kMaxFacets = 4;
-// Edges and vertices whose domains need clipping against T before the complex gives up.
-constexpr int kMaxUndecided = 2;
+// Facets, and edges (or chains) and vertices whose domains meet T, past which the complex is
+// not built: its pieces multiply (tessellated hole rims). On the generated flange (non-incident,
+// default options) 8 and 8 left 353k fallback leaves where 4 and 3 left 422k, for 6% more time.
+constexpr int kMaxFacets = 8;
+constexpr int kMaxCurved = 8;
 // Pieces per leaf before the complex gives up (rejected).
 constexpr int kMaxPieces = 24;
 // Barycentric coordinates: at most kOn is on the element's boundary, at least kOff is off it;
@@ -33,14 +33,18 @@ Halfspace minus(const Halfspace& a, const Halfspace& b) { return {a.n - b.n, a.c
 
 }  // namespace
 
-CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner*, 4>& corners,
-                         std::span<const SiteId> labels, double tol)
-    : filter_(filter), tol_(tol) {
-  // The cheap refusals first (most leaves the corner labels fail are refused here): an edge or
-  // vertex nearest at a corner owns part of T (not affine), and more than kMaxFacets facets.
+CellComplex::CellComplex(const PairFilter& filter, const Solver& solver,
+                         const std::array<const Corner*, 4>& corners,
+                         std::span<const SiteId> labels)
+    : filter_(filter), solver_(solver.scoped(labels)), labels_(labels), tol_(solver.tol()) {
+  // The cheap refusals first (most leaves the corner labels fail are refused here): under the
+  // `all` filter an edge or vertex nearest at a corner, and more than kMaxFacets facets.
   const Carriers& carriers = filter.carriers();
-  for (const Corner* c : corners) {
-    if (!filter.flat(c->site) && filter.sites().kind(c->site) != SiteKind::kFace) return;
+  const bool keeps_all = filter.kind() == VoronoiFilter::kAll;
+  if (keeps_all) {
+    for (const Corner* c : corners) {
+      if (!filter.flat(c->site) && filter.sites().kind(c->site) != SiteKind::kFace) return;
+    }
   }
   {
     std::array<SiteId, kMaxFacets> seen{};
@@ -70,53 +74,50 @@ CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner
   for (int k = 0; k < 3; ++k) E.col(k) = p_[k + 1];
   to_bary_ = E.inverse();
 
-  // The faces of each facet among the labels. An edge or vertex owns nothing of T when its
-  // domain (diagram/site_domains.h) misses T (a convex crease seen from inside the solid);
-  // otherwise its distance is not affine and the complex is not built.
-  std::vector<std::pair<SiteId, SiteId>> faces;  // (representative, face)
+  // The faces of each facet among the labels, and the edges and vertices whose domains
+  // (diagram/site_domains.h) may meet T: one plane with every corner outside keeps most of them
+  // off (a convex crease seen from inside the solid, anything far away).
+  std::vector<std::pair<SiteId, SiteId>> faces;   // (representative, face)
+  std::vector<std::pair<SiteId, SiteId>> curved;  // (representative, edge or vertex)
   for (SiteId s : labels) {
     if (!filter.flat(s) && filter.sites().kind(s) == SiteKind::kFace) {
       faces.emplace_back(carriers.representative(s), s);
     }
   }
   std::sort(faces.begin(), faces.end());
-  // Cheap tests first: a corner inside a domain meets it, one plane with every corner outside
-  // misses it; the others are clipped after, when no label met T on the cheap test.
-  std::vector<SiteId> undecided;
   std::array<Halfspace, kMaxDomainPlanes> domain;
   const double slack = 1e-9 * h_;
-  auto local_domain = [&](SiteId s) {
-    const int n = site_domain(filter.sites(), s, domain);
-    for (int k = 0; k < n; ++k) domain[k].c += domain[k].n.dot(origin_);
-    return n;
-  };
   for (SiteId s : labels) {
     if (filter.flat(s) || filter.sites().kind(s) == SiteKind::kFace) continue;
-    const int n = local_domain(s);
+    const int n = site_domain(filter.sites(), s, domain);
+    for (int k = 0; k < n; ++k) domain[k].c += domain[k].n.dot(origin_);
     bool separated = false;
     for (int k = 0; k < n && !separated; ++k) {
       separated = true;
       for (int i = 0; i < 4 && separated; ++i) separated = domain[k].at(p_[i]) < -slack;
     }
     if (separated) continue;
-    for (int i = 0; i < 4; ++i) {
+    // A corner inside the domain meets it; else clip T by it.
+    bool meets = false;
+    for (int i = 0; i < 4 && !meets; ++i) {
       int k = 0;
       while (k < n && domain[k].at(p_[i]) >= -slack) ++k;
-      if (k == n) return;  // kNotExact
+      meets = k == n;
     }
-    // Many undecided edges and vertices: one of them nearly always meets T (on fandisk, 98% of
-    // the leaves with more than 8 had one), and clipping them costs more than the complex saves
-    // (kMaxUndecided is where the CAD parts' time and fallback balanced).
-    if (undecided.size() == static_cast<std::size_t>(kMaxUndecided)) return;
-    undecided.push_back(s);
+    if (!meets) {
+      ConvexPolytope in = ConvexPolytope::tetrahedron(p_[0], p_[1], p_[2], p_[3]);
+      for (int k = 0; k < n && !in.empty(); ++k) in.clip(domain[k], slack);
+      if (in.empty()) continue;
+    }
+    if (keeps_all) return;  // kNotExact
+    curved.emplace_back(carriers.representative(s), s);
   }
-  const ConvexPolytope tet = ConvexPolytope::tetrahedron(p_[0], p_[1], p_[2], p_[3]);
-  for (SiteId s : undecided) {
-    const int n = local_domain(s);
-    ConvexPolytope in = tet;
-    for (int k = 0; k < n && !in.empty(); ++k) in.clip(domain[k], slack);
-    if (!in.empty()) return;  // kNotExact
+  std::sort(curved.begin(), curved.end());
+  int ncurved = 0;
+  for (std::size_t i = 0; i < curved.size(); ++i) {
+    ncurved += i == 0 || curved[i].first != curved[i - 1].first;
   }
+  if (ncurved > kMaxCurved) return;  // kNotExact
   std::vector<SiteId> group;
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i;
@@ -126,6 +127,15 @@ CellComplex::CellComplex(const PairFilter& filter, const std::array<const Corner
       status_ = Status::kNotExact;
       return;
     }
+    i = j;
+  }
+  for (std::size_t i = 0; i < curved.size();) {
+    std::size_t j = i;
+    group.clear();
+    while (j < curved.size() && curved[j].first == curved[i].first) {
+      group.push_back(curved[j++].second);
+    }
+    add_curved(curved[i].first, group);
     i = j;
   }
   // No kept pair among the facets: nothing to build.
@@ -264,20 +274,11 @@ bool CellComplex::add_facet(SiteId rep, std::span<const SiteId> faces) {
       for (const Vec3& x : p_) hi = std::max(hi, w.at(x));
       misses = misses || hi <= eps_;
     }
-    if (!misses) d.faces.push_back(walls);
+    if (!misses) d.parts.emplace_back(walls.begin(), walls.end());
   }
-  if (d.faces.empty()) return true;  // the facet owns nothing of T
+  if (d.parts.empty()) return true;  // the facet owns nothing of T
   std::sort(edges.begin(), edges.end(),
             [](const auto& x, const auto& y) { return x.first < y.first; });
-  auto crosses = [&](const Halfspace& h) {
-    bool above = false, below = false;
-    for (const Vec3& x : p_) {
-      const double s = h.at(x);
-      above = above || s > eps_;
-      below = below || s < -eps_;
-    }
-    return above && below;
-  };
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
     while (j < edges.size() && edges[j].first == edges[i].first) ++j;
@@ -305,13 +306,68 @@ bool CellComplex::add_facet(SiteId rep, std::span<const SiteId> faces) {
   return true;
 }
 
+void CellComplex::add_curved(SiteId rep, std::span<const SiteId> parts) {
+  const SiteSet& sites = filter_.sites();
+  Domain d;
+  d.rep = rep;
+  std::array<Halfspace, kMaxDomainPlanes> domain;
+  for (SiteId s : parts) {
+    const int n = site_domain(sites, s, domain);
+    auto& part = d.parts.emplace_back();
+    for (int k = 0; k < n; ++k)
+      part.push_back({domain[k].n, domain[k].c + domain[k].n.dot(origin_)});
+  }
+  // The walls: every plane of a part that crosses T, except one two parts share from either side
+  // (between two edges of a chain).
+  auto opposite = [&](const Halfspace& a, const Halfspace& b) {
+    return (a.n + b.n).norm() <= 1e-12 && std::abs(a.c + b.c) <= eps_;
+  };
+  for (std::size_t i = 0; i < d.parts.size(); ++i) {
+    for (const Halfspace& w : d.parts[i]) {
+      if (!crosses(w)) continue;
+      bool inner = false;
+      for (std::size_t j = 0; j < d.parts.size() && !inner; ++j) {
+        if (j == i) continue;
+        for (const Halfspace& o : d.parts[j]) inner = inner || opposite(w, o);
+      }
+      if (!inner) d.walls.push_back(w);
+    }
+  }
+  // The model: the interpolant at the corners of the distance to the site's line or point.
+  const Site& r = sites.site(rep);
+  const Vec3 a = sites.point(r.v[0]) - origin_;
+  Vec3 u = Vec3::Zero();
+  if (r.kind == SiteKind::kEdge) u = (sites.point(r.v[1]) - origin_ - a).normalized();
+  std::array<double, 4> dist;
+  for (int i = 0; i < 4; ++i) {
+    Vec3 x = p_[i] - a;
+    x -= x.dot(u) * u;
+    dist[i] = x.norm();
+  }
+  const Vec3 rise(dist[1] - dist[0], dist[2] - dist[0], dist[3] - dist[0]);
+  d.carrier[0] = static_cast<int>(carriers_.size());
+  carriers_.push_back({rep, 1, {to_bary_.transpose() * rise, dist[0]}, true});
+  domains_.push_back(std::move(d));
+}
+
+bool CellComplex::crosses(const Halfspace& h) const {
+  bool above = false, below = false;
+  for (const Vec3& x : p_) {
+    const double s = h.at(x);
+    above = above || s > eps_;
+    below = below || s < -eps_;
+  }
+  return above && below;
+}
+
 bool CellComplex::in_domain(int carrier, const Vec3& x, double slack) const {
   const Carrier& c = carriers_[carrier];
   if (c.value.at(x) < -slack) return false;
   for (const Domain& d : domains_) {
     if (d.rep != c.rep) continue;
-    for (const auto& walls : d.faces) {
-      if (walls[0].at(x) >= -slack && walls[1].at(x) >= -slack && walls[2].at(x) >= -slack) {
+    for (const auto& part : d.parts) {
+      if (std::all_of(part.begin(), part.end(),
+                      [&](const Halfspace& w) { return w.at(x) >= -slack; })) {
         return true;
       }
     }
@@ -322,14 +378,8 @@ bool CellComplex::in_domain(int carrier, const Vec3& x, double slack) const {
 void CellComplex::split(const ConvexPolytope& piece, const std::vector<int>& candidates) {
   if (!ok_ || piece.empty()) return;
   Vec3 centre = Vec3::Zero();
-  int n = 0;
-  for (const Polygon3& f : piece.faces()) {
-    for (const Vec3& x : f) {
-      centre += x;
-      ++n;
-    }
-  }
-  centre /= static_cast<double>(std::max(n, 1));
+  for (const Vec3& x : piece.vertices()) centre += x;
+  centre /= static_cast<double>(std::max<std::size_t>(piece.vertices().size(), 1));
   const double slack = 1e-9 * h_;
   // Each candidate facet: off the piece, cut by one of its walls, or active on all of it.
   std::vector<std::pair<int, int>> active;  // (domain, carrier)
@@ -346,9 +396,9 @@ void CellComplex::split(const ConvexPolytope& piece, const std::vector<int>& can
       // Split by the wall only if one of the facet's prisms may meet the piece at all (no
       // single wall of it keeps the piece off).
       bool meets = false;
-      for (const auto& walls : d.faces) {
+      for (const auto& part : d.parts) {
         bool out = false;
-        for (const Halfspace& w : walls) {
+        for (const Halfspace& w : part) {
           double lo, hi;
           piece.range(w, lo, hi);
           if (hi <= eps_) {
@@ -367,9 +417,9 @@ void CellComplex::split(const ConvexPolytope& piece, const std::vector<int>& can
     // No wall crosses: the piece is inside the facet's prisms or outside all of them.
     const int carrier = d.carrier[d.plane.at(centre) >= 0.0 ? 0 : 1];
     if (carrier < 0) continue;
-    for (const auto& walls : d.faces) {
-      if (walls[0].at(centre) >= -slack && walls[1].at(centre) >= -slack &&
-          walls[2].at(centre) >= -slack) {
+    for (const auto& part : d.parts) {
+      if (std::all_of(part.begin(), part.end(),
+                      [&](const Halfspace& w) { return w.at(centre) >= -slack; })) {
         active.emplace_back(di, carrier);
         break;
       }
@@ -477,6 +527,7 @@ bool CellComplex::classify(const Vec3& x, int a, int b) {
   const Vec3 l = to_bary_ * x;
   const std::array<double, 4> lambda{1.0 - l.sum(), l[0], l[1], l[2]};
   Vert v;
+  v.partner.fill(-1);
   int n = 0;
   for (int i = 0; i < 4; ++i) {
     if (lambda[i] <= kOn) continue;
@@ -485,31 +536,77 @@ bool CellComplex::classify(const Vec3& x, int a, int b) {
   }
   v.dim = n - 1;
   if (v.dim < 1) return ok_ = false;  // a sheet through a corner
-  // Generators: the carriers tying a and b here. More than the element takes is a degenerate
-  // vertex of the input itself (four faces of a square prism tie along its axis): exact ties,
-  // kept with all their generators.
+  // Generators: the carriers tying a and b here; both sides of a facet's plane on it (the
+  // surface, where a sheet ends on a crease) stand for one site. More sites than the element
+  // takes is a degenerate vertex of the input itself (four faces of a square prism tie along
+  // its axis): exact ties, kept with all their generators.
   const double da = carriers_[a].value.at(x);
-  for (int r = 0; r < static_cast<int>(carriers_.size()); ++r) {
+  const int n_carriers = static_cast<int>(carriers_.size());
+  auto is_gen = [&](int r) {
+    return std::find(v.gen.begin(), v.gen.begin() + v.count, r) != v.gen.begin() + v.count;
+  };
+  for (int r = 0; r < n_carriers; ++r) {
     if (!in_domain(r, x, kTie * h_)) continue;
-    const double dr = carriers_[r].value.at(x);
-    if (std::abs(dr - da) <= kTie * h_) {
-      if (v.count == kMaxGenerators) return ok_ = false;
+    if (std::abs(carriers_[r].value.at(x) - da) <= kTie * h_) {
+      if (v.count == kMaxTies) return ok_ = false;
       v.gen[v.count++] = r;
-    } else if (dr < da + kGap * h_) {
-      return ok_ = false;  // nearer, or too near to tell
     }
   }
-  if (v.count < v.dim + 1) return true;  // inside a sheet's side or a Voronoi edge: not a vertex
-  // On T's boundary only general position: a corner-label neighbour names such a point by its
-  // own element and corner labels, which a degenerate vertex does not match.
-  if (v.dim < 3 && v.count > v.dim + 1) return ok_ = false;
-  std::array<SiteId, kMaxGenerators> reps;
-  reps.fill(kNoSite);
+  // A curved generator's model ends on the walls it shares with the sites of its closure (and a
+  // face's on those it shares with its edges), where their true distances are equal though
+  // their models are not: a point on such a wall has both as generators. (Equal to second
+  // order across it, so kGap h separates a wall from a domain corner that merely touches.)
+  const Vec3 X = origin_ + x;
+  for (int k = 0, n0 = v.count; k < n0; ++k) {
+    const Carrier& g = carriers_[v.gen[k]];
+    double dg = -1.0;
+    for (int r = 0; r < n_carriers; ++r) {
+      const Carrier& c = carriers_[r];
+      if (!(g.curved || c.curved) || c.rep == g.rep || is_gen(r) ||
+          !filter_.carriers().incident(g.rep, c.rep) || !in_domain(r, x, kTie * h_)) {
+        continue;
+      }
+      if (dg < 0.0) dg = solver_.phi(g.rep, X);
+      if (std::abs(solver_.phi(c.rep, X) - dg) > kGap * h_) continue;
+      if (v.count == kMaxTies) return ok_ = false;
+      v.partner[v.count] = v.gen[k];
+      v.gen[v.count++] = r;
+      // The walls of either domain that x lies on: there the two distances are equal, but only
+      // to second order, so the wall, not the equality, is the equation to solve.
+      for (int side = 0; side < 2; ++side) {
+        const SiteId rep = side == 0 ? c.rep : g.rep;
+        for (const Domain& d : domains_) {
+          if (d.rep != rep) continue;
+          for (const auto& part : d.parts) {
+            for (const Halfspace& w : part) {
+              if (std::abs(w.at(x)) > kTie * h_) continue;
+              bool known = false;
+              for (int k2 = 0; k2 < v.nwalls && !known; ++k2) {  // both pass through x
+                known = std::abs(std::abs(v.walls[k2].n.dot(w.n)) - 1.0) <= 1e-12;
+              }
+              if (known) continue;
+              if (v.nwalls == static_cast<int>(v.walls.size())) return ok_ = false;
+              v.walls[v.nwalls++] = w;
+            }
+          }
+        }
+      }
+    }
+  }
+  for (int r = 0; r < n_carriers; ++r) {
+    if (is_gen(r) || !in_domain(r, x, kTie * h_)) continue;
+    if (carriers_[r].value.at(x) < da + kGap * h_) return ok_ = false;  // nearer, or too near
+  }
+  std::array<SiteId, kMaxTies> reps;
   for (int k = 0; k < v.count; ++k) reps[k] = carriers_[v.gen[k]].rep;
   std::sort(reps.begin(), reps.begin() + v.count);
-  if (std::adjacent_find(reps.begin(), reps.begin() + v.count) != reps.begin() + v.count) {
-    return ok_ = false;
-  }
+  v.sites = static_cast<int>(std::unique(reps.begin(), reps.begin() + v.count) - reps.begin());
+  if (v.sites < v.dim + 1) return true;  // inside a sheet's side or a Voronoi edge: not a vertex
+  // On T's boundary only general position: a corner-label neighbour names such a point by its
+  // own element and corner labels, which a degenerate vertex does not match.
+  if (v.sites > kMaxGenerators || (v.dim < 3 && v.sites > v.dim + 1)) return ok_ = false;
+  v.reps.fill(kNoSite);
+  std::copy(reps.begin(), reps.begin() + v.sites, v.reps.begin());
   // The element's key; the generators join it unless they are its corner labels.
   v.key.dim = static_cast<std::uint8_t>(v.dim);
   std::array<SiteId, kMaxGenerators> corner_labels;
@@ -519,56 +616,206 @@ bool CellComplex::classify(const Vec3& x, int a, int b) {
     corner_labels[k] = lab_[v.corner[k]];
   }
   std::sort(corner_labels.begin(), corner_labels.begin() + v.dim + 1);
-  if (corner_labels != reps) v.key.g = reps;
+  // (A degenerate vertex inside T with more than four keeps four in its key: it is T's own.)
+  if (corner_labels != v.reps) std::copy(v.reps.begin(), v.reps.begin() + 4, v.key.g.begin());
   for (const Vert& w : verts_) {
     if (w.key == v.key) return true;
   }
+  v.m = x;
   if (!solve(v)) return ok_ = false;
   verts_.push_back(v);
   return true;
 }
 
 bool CellComplex::solve(Vert& v) const {
-  // x = q + B y on the element; the generators' equalities l_0 = l_k, in least squares (their
-  // count may exceed the element's dimension at a degenerate vertex).
+  // x = q + B y on the element. Linear and exact: the facets' equalities l_0 = l_k (their count
+  // may exceed the element's dimension at a degenerate vertex, and both sides of one facet tie on
+  // its plane) and the shared walls the point lies on. When they fix the point they are solved
+  // (least squares); else Newton on the exact distances of the sites they leave free, on the
+  // subspace they leave, from the model's point.
   const Vec3& q = p_[v.corner[0]];
-  Eigen::Matrix<double, 3, Eigen::Dynamic> B(3, v.dim);
+  Eigen::MatrixXd B(3, v.dim);
   if (v.dim == 3) {
     B = Eigen::Matrix3d::Identity();
   } else {
     for (int k = 0; k < v.dim; ++k) B.col(k) = p_[v.corner[k + 1]] - q;
   }
-  Eigen::MatrixXd A(v.count - 1, v.dim);
-  Eigen::VectorXd rhs(v.count - 1);
-  const Halfspace& l0 = carriers_[v.gen[0]].value;
-  for (int k = 1; k < v.count; ++k) {
-    const Halfspace f = minus(l0, carriers_[v.gen[k]].value);
-    A.row(k - 1) = (f.n.transpose() * B);
-    rhs[k - 1] = -f.at(q);
-  }
-  const auto qr = A.colPivHouseholderQr();
-  if (qr.rank() < v.dim) return false;
-  const Vec3 x = q + B * qr.solve(rhs);
-  // In its element, on its generators' domains, no carrier nearer.
-  const Vec3 l = to_bary_ * x;
-  const std::array<double, 4> lambda{1.0 - l.sum(), l[0], l[1], l[2]};
-  for (int k = 0; k <= v.dim; ++k) {
-    if (lambda[v.corner[k]] < -1e-9) return false;
-  }
-  const double d = l0.at(x);
-  if (!(d >= -tol_)) return false;
-  for (int r = 0; r < static_cast<int>(carriers_.size()); ++r) {
-    const bool generator =
-        std::find(v.gen.begin(), v.gen.begin() + v.count, r) != v.gen.begin() + v.count;
-    if (generator) {
-      if (!in_domain(r, x, kTie * h_) || std::abs(carriers_[r].value.at(x) - d) > tol_) {
-        return false;
+  std::vector<std::pair<Vec3, double>> rows;  // n.x + c = 0
+  // The generators' sites fall into groups the linear equations tie together: the facets, and
+  // each site tied by a wall to its partner's group. One site per group is left to Newton.
+  std::array<int, kMaxTies> group;
+  for (int k = 0; k < v.count; ++k) group[k] = k;
+  auto find = [&](int k) {
+    while (group[k] != k) k = group[k];
+    return k;
+  };
+  auto index_of = [&](int carrier) {
+    return static_cast<int>(std::find(v.gen.begin(), v.gen.begin() + v.count, carrier) -
+                            v.gen.begin());
+  };
+  int first_flat = -1;
+  for (int k = 0; k < v.count; ++k) {
+    const Carrier& c = carriers_[v.gen[k]];
+    if (!c.curved) {
+      if (first_flat < 0) {
+        first_flat = k;
+      } else {
+        const Halfspace f = minus(carriers_[v.gen[first_flat]].value, c.value);
+        rows.emplace_back(f.n, f.c);
+        group[find(k)] = find(first_flat);
       }
-    } else if (in_domain(r, x, -kTie * h_) && carriers_[r].value.at(x) < d - tol_) {
+    }
+    if (v.partner[k] >= 0) group[find(k)] = find(index_of(v.partner[k]));
+  }
+  // Carriers of one site (a facet's two sides) are one group too.
+  for (int k = 0; k < v.count; ++k) {
+    for (int j = 0; j < k; ++j) {
+      if (carriers_[v.gen[j]].rep == carriers_[v.gen[k]].rep) group[find(k)] = find(j);
+    }
+  }
+  std::array<SiteId, kMaxGenerators + 1> free_sites;
+  int nfree = 0;
+  if (first_flat >= 0) free_sites[nfree++] = carriers_[v.gen[first_flat]].rep;
+  for (int k = 0; k < v.count; ++k) {
+    if (find(k) != k || (first_flat >= 0 && find(first_flat) == k)) continue;
+    if (nfree == kMaxGenerators + 1) return false;
+    free_sites[nfree++] = carriers_[v.gen[k]].rep;
+  }
+  for (int k = 0; k < v.nwalls; ++k) rows.emplace_back(v.walls[k].n, v.walls[k].c);
+  const Vec3 l = to_bary_ * v.m;
+  const std::array<double, 4> lambda{1.0 - l.sum(), l[0], l[1], l[2]};
+  Eigen::VectorXd y_model(v.dim);
+  for (int k = 0; k < v.dim; ++k) y_model[k] = v.dim == 3 ? v.m[k] - q[k] : lambda[v.corner[k + 1]];
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(v.dim);
+  Eigen::MatrixXd N = Eigen::MatrixXd::Identity(v.dim, v.dim);
+  if (!rows.empty()) {
+    Eigen::MatrixXd A(rows.size(), v.dim);
+    Eigen::VectorXd rhs(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      A.row(k) = rows[k].first.transpose() * B;
+      rhs[k] = -(rows[k].first.dot(q) + rows[k].second);
+    }
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+    const int rank = static_cast<int>(lu.rank());
+    y0 = A.colPivHouseholderQr().solve(rhs);
+    if (rank == v.dim) {
+      if (!((A * y0 - rhs).cwiseAbs().maxCoeff() <= 1e-9 * h_)) return false;  // inconsistent
+      N.resize(v.dim, 0);
+    } else {
+      N = lu.kernel();
+    }
+  }
+  const int K = static_cast<int>(N.cols());
+  if (K == 0) {
+    v.x = q + B * y0;
+  } else {
+    // Newton: K equations, phi_0 = phi_s between the groups' sites (a facet's first).
+    if (nfree != K + 1) return false;
+    const auto& g = free_sites;
+    const int ng = nfree;
+    if (v.dim == 1 && rows.empty()) return solve_on_edge(v, g[0], g[1]) && in_element_on_diagram(v);
+    const Eigen::VectorXd u0 = N.colPivHouseholderQr().solve(y_model - y0);
+    if (!newton(v, origin_ + q + B * y0, B * N, std::span<const SiteId>(g.data(), ng), u0)) {
       return false;
     }
   }
-  v.x = x;
+  return in_element_on_diagram(v);
+}
+
+bool CellComplex::in_element_on_diagram(Vert& v) const {
+  const Vec3 lx = to_bary_ * v.x;
+  const std::array<double, 4> lambda_x{1.0 - lx.sum(), lx[0], lx[1], lx[2]};
+  for (int k = 0; k <= v.dim; ++k) {
+    if (lambda_x[v.corner[k]] < -1e-9) return false;
+  }
+  return on_diagram(v);
+}
+
+bool CellComplex::solve_on_edge(Vert& v, SiteId a, SiteId b) const {
+  // On a tet edge the squares of the carrier distances are quadratics in the parameter, so
+  // d_a = d_b is a quadratic's root: the one nearest the model's point, confirmed by phi (both
+  // feet in their sites). Newton stalls here where phi_a - phi_b is nearly flat along the edge.
+  const Vec3 P = origin_ + p_[v.corner[0]], Q = origin_ + p_[v.corner[1]];
+  const Vec3 l = to_bary_ * v.m;
+  const double t_model = v.corner[1] == 0 ? 1.0 - l.sum() : l[v.corner[1] - 1];
+  std::array<double, 2> roots;
+  const int n = solver_.carrier_roots(P, Q, a, b, roots);
+  double best = -1.0;
+  for (int k = 0; k < n; ++k) {
+    if (!(roots[k] >= -1e-9 && roots[k] <= 1.0 + 1e-9)) continue;
+    if (best < 0.0 || std::abs(roots[k] - t_model) < std::abs(best - t_model)) best = roots[k];
+  }
+  if (best < 0.0) return false;
+  best = std::clamp(best, 0.0, 1.0);
+  const Vec3 x = P + best * (Q - P);
+  if (!(std::abs(solver_.phi(a, x) - solver_.phi(b, x)) <= tol_)) return false;
+  v.x = x - origin_;
+  return true;
+}
+
+bool CellComplex::newton(Vert& v, const Vec3& origin, const Eigen::MatrixXd& E,
+                         std::span<const SiteId> g, Eigen::VectorXd u) const {
+  auto run = [&]<int K>() {
+    std::array<SiteId, K + 1> sites;
+    std::copy(g.begin(), g.end(), sites.begin());
+    const Eigen::Matrix<double, 3, K> EK = E;
+    Eigen::Matrix<double, K, 1> uk = u;
+    if (!solver_.newton<K>(sites, origin, EK, uk)) return false;
+    v.x = origin + EK * uk - origin_;
+    return true;
+  };
+  switch (E.cols()) {
+    case 1:
+      return run.template operator()<1>();
+    case 2:
+      return run.template operator()<2>();
+    case 3:
+      return run.template operator()<3>();
+  }
+  return false;
+}
+
+bool CellComplex::on_diagram(Vert& v) const {
+  // Each generator's foot in its closed site, all equidistant, no label of the set nearer.
+  const Vec3 x = origin_ + v.x;
+  const auto reps_end = v.reps.begin() + v.sites;
+  double lo = INFINITY, hi = -INFINITY;
+  for (auto r = v.reps.begin(); r != reps_end; ++r) {
+    double gap = 0.0;
+    const double d = solver_.phi(*r, x, nullptr, &gap);
+    if (gap > tol_) return false;
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  if (hi - lo > tol_) return false;
+  // Each label's site once (a facet's faces stand for it, its diagonals are no nearer), and
+  // only when the distance to its carrier (plane, line or point), a lower bound, does not
+  // already clear it.
+  const Carriers& carriers = filter_.carriers();
+  const SiteSet& sites = filter_.sites();
+  std::array<SiteId, 64> seen;
+  std::size_t nseen = 0;
+  for (SiteId s : labels_) {
+    const SiteId r = carriers.representative(s);
+    if (std::find(v.reps.begin(), reps_end, r) != reps_end) continue;
+    if (std::find(seen.begin(), seen.begin() + nseen, r) != seen.begin() + nseen) continue;
+    if (nseen < seen.size()) seen[nseen++] = r;
+    const Site& site = sites.site(r);
+    const Vec3 a = sites.point(site.v[0]);
+    double lower = 0.0;
+    if (site.kind == SiteKind::kVertex) {
+      lower = (x - a).norm();
+    } else if (site.kind == SiteKind::kEdge) {
+      const Vec3 u = (sites.point(site.v[1]) - a).normalized();
+      lower = ((x - a) - (x - a).dot(u) * u).norm();
+    } else {
+      const Vec3 n = (sites.point(site.v[1]) - a).cross(sites.point(site.v[2]) - a).normalized();
+      lower = std::abs(n.dot(x - a));
+    }
+    if (lower >= lo - tol_) continue;
+    if (solver_.dist(r, x) < lo - tol_) return false;
+  }
+  v.d = lo;
   return true;
 }
 
@@ -580,7 +827,7 @@ bool CellComplex::assemble() {
       CellPoint p;
       p.key = v.key;
       p.position = origin_ + v.x;
-      p.distance = std::abs(carriers_[v.gen[0]].value.at(v.x));
+      p.distance = v.d;
       p.origin =
           v.dim == 1 ? PointOrigin::kEdge : (v.dim == 2 ? PointOrigin::kFace : PointOrigin::kCell);
       p.exact = p.valid = p.present = true;
@@ -602,7 +849,7 @@ bool CellComplex::assemble() {
     for (int w = 0; w < static_cast<int>(verts_.size()); ++w) {
       if (has(verts_[w], a) && has(verts_[w], b)) {
         ring.push_back(w);
-        centre += verts_[w].x;
+        centre += verts_[w].m;
       }
     }
     if (ring.size() < 3) continue;  // a sheet of no area (two faces tying only along a line)
@@ -611,14 +858,14 @@ bool CellComplex::assemble() {
     plane_basis(normal, u, v);
     std::vector<std::pair<double, int>> by_angle;
     for (int w : ring) {
-      const Vec3 r = verts_[w].x - centre;
+      const Vec3 r = verts_[w].m - centre;
       by_angle.emplace_back(std::atan2(r.dot(v), r.dot(u)), w);
     }
     std::sort(by_angle.begin(), by_angle.end());
     double area = 0.0;
     for (std::size_t k = 0; k < by_angle.size(); ++k) {
-      const Vec3 r = verts_[by_angle[k].second].x - centre;
-      const Vec3 t = verts_[by_angle[(k + 1) % by_angle.size()].second].x - centre;
+      const Vec3 r = verts_[by_angle[k].second].m - centre;
+      const Vec3 t = verts_[by_angle[(k + 1) % by_angle.size()].second].m - centre;
       area += 0.5 * (r.dot(u) * t.dot(v) - r.dot(v) * t.dot(u));
     }
     if (area <= kFlat * h_ * h_) continue;  // no area: the vertices lie on one line
@@ -626,33 +873,51 @@ bool CellComplex::assemble() {
       if (!(by_angle[k].first > by_angle[k - 1].first)) return false;
     }
     const std::uint32_t first = point(by_angle[0].second);
+    const bool curved = carriers_[a].curved || carriers_[b].curved;
     for (std::size_t k = 1; k + 1 < by_angle.size(); ++k) {
       LocalTriangle t;
       t.v = {first, point(by_angle[k].second), point(by_angle[k + 1].second)};
       t.a = std::min(sa, sb);
       t.b = std::max(sa, sb);
+      // The solved points keep the model's order around the sheet: a fan triangle turned over
+      // (a point on T's edge moved along it past its neighbours) is not the sheet.
+      const Vec3& x0 = points_[t.v[0]].position;
+      if (!((points_[t.v[1]].position - x0).cross(points_[t.v[2]].position - x0).dot(normal) >
+            0.0)) {
+        return false;
+      }
       triangles_.push_back(t);
+      if (curved) {
+        deviation_ =
+            std::max(deviation_, chord_deviation(solver_, t.a, t.b, x0, points_[t.v[1]].position,
+                                                 points_[t.v[2]].position));
+      }
     }
   }
   // Voronoi edges: each kept triple's two endpoints; Voronoi vertices inside T.
   std::vector<std::pair<std::array<SiteId, 3>, int>> ends;
   for (int w = 0; w < static_cast<int>(verts_.size()); ++w) {
     const Vert& v = verts_[w];
-    if (v.count < 3) continue;
-    std::array<SiteId, kMaxGenerators> g;
-    g.fill(kNoSite);
-    for (int k = 0; k < v.count; ++k) g[k] = carriers_[v.gen[k]].rep;
-    std::sort(g.begin(), g.begin() + v.count);
+    if (v.sites < 3) continue;
+    const std::array<SiteId, kMaxGenerators>& g = v.reps;
     bool kept = false;
-    for (int i = 0; i < v.count; ++i) {
-      for (int j = i + 1; j < v.count; ++j) kept = kept || filter_.keep(g[i], g[j]);
+    for (int i = 0; i < v.sites; ++i) {
+      for (int j = i + 1; j < v.sites; ++j) kept = kept || filter_.keep(g[i], g[j]);
     }
     if (!kept) continue;
-    if (v.dim == 3) vertices_.push_back({point(w), {g[0], g[1], g[2], g[3]}});
+    if (v.dim == 3) {
+      // A degenerate vertex names four of its sites: faces first (the kept sheets' sites).
+      std::array<SiteId, kMaxGenerators> named = g;
+      std::stable_sort(named.begin(), named.begin() + v.sites, [&](SiteId x, SiteId y) {
+        return filter_.sites().kind(x) > filter_.sites().kind(y);
+      });
+      std::sort(named.begin(), named.begin() + 4);
+      vertices_.push_back({point(w), {named[0], named[1], named[2], named[3]}});
+    }
     // Every triple of its generators with a kept pair (at a degenerate vertex, several).
-    for (int i = 0; i < v.count; ++i) {
-      for (int j = i + 1; j < v.count; ++j) {
-        for (int k = j + 1; k < v.count; ++k) {
+    for (int i = 0; i < v.sites; ++i) {
+      for (int j = i + 1; j < v.sites; ++j) {
+        for (int k = j + 1; k < v.sites; ++k) {
           if (filter_.keep(g[i], g[j]) || filter_.keep(g[i], g[k]) || filter_.keep(g[j], g[k])) {
             ends.push_back({{g[i], g[j], g[k]}, w});
           }
@@ -664,7 +929,14 @@ bool CellComplex::assemble() {
   for (std::size_t i = 0; i < ends.size();) {
     std::size_t j = i;
     while (j < ends.size() && ends[j].first == ends[i].first) ++j;
-    if (j != i + 2) return false;  // a Voronoi edge must cross T from end to end
+    // A Voronoi edge crosses T from end to end; one that only touches a degenerate vertex (a
+    // triple of its sites that ties nowhere else) has no length.
+    const Vert& first = verts_[ends[i].second];
+    if (j == i + 1 && first.sites > first.dim + 1) {
+      i = j;
+      continue;
+    }
+    if (j != i + 2) return false;
     segments_.push_back({point(ends[i].second), point(ends[i + 1].second), ends[i].first});
     i = j;
   }

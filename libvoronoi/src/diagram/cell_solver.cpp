@@ -137,6 +137,37 @@ std::array<double, 3> Solver::carrier_quadratic(SiteId s, const Vec3& p, const V
   return {e.dot(e), 2.0 * w.dot(e), w.dot(w)};
 }
 
+int Solver::carrier_roots(const Vec3& p, const Vec3& q, SiteId a, SiteId b,
+                          std::array<double, 2>& roots) const {
+  const auto qa = carrier_quadratic(a, p, q), qb = carrier_quadratic(b, p, q);
+  const double A = qa[0] - qb[0], B = qa[1] - qb[1], C = qa[2] - qb[2];
+  int n = 0;
+  if (std::abs(A) <= 1e-14 * (std::abs(B) + std::abs(C))) {
+    if (B != 0.0) roots[n++] = -C / B;
+  } else {
+    const double disc = B * B - 4.0 * A * C;
+    if (disc >= 0.0) {
+      const double r = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+      if (r != 0.0) roots[n++] = C / r;
+      roots[n++] = r / A;
+    }
+  }
+  return n;
+}
+
+double chord_deviation(const Solver& solver, SiteId a, SiteId b, const Vec3& p0, const Vec3& p1,
+                       const Vec3& p2) {
+  double worst = 0.0;
+  for (const Vec3& q : {Vec3(0.5 * (p0 + p1)), Vec3(0.5 * (p1 + p2)), Vec3(0.5 * (p2 + p0)),
+                        Vec3((p0 + p1 + p2) / 3.0)}) {
+    Vec3 ga, gb;
+    const double f = solver.phi(a, q, &ga) - solver.phi(b, q, &gb);
+    const double g = (ga - gb).norm();
+    worst = std::max(worst, g > 1e-3 ? std::abs(f) / g : std::abs(f) * 1e3);
+  }
+  return worst;
+}
+
 double Solver::edge_root(const Vec3& p, const Vec3& q, SiteId a, SiteId b) const {
   auto f = [&](double t) {
     const Vec3 x = p + t * (q - p);
@@ -150,20 +181,8 @@ double Solver::edge_root(const Vec3& p, const Vec3& q, SiteId a, SiteId b) const
   // point, line or plane), whose square is a quadratic along the edge; its root is the answer
   // when phi confirms it.
   {
-    const auto qa = carrier_quadratic(a, p, q), qb = carrier_quadratic(b, p, q);
-    const double A = qa[0] - qb[0], B = qa[1] - qb[1], C = qa[2] - qb[2];
-    double roots[2];
-    int n = 0;
-    if (std::abs(A) <= 1e-14 * (std::abs(B) + std::abs(C))) {
-      if (B != 0.0) roots[n++] = -C / B;
-    } else {
-      const double disc = B * B - 4.0 * A * C;
-      if (disc >= 0.0) {
-        const double r = -0.5 * (B + std::copysign(std::sqrt(disc), B));
-        if (r != 0.0) roots[n++] = C / r;
-        roots[n++] = r / A;
-      }
-    }
+    std::array<double, 2> roots;
+    const int n = carrier_roots(p, q, a, b, roots);
     for (int k = 0; k < n; ++k) {
       const double t = roots[k];
       if (t > 0.0 && t < 1.0 && std::abs(f(t)) <= 1e-3 * tol_) return t;

@@ -100,6 +100,11 @@ class Solver {
   /// Squared distance to the site's carrier along x = p + t (q - p): coefficients of t^2, t, 1.
   std::array<double, 3> carrier_quadratic(SiteId s, const Vec3& p, const Vec3& q) const;
 
+  /// Where the squared carrier distances of a and b are equal along x = p + t (q - p): the real
+  /// roots t (0, 1 or 2, unordered) of the difference of their quadratics.
+  int carrier_roots(const Vec3& p, const Vec3& q, SiteId a, SiteId b,
+                    std::array<double, 2>& roots) const;
+
   /// Root of phi_A - phi_B on [p, q] (<= 0 at p, labelled A; >= 0 at q, labelled B): a
   /// parameter in [0, 1], exactly 0 or 1 when an endpoint already solves it within tol.
   double edge_root(const Vec3& p, const Vec3& q, SiteId a, SiteId b) const;
@@ -150,5 +155,11 @@ class Solver {
   std::array<SiteId, kScope> scope_rep_{};
   std::array<SiteId, kScope> scope_face_{};
 };
+
+/// How far the triangle (p0, p1, p2) is from the bisector of a and b: the largest
+/// |phi_a - phi_b| over its gradient's length at its edge midpoints and centroid (a first-order
+/// distance to the zero set).
+double chord_deviation(const Solver& solver, SiteId a, SiteId b, const Vec3& p0, const Vec3& p1,
+                       const Vec3& p2);
 
 }  // namespace voronoi::diagram

@@ -14,14 +14,12 @@ Vec3 crossing(const Vec3& a, const Vec3& b, double sa, double sb) {
   return a + t * (b - a);
 }
 
-}  // namespace
-
-Polygon3 clip_polygon(const Polygon3& poly, const Halfspace& h, double eps,
-                      std::vector<Vec3>* crossings) {
-  Polygon3 out;
+// Appends the part of a convex polygon with h.at >= -eps to `out`, and the points where its
+// boundary crosses h.at = 0 (with its own points within eps of it) to `crossings` when given.
+void clip_into(std::span<const Vec3> poly, const Halfspace& h, double eps, std::vector<Vec3>& out,
+               std::vector<Vec3>* crossings) {
   const std::size_t n = poly.size();
-  if (n == 0) return out;
-  out.reserve(n + 1);
+  if (n == 0) return;
   double sa = h.at(poly[n - 1]);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& a = poly[(i + n - 1) % n];
@@ -39,6 +37,15 @@ Polygon3 clip_polygon(const Polygon3& poly, const Halfspace& h, double eps,
     }
     sa = sb;
   }
+}
+
+}  // namespace
+
+Polygon3 clip_polygon(const Polygon3& poly, const Halfspace& h, double eps,
+                      std::vector<Vec3>* crossings) {
+  Polygon3 out;
+  out.reserve(poly.size() + 1);
+  clip_into(poly, h, eps, out, crossings);
   if (out.size() < 3) out.clear();
   return out;
 }
@@ -46,19 +53,19 @@ Polygon3 clip_polygon(const Polygon3& poly, const Halfspace& h, double eps,
 ConvexPolytope ConvexPolytope::tetrahedron(const Vec3& a, const Vec3& b, const Vec3& c,
                                            const Vec3& d) {
   ConvexPolytope p;
-  p.faces_ = {{a, b, c}, {a, b, d}, {a, c, d}, {b, c, d}};
+  p.points_ = {a, b, c, a, b, d, a, c, d, b, c, d};
+  p.ends_ = {3, 6, 9, 12};
+  p.vertices_ = {a, b, c, d};
   return p;
 }
 
 void ConvexPolytope::range(const Halfspace& h, double& lo, double& hi) const {
   lo = INFINITY;
   hi = -INFINITY;
-  for (const Polygon3& f : faces_) {
-    for (const Vec3& x : f) {
-      const double s = h.at(x);
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
+  for (const Vec3& x : vertices_) {
+    const double s = h.at(x);
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
   }
 }
 
@@ -71,54 +78,103 @@ void plane_basis(const Vec3& n, Vec3& u, Vec3& v) {
   v = n.normalized().cross(u);
 }
 
-Polygon3 order_on_plane(std::vector<Vec3> points, const Vec3& n, double eps) {
-  if (points.size() < 3) return {};
+namespace {
+
+// A monotone stand-in for atan2(y, x) in [0, 4): the order of directions, without atan2.
+double pseudo_angle(double y, double x) {
+  const double s = std::abs(x) + std::abs(y);
+  if (s == 0.0) return 0.0;
+  const double t = y / s;  // in [-1, 1]
+  return x >= 0.0 ? (t >= 0.0 ? t : 4.0 + t) : 2.0 - t;
+}
+
+// Orders points lying on one plane (normal n) around their centroid into `out`, dropping points
+// within eps of the previous one: the convex polygon they span when they are its vertices.
+// `by_angle` is scratch.
+void order_points(std::span<const Vec3> points, const Vec3& n, double eps,
+                  std::vector<std::pair<double, Vec3>>& by_angle, Polygon3& out) {
+  out.clear();
+  if (points.size() < 3) return;
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : points) centre += p;
   centre /= static_cast<double>(points.size());
   Vec3 u, v;
   plane_basis(n, u, v);
-  std::vector<std::pair<double, Vec3>> by_angle;
-  by_angle.reserve(points.size());
+  by_angle.clear();
   for (const Vec3& p : points) {
     const Vec3 r = p - centre;
-    by_angle.emplace_back(std::atan2(r.dot(v), r.dot(u)), p);
+    by_angle.emplace_back(pseudo_angle(r.dot(v), r.dot(u)), p);
   }
   std::sort(by_angle.begin(), by_angle.end(),
             [](const auto& x, const auto& y) { return x.first < y.first; });
-  Polygon3 out;
   for (const auto& [angle, p] : by_angle) {
     if (!out.empty() && (p - out.back()).norm() <= eps) continue;
     out.push_back(p);
   }
   while (out.size() > 1 && (out.front() - out.back()).norm() <= eps) out.pop_back();
   if (out.size() < 3) out.clear();
-  return out;
 }
+
+struct Scratch {
+  std::vector<Vec3> points, cut, vertices;
+  std::vector<std::uint32_t> ends;
+  std::vector<std::pair<double, Vec3>> by_angle;
+  Polygon3 cap;
+};
+
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+}  // namespace
 
 void ConvexPolytope::clip(const Halfspace& h, double eps) {
   double lo, hi;
   range(h, lo, hi);
-  if (faces_.empty() || lo >= -eps) return;
+  if (ends_.empty() || lo >= -eps) return;
   if (hi <= eps) {
-    faces_.clear();
+    points_.clear();
+    ends_.clear();
+    vertices_.clear();
     return;
   }
-  std::vector<Polygon3> kept;
-  kept.reserve(faces_.size() + 1);
-  std::vector<Vec3> cut;
-  for (const Polygon3& f : faces_) {
-    Polygon3 c = clip_polygon(f, h, eps, &cut);
-    if (!c.empty()) kept.push_back(std::move(c));
+  Scratch& sc = scratch();
+  sc.points.clear();
+  sc.ends.clear();
+  sc.cut.clear();
+  // Each face clipped into the scratch, crossings collected.
+  for (std::size_t f = 0; f < ends_.size(); ++f) {
+    const std::size_t start = sc.points.size();
+    clip_into(face(f), h, eps, sc.points, &sc.cut);
+    if (sc.points.size() - start < 3) {
+      sc.points.resize(start);
+    } else {
+      sc.ends.push_back(static_cast<std::uint32_t>(sc.points.size()));
+    }
   }
-  Polygon3 cap = order_on_plane(std::move(cut), h.n, eps);
-  if (!cap.empty()) kept.push_back(std::move(cap));
-  faces_ = std::move(kept);
+  order_points(sc.cut, h.n, eps, sc.by_angle, sc.cap);
+  // The vertices: those strictly on the kept side, and the cap's (which holds the ones on the
+  // plane).
+  sc.vertices.clear();
+  for (const Vec3& x : vertices_) {
+    if (h.at(x) > eps) sc.vertices.push_back(x);
+  }
+  sc.vertices.insert(sc.vertices.end(), sc.cap.begin(), sc.cap.end());
+  if (!sc.cap.empty()) {
+    sc.points.insert(sc.points.end(), sc.cap.begin(), sc.cap.end());
+    sc.ends.push_back(static_cast<std::uint32_t>(sc.points.size()));
+  }
+  points_.assign(sc.points.begin(), sc.points.end());
+  ends_.assign(sc.ends.begin(), sc.ends.end());
+  vertices_.assign(sc.vertices.begin(), sc.vertices.end());
 }
 
 Polygon3 ConvexPolytope::section(const Halfspace& h, double eps) const {
-  std::vector<Vec3> points;
-  for (const Polygon3& f : faces_) {
+  std::vector<Vec3>& points = scratch().cut;
+  points.clear();
+  for (std::size_t fi = 0; fi < ends_.size(); ++fi) {
+    const std::span<const Vec3> f = face(fi);
     const std::size_t n = f.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& a = f[i];
@@ -129,7 +185,9 @@ Polygon3 ConvexPolytope::section(const Halfspace& h, double eps) const {
         points.push_back(crossing(a, b, sa, sb));
     }
   }
-  return order_on_plane(std::move(points), h.n, eps);
+  Polygon3 out;
+  order_points(points, h.n, eps, scratch().by_angle, out);
+  return out;
 }
 
 }  // namespace voronoi::diagram

@@ -47,7 +47,40 @@ struct BlockOutput {
   std::vector<VoronoiSurface::Vertex> vertices;
   std::uint64_t surface = 0, canonical = 0, fallback = 0, failed_faces = 0, failed_cells = 0;
   std::uint64_t complex = 0;  // of the canonical ones, polygonized by their in-cell complex
+  // Per leaf polygonized by its corner labels, where its records end: a leaf whose complex
+  // replaces them after (a neighbour's complex asked for it) is skipped when welding.
+  struct Leaf {
+    std::uint32_t leaf = 0;
+    std::uint32_t triangles = 0, segments = 0, vertices = 0;  // ends
+    bool fallback = false;
+    bool complex = false;  // polygonized by its in-cell complex
+    int failed_faces = 0, failed_cells = 0;
+  };
+  std::vector<Leaf> leaves;
+
+  void end_leaf(Leaf record) {
+    record.triangles = static_cast<std::uint32_t>(triangles.size());
+    record.segments = static_cast<std::uint32_t>(segments.size());
+    record.vertices = static_cast<std::uint32_t>(vertices.size());
+    leaves.push_back(record);
+  }
 };
+
+using LocalKeys = std::unordered_map<PointKey, std::uint32_t, PointKeyHash>;
+
+// Adds points to a block by key, returning their block-local indices; an exact point replaces
+// a neighbour's estimate of the same key.
+auto block_add(BlockOutput& out, LocalKeys& local) {
+  return [&out, &local](const CellPoint& p) {
+    auto [it, inserted] = local.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
+    if (inserted) {
+      out.points.push_back(p);
+    } else if (p.exact && !out.points[it->second].exact) {
+      out.points[it->second] = p;
+    }
+    return it->second;
+  };
+}
 
 // The medial filter's inside test, sheet component by sheet component. A true sheet never
 // crosses the surface (its points are at positive distance), so the triangles of one pair that
@@ -113,6 +146,14 @@ struct Candidate {
   std::array<PointKey, 4> faces{};  // the faces' element keys (CellComplex::face_key)
 };
 
+Candidate candidate(std::uint32_t leaf, const CellComplex& complex) {
+  Candidate c;
+  c.leaf = leaf;
+  c.incompatible = static_cast<unsigned char>(complex.incompatible_faces());
+  for (int f = 0; f < 4; ++f) c.faces[f] = complex.face_key(f);
+  return c;
+}
+
 // Which candidates polygonize by their complex: all, except one with a face where its complex
 // differs from what its corner labels call for that no other such candidate shares (a corner-
 // label neighbour would crack along it). Dropping one can drop a neighbour in turn, so the rule
@@ -143,9 +184,9 @@ std::vector<char> usable_complexes(const std::vector<Candidate>& cands) {
 
 // A leaf polygonized by its corner labels into its block.
 template <typename Add>
-void emit_cell(const CellAnalysis& cell, CellStatus status, int failed_faces, int failed_cells,
-               const PairFilter& filter, Add& add, std::vector<LocalTriangle>& tris,
-               BlockOutput& out) {
+void emit_cell(std::uint32_t leaf, const CellAnalysis& cell, CellStatus status, int failed_faces,
+               int failed_cells, const PairFilter& filter, Add& add,
+               std::vector<LocalTriangle>& tris, BlockOutput& out) {
   ++out.surface;
   const bool fallback = status != CellStatus::kCanonical;
   if (fallback) {
@@ -155,6 +196,11 @@ void emit_cell(const CellAnalysis& cell, CellStatus status, int failed_faces, in
   }
   out.failed_faces += failed_faces;
   out.failed_cells += failed_cells;
+  BlockOutput::Leaf record;
+  record.leaf = leaf;
+  record.fallback = fallback;
+  record.failed_faces = failed_faces;
+  record.failed_cells = failed_cells;
   tris.clear();
   cell.triangles(tris);
   for (const LocalTriangle& t : tris) {
@@ -189,15 +235,19 @@ void emit_cell(const CellAnalysis& cell, CellStatus status, int failed_faces, in
       out.vertices.push_back({add(p), g, fallback || !p.exact});
     }
   }
+  out.end_leaf(record);
 }
 
 // A leaf's in-cell complex into its block: the same records a canonical cell gives.
 template <typename Add>
-void emit_complex(const CellComplex& complex, const PairFilter& filter, Add& add,
-                  BlockOutput& out) {
+void emit_complex(std::uint32_t leaf, const CellComplex& complex, const PairFilter& filter,
+                  Add& add, BlockOutput& out) {
   ++out.surface;
   ++out.canonical;
   ++out.complex;
+  BlockOutput::Leaf record;
+  record.leaf = leaf;
+  record.complex = true;
   const auto& pts = complex.points();
   for (const LocalTriangle& t : complex.triangles()) {
     VoronoiSurface::Triangle T;
@@ -218,17 +268,83 @@ void emit_complex(const CellComplex& complex, const PairFilter& filter, Add& add
     if (medial && !filter.inside(pts[v.v].position)) continue;
     out.vertices.push_back({add(pts[v.v]), v.sites, false});
   }
+  out.end_leaf(record);
+}
+
+// The leaf across face f of a leaf (faces in kFaces order over its corners in ascending keys),
+// or Cell::kNone outside the domain.
+std::uint32_t leaf_across(const TetGrid& grid, const CellView& v, int f) {
+  std::array<const Corner*, 4> c = v.corners;
+  std::sort(c.begin(), c.end(), [](const Corner* a, const Corner* b) { return a->key < b->key; });
+  const int* fc = diagram::kFaces[f];
+  const int opposite = 6 - fc[0] - fc[1] - fc[2];
+  const Vec3& a = c[fc[0]]->position;
+  const Vec3& b = c[fc[1]]->position;
+  const Vec3& d = c[fc[2]]->position;
+  Vec3 n = (b - a).cross(d - a);
+  if (n.dot(c[opposite]->position - a) > 0.0) n = -n;
+  const double edge = std::min({(b - a).norm(), (d - b).norm(), (a - d).norm()});
+  return grid.locate((a + b + d) / 3.0 + 1e-3 * edge * n.normalized());
+}
+
+// Candidates whose complex differs from the corner labels on a face ask the leaf across it to
+// use its complex too, when that is accepted (or finds no surface), even if its corner labels
+// would do: without it the candidate would fall back to its corner labels, and a candidate is
+// often a large leaf whose refinement stopped because its complex was accepted. Grown to its
+// closure (every leaf reachable that way), so the set does not depend on the order; sorted by
+// leaf.
+void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver& solver,
+                     std::vector<Candidate>& cands, BlockOutput& out) {
+  LocalKeys local;
+  auto add = block_add(out, local);
+  const auto leaves = grid.leaves();
+  const std::size_t first = cands.size();
+  std::unordered_map<std::uint32_t, char> seen;  // cell -> known (candidate or tried)
+  for (const Candidate& c : cands) seen.emplace(leaves[c.leaf], 1);
+  std::vector<std::size_t> work;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    if (cands[i].incompatible) work.push_back(i);
+  }
+  while (!work.empty()) {
+    const std::size_t i = work.back();
+    work.pop_back();
+    const CellView v = grid.view(leaves[cands[i].leaf]);
+    for (int f = 0; f < 4; ++f) {
+      if (!(cands[i].incompatible >> f & 1u)) continue;
+      const std::uint32_t cell = leaf_across(grid, v, f);
+      if (cell == Cell::kNone) {  // the domain's boundary: no neighbour to crack against
+        cands[i].incompatible &= static_cast<unsigned char>(~(1u << f));
+        continue;
+      }
+      if (!seen.emplace(cell, 1).second) continue;
+      const CellView w = grid.view(cell);
+      const CellComplex complex(filter, solver, w.corners, w.labels);
+      if (complex.status() != CellComplex::Status::kAccepted &&
+          complex.status() != CellComplex::Status::kNoSurface) {
+        continue;
+      }
+      const auto li = static_cast<std::uint32_t>(
+          std::lower_bound(leaves.begin(), leaves.end(), cell) - leaves.begin());
+      cands.push_back(candidate(li, complex));
+      if (complex.status() == CellComplex::Status::kAccepted) {
+        emit_complex(li, complex, filter, add, out);
+      }
+      if (cands.back().incompatible) work.push_back(cands.size() - 1);
+    }
+  }
+  std::sort(cands.begin() + static_cast<std::ptrdiff_t>(first), cands.end(),
+            [](const Candidate& a, const Candidate& b) { return a.leaf < b.leaf; });
 }
 
 }  // namespace
 
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol,
-                                                        double tolerance) {
+                                                        double tolerance, int settle_depth) {
   const double L = scene_diagonal(filter.sites());
   const double abs_tol = tol.residual * L;
   const double sheet_tol = tolerance * L;
-  return [&filter, abs_tol, sheet_tol](const CellView& v) {
+  return [&filter, abs_tol, sheet_tol, settle_depth](const CellView& v) {
     if (v.labels.size() < 2 || !filter.keeps_any(v.labels)) return false;
     if (!filter.cell_may_hold(v)) return false;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
@@ -239,11 +355,15 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
         return status == CellStatus::kCanonical && cell.sheet_deviation() > sheet_tol;
       }
     }
-    // The corner labels fail the cell: its in-cell complex, when accepted, is exact (its
-    // sheets are planes) and nothing is left to refine for.
-    const CellComplex complex(filter, v.corners, v.labels, abs_tol);
-    return complex.status() != CellComplex::Status::kAccepted &&
-           complex.status() != CellComplex::Status::kNoSurface;
+    // The corner labels fail the cell: its in-cell complex, when accepted, has every point
+    // exact, and refines only while a curved sheet's chords are off by more than the tolerance.
+    // A complex that differs from the corner labels on a face refines all the same: the
+    // extraction keeps it only if the neighbour there uses its complex too, and a large leaf
+    // that falls back to its corner labels is a large estimate.
+    const CellComplex complex(filter, solver, v.corners, v.labels);
+    if (complex.incompatible_faces() != 0 && v.cell.depth < settle_depth) return true;
+    if (complex.status() == CellComplex::Status::kNoSurface) return false;
+    return complex.status() != CellComplex::Status::kAccepted || complex.deviation() > sheet_tol;
   };
 }
 
@@ -257,27 +377,19 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   const auto leaves = grid.leaves();
   constexpr std::size_t kBlock = 512;
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
-  // Blocks of leaves, then blocks of the candidates for the complex (deferred until their
-  // neighbours are known): both in leaf order, so the welded numbering is the grid's.
-  std::vector<BlockOutput> blocks(nblocks);
+  // Per block of leaves: what their corner labels give, and what the complexes of the candidates
+  // among them give (kept or not once their neighbours are known); then what the candidates
+  // grown from them give, and the corner labels of the candidates that are not kept. Welded in
+  // that order, each in leaf order: the numbering depends only on the grid.
+  std::vector<BlockOutput> blocks(2 * nblocks + 1);
   std::vector<std::vector<Candidate>> block_cands(nblocks);
-  auto block_add = [](BlockOutput& out,
-                      std::unordered_map<PointKey, std::uint32_t, PointKeyHash>& local) {
-    return [&out, &local](const CellPoint& p) {
-      auto [it, inserted] = local.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
-      if (inserted) {
-        out.points.push_back(p);
-      } else if (p.exact && !out.points[it->second].exact) {
-        out.points[it->second] = p;  // a neighbour's estimate of a point this cell solved
-      }
-      return it->second;
-    };
-  };
   auto work = [&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
       BlockOutput& out = blocks[bi];
-      std::unordered_map<PointKey, std::uint32_t, PointKeyHash> local;
+      BlockOutput& complexes = blocks[nblocks + bi];
+      LocalKeys local, local_complexes;
       auto add = block_add(out, local);
+      auto add_complex = block_add(complexes, local_complexes);
       std::vector<LocalTriangle> tris;
       ElementCache cache;
       const std::size_t end = std::min(leaves.size(), (bi + 1) * kBlock);
@@ -287,60 +399,97 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
         int ff = 0, fc = 0;
         const CellStatus status = cell.solve(&ff, &fc);
         if (corners_fail(cell, status)) {
-          const CellComplex complex(filter, v.corners, v.labels, solver.tol());
+          const CellComplex complex(filter, solver, v.corners, v.labels);
           if (complex.status() == CellComplex::Status::kAccepted ||
               complex.status() == CellComplex::Status::kNoSurface) {
-            Candidate c;
-            c.leaf = static_cast<std::uint32_t>(li);
-            c.incompatible = static_cast<unsigned char>(complex.incompatible_faces());
-            for (int f = 0; f < 4; ++f) c.faces[f] = complex.face_key(f);
-            block_cands[bi].push_back(c);
+            block_cands[bi].push_back(candidate(static_cast<std::uint32_t>(li), complex));
+            if (complex.status() == CellComplex::Status::kAccepted) {
+              emit_complex(static_cast<std::uint32_t>(li), complex, filter, add_complex, complexes);
+            }
             continue;
           }
         }
         if (status == CellStatus::kNoSurface) continue;
-        emit_cell(cell, status, ff, fc, filter, add, tris, out);
+        emit_cell(static_cast<std::uint32_t>(li), cell, status, ff, fc, filter, add, tris, out);
       }
     });
   };
   run_with_threads(options.threads, work);
   std::vector<Candidate> cands;
   for (auto& bc : block_cands) cands.insert(cands.end(), bc.begin(), bc.end());
+  const std::size_t first_pass = cands.size();
+  grow_candidates(grid, filter, solver, cands, blocks[2 * nblocks]);
   const std::vector<char> usable = usable_complexes(cands);
-  const std::size_t ncblocks = (cands.size() + kBlock - 1) / kBlock;
-  blocks.resize(nblocks + ncblocks);
+  // Leaves whose complex is not kept; grown leaves whose complex replaces their corner labels.
+  std::vector<std::uint32_t> dropped, replaced;
+  std::vector<std::size_t> redo;  // first-pass candidates to polygonize by corner labels
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    if (!usable[i]) dropped.push_back(cands[i].leaf);
+    if (!usable[i] && i < first_pass) redo.push_back(i);
+    if (usable[i] && i >= first_pass) replaced.push_back(cands[i].leaf);
+  }
+  std::sort(dropped.begin(), dropped.end());
+  std::sort(replaced.begin(), replaced.end());
+  const std::size_t nredo = (redo.size() + kBlock - 1) / kBlock;
+  blocks.resize(2 * nblocks + 1 + nredo);
   auto deferred = [&] {
-    tbb::parallel_for(std::size_t(0), ncblocks, [&](std::size_t bi) {
-      BlockOutput& out = blocks[nblocks + bi];
-      std::unordered_map<PointKey, std::uint32_t, PointKeyHash> local;
+    tbb::parallel_for(std::size_t(0), nredo, [&](std::size_t bi) {
+      BlockOutput& out = blocks[2 * nblocks + 1 + bi];
+      LocalKeys local;
       auto add = block_add(out, local);
       std::vector<LocalTriangle> tris;
-      const std::size_t end = std::min(cands.size(), (bi + 1) * kBlock);
-      for (std::size_t ci = bi * kBlock; ci < end; ++ci) {
-        const CellView v = grid.view(leaves[cands[ci].leaf]);
-        if (usable[ci]) {
-          const CellComplex complex(filter, v.corners, v.labels, solver.tol());
-          if (complex.status() == CellComplex::Status::kAccepted) {
-            emit_complex(complex, filter, add, out);
-          }
-          continue;
-        }
+      const std::size_t end = std::min(redo.size(), (bi + 1) * kBlock);
+      for (std::size_t k = bi * kBlock; k < end; ++k) {
+        const std::uint32_t li = cands[redo[k]].leaf;
+        const CellView v = grid.view(leaves[li]);
         CellAnalysis cell(solver, filter, v.corners, v.labels);
         int ff = 0, fc = 0;
         const CellStatus status = cell.solve(&ff, &fc);
         if (status != CellStatus::kNoSurface)
-          emit_cell(cell, status, ff, fc, filter, add, tris, out);
+          emit_cell(li, cell, status, ff, fc, filter, add, tris, out);
       }
     });
   };
   run_with_threads(options.threads, deferred);
 
-  // Weld blocks in leaf order by global keys: the numbering depends only on the grid.
+  // Weld blocks in order by global keys.
   VoronoiSurface surface;
   std::unordered_map<PointKey, std::uint32_t, PointKeyHash> global;
   PolygonizeStats st;
   std::vector<std::uint32_t> remap;
-  for (const BlockOutput& b : blocks) {
+  auto skipped = [&](const BlockOutput::Leaf& r) {
+    const auto& set = r.complex ? dropped : replaced;
+    return std::binary_search(set.begin(), set.end(), r.leaf);
+  };
+  bool any_skipped = false;
+  for (BlockOutput& b : blocks) {
+    if (std::any_of(b.leaves.begin(), b.leaves.end(), skipped)) {
+      // Drop the records of skipped leaves (and their counts).
+      any_skipped = true;
+      std::vector<VoronoiSurface::Triangle> tris;
+      std::vector<VoronoiSurface::Segment> segs;
+      std::vector<VoronoiSurface::Vertex> verts;
+      std::uint32_t t0 = 0, s0 = 0, v0 = 0;
+      for (const BlockOutput::Leaf& r : b.leaves) {
+        if (!skipped(r)) {
+          tris.insert(tris.end(), b.triangles.begin() + t0, b.triangles.begin() + r.triangles);
+          segs.insert(segs.end(), b.segments.begin() + s0, b.segments.begin() + r.segments);
+          verts.insert(verts.end(), b.vertices.begin() + v0, b.vertices.begin() + r.vertices);
+        } else {
+          --b.surface;
+          --(r.fallback ? b.fallback : b.canonical);
+          if (r.complex) --b.complex;
+          b.failed_faces -= r.failed_faces;
+          b.failed_cells -= r.failed_cells;
+        }
+        t0 = r.triangles;
+        s0 = r.segments;
+        v0 = r.vertices;
+      }
+      b.triangles = std::move(tris);
+      b.segments = std::move(segs);
+      b.vertices = std::move(verts);
+    }
     remap.resize(b.points.size());
     for (std::size_t i = 0; i < b.points.size(); ++i) {
       const CellPoint& p = b.points[i];
@@ -372,6 +521,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
     st.failed_face_solves += b.failed_faces;
     st.failed_cell_solves += b.failed_cells;
   }
+  if (any_skipped) diagram::drop_unused_points(surface);  // the skipped leaves' points
   if (filter.kind() == VoronoiFilter::kMedial) keep_inside_sheets(surface, filter, solver.tol());
   st.grid_triangles = surface.triangles.size();
   if (options.merge_planar_sheets) {
@@ -424,7 +574,10 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   if (options.uniform) {
     g.refine = [](const CellView&) { return true; };
   } else {
-    g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance);
+    // Leaves whose complex differs from their corner labels on a face settle within one halving
+    // of the depth limit (voronoi_refinement).
+    const int settle = std::max(0, grid_layout(sites, g).max_depth - 3);
+    g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance, settle);
   }
   g.max_cells = options.max_cells;
   const TetGrid grid(sites, g);
@@ -451,6 +604,7 @@ TetGridOptions grid_options(const VoronoiOptions& options) {
   TetGridOptions g;
   g.domain = options.domain;
   g.margin = options.margin;
+  g.stagger = options.stagger;
   g.base_cubes = std::max(1, options.resolution);
   g.max_depth = options.max_depth;
   g.threads = options.polygonize.threads;

@@ -41,6 +41,10 @@ GridLayout grid_layout(const SiteSet& sites, const TetGridOptions& options) {
     const double pad = std::max(options.margin * L, 1e-9 * (1.0 + box.max().cwiseAbs().maxCoeff()));
     box.min() -= Vec3::Constant(pad);
     box.max() += Vec3::Constant(pad);
+    if (options.stagger) {
+      const double h0 = (box.max() - box.min()).maxCoeff() / std::max(1, options.base_cubes);
+      box.min() -= h0 * Vec3(0.10355, 0.18301, 0.11803);
+    }
   }
   return grid_layout(box, options.base_cubes, options.max_depth);
 }
