@@ -14,10 +14,11 @@ namespace voronoi::diagram {
 namespace {
 
 // Facets, and edges (or chains) and vertices whose domains meet T, past which the complex is
-// not built: its pieces multiply (tessellated hole rims). On the generated flange (non-incident,
-// default options) 8 and 8 left 353k fallback leaves where 4 and 3 left 422k, for 6% more time.
-constexpr int kMaxFacets = 8;
-constexpr int kMaxCurved = 8;
+// not built: its pieces multiply (tessellated hole rims). bench_voronoi's parts at N = 48: 8 and
+// 8 left 54.8k (bracket) and 48.6k (flange) fallback leaves where 4 and 3 leave 62.1k and 57.8k,
+// for 1.7x and 1.5x the time (8.2 s against 4.8 s, 5.5 s against 3.7 s).
+constexpr int kMaxFacets = 4;
+constexpr int kMaxCurved = 3;
 // Pieces per leaf before the complex gives up (rejected).
 constexpr int kMaxPieces = 24;
 // Barycentric coordinates: at most kOn is on the element's boundary, at least kOff is off it;
