@@ -297,11 +297,12 @@ bool CellComplex::add_facet(SiteId rep, std::span<const SiteId> faces) {
   }
   if (hi > eps_) {
     d.carrier[0] = static_cast<int>(carriers_.size());
-    carriers_.push_back({rep, 1, d.plane});
+    carriers_.push_back({rep, 1, d.plane, false, static_cast<int>(domains_.size())});
   }
   if (lo < -eps_) {
     d.carrier[1] = static_cast<int>(carriers_.size());
-    carriers_.push_back({rep, -1, {-d.plane.n, -d.plane.c}});
+    carriers_.push_back(
+        {rep, -1, {-d.plane.n, -d.plane.c}, false, static_cast<int>(domains_.size())});
   }
   domains_.push_back(std::move(d));
   return true;
@@ -347,7 +348,8 @@ void CellComplex::add_curved(SiteId rep, std::span<const SiteId> parts) {
   }
   const Vec3 rise(dist[1] - dist[0], dist[2] - dist[0], dist[3] - dist[0]);
   d.carrier[0] = static_cast<int>(carriers_.size());
-  carriers_.push_back({rep, 1, {to_bary_.transpose() * rise, dist[0]}, true});
+  carriers_.push_back(
+      {rep, 1, {to_bary_.transpose() * rise, dist[0]}, true, static_cast<int>(domains_.size())});
   domains_.push_back(std::move(d));
 }
 
@@ -364,13 +366,10 @@ bool CellComplex::crosses(const Halfspace& h) const {
 bool CellComplex::in_domain(int carrier, const Vec3& x, double slack) const {
   const Carrier& c = carriers_[carrier];
   if (c.value.at(x) < -slack) return false;
-  for (const Domain& d : domains_) {
-    if (d.rep != c.rep) continue;
-    for (const auto& part : d.parts) {
-      if (std::all_of(part.begin(), part.end(),
-                      [&](const Halfspace& w) { return w.at(x) >= -slack; })) {
-        return true;
-      }
+  for (const auto& part : domains_[c.domain].parts) {
+    if (std::all_of(part.begin(), part.end(),
+                    [&](const Halfspace& w) { return w.at(x) >= -slack; })) {
+      return true;
     }
   }
   return false;
@@ -525,8 +524,7 @@ void CellComplex::leaf(const ConvexPolytope& piece, std::vector<int> live) {
 }
 
 bool CellComplex::classify(const Vec3& x, int a, int b) {
-  const Vec3 l = to_bary_ * x;
-  const std::array<double, 4> lambda{1.0 - l.sum(), l[0], l[1], l[2]};
+  const std::array<double, 4> lambda = barycentric(x);
   Vert v;
   v.partner.fill(-1);
   int n = 0;
@@ -574,21 +572,17 @@ bool CellComplex::classify(const Vec3& x, int a, int b) {
       v.gen[v.count++] = r;
       // The walls of either domain that x lies on: there the two distances are equal, but only
       // to second order, so the wall, not the equality, is the equation to solve.
-      for (int side = 0; side < 2; ++side) {
-        const SiteId rep = side == 0 ? c.rep : g.rep;
-        for (const Domain& d : domains_) {
-          if (d.rep != rep) continue;
-          for (const auto& part : d.parts) {
-            for (const Halfspace& w : part) {
-              if (std::abs(w.at(x)) > kTie * h_) continue;
-              bool known = false;
-              for (int k2 = 0; k2 < v.nwalls && !known; ++k2) {  // both pass through x
-                known = std::abs(std::abs(v.walls[k2].n.dot(w.n)) - 1.0) <= 1e-12;
-              }
-              if (known) continue;
-              if (v.nwalls == static_cast<int>(v.walls.size())) return ok_ = false;
-              v.walls[v.nwalls++] = w;
+      for (const Carrier* side : {&c, &g}) {
+        for (const auto& part : domains_[side->domain].parts) {
+          for (const Halfspace& w : part) {
+            if (std::abs(w.at(x)) > kTie * h_) continue;
+            bool known = false;
+            for (int k2 = 0; k2 < v.nwalls && !known; ++k2) {  // both pass through x
+              known = std::abs(std::abs(v.walls[k2].n.dot(w.n)) - 1.0) <= 1e-12;
             }
+            if (known) continue;
+            if (v.nwalls == static_cast<int>(v.walls.size())) return ok_ = false;
+            v.walls[v.nwalls++] = w;
           }
         }
       }
@@ -683,8 +677,7 @@ bool CellComplex::solve(Vert& v) const {
     free_sites[nfree++] = carriers_[v.gen[k]].rep;
   }
   for (int k = 0; k < v.nwalls; ++k) rows.emplace_back(v.walls[k].n, v.walls[k].c);
-  const Vec3 l = to_bary_ * v.m;
-  const std::array<double, 4> lambda{1.0 - l.sum(), l[0], l[1], l[2]};
+  const std::array<double, 4> lambda = barycentric(v.m);
   Eigen::VectorXd y_model(v.dim);
   for (int k = 0; k < v.dim; ++k) y_model[k] = v.dim == 3 ? v.m[k] - q[k] : lambda[v.corner[k + 1]];
   Eigen::VectorXd y0 = Eigen::VectorXd::Zero(v.dim);
@@ -724,10 +717,9 @@ bool CellComplex::solve(Vert& v) const {
 }
 
 bool CellComplex::in_element_on_diagram(Vert& v) const {
-  const Vec3 lx = to_bary_ * v.x;
-  const std::array<double, 4> lambda_x{1.0 - lx.sum(), lx[0], lx[1], lx[2]};
+  const std::array<double, 4> lambda = barycentric(v.x);
   for (int k = 0; k <= v.dim; ++k) {
-    if (lambda_x[v.corner[k]] < -1e-9) return false;
+    if (lambda[v.corner[k]] < -1e-9) return false;
   }
   return on_diagram(v);
 }
@@ -737,8 +729,7 @@ bool CellComplex::solve_on_edge(Vert& v, SiteId a, SiteId b) const {
   // d_a = d_b is a quadratic's root: the one nearest the model's point, confirmed by phi (both
   // feet in their sites). Newton stalls here where phi_a - phi_b is nearly flat along the edge.
   const Vec3 P = origin_ + p_[v.corner[0]], Q = origin_ + p_[v.corner[1]];
-  const Vec3 l = to_bary_ * v.m;
-  const double t_model = v.corner[1] == 0 ? 1.0 - l.sum() : l[v.corner[1] - 1];
+  const double t_model = barycentric(v.m)[v.corner[1]];
   std::array<double, 2> roots;
   const int n = solver_.carrier_roots(P, Q, a, b, roots);
   double best = -1.0;
@@ -793,7 +784,6 @@ bool CellComplex::on_diagram(Vert& v) const {
   // only when the distance to its carrier (plane, line or point), a lower bound, does not
   // already clear it.
   const Carriers& carriers = filter_.carriers();
-  const SiteSet& sites = filter_.sites();
   std::array<SiteId, 64> seen;
   std::size_t nseen = 0;
   for (SiteId s : labels_) {
@@ -801,19 +791,7 @@ bool CellComplex::on_diagram(Vert& v) const {
     if (std::find(v.reps.begin(), reps_end, r) != reps_end) continue;
     if (std::find(seen.begin(), seen.begin() + nseen, r) != seen.begin() + nseen) continue;
     if (nseen < seen.size()) seen[nseen++] = r;
-    const Site& site = sites.site(r);
-    const Vec3 a = sites.point(site.v[0]);
-    double lower = 0.0;
-    if (site.kind == SiteKind::kVertex) {
-      lower = (x - a).norm();
-    } else if (site.kind == SiteKind::kEdge) {
-      const Vec3 u = (sites.point(site.v[1]) - a).normalized();
-      lower = ((x - a) - (x - a).dot(u) * u).norm();
-    } else {
-      const Vec3 n = (sites.point(site.v[1]) - a).cross(sites.point(site.v[2]) - a).normalized();
-      lower = std::abs(n.dot(x - a));
-    }
-    if (lower >= lo - tol_) continue;
+    if ((x - solver_.carrier_foot(r, x)).norm() >= lo - tol_) continue;  // a lower bound
     if (solver_.dist(r, x) < lo - tol_) return false;
   }
   v.d = lo;

@@ -97,6 +97,7 @@ class CellComplex {
     Halfspace value;  // the signed distance, >= 0 on this side (local coordinates); the
                       // interpolant of the distance to the line or point when curved
     bool curved = false;
+    int domain = -1;  // index in domains_
   };
   // A site's domain near T: the domains of its parts among the labels (a facet's faces' prisms,
   // a chain's edges' domains, a vertex's cone), each convex, and the walls of the boundary of
@@ -135,6 +136,11 @@ class CellComplex {
   void leaf(const ConvexPolytope& piece, std::vector<int> live);
   bool crosses(const Halfspace& h) const;  // T has corners on both sides of h
   bool in_domain(int carrier, const Vec3& x, double slack) const;
+  // The barycentric coordinates of x (local) over c_ (in order).
+  std::array<double, 4> barycentric(const Vec3& x) const {
+    const Vec3 l = to_bary_ * x;
+    return {1.0 - l.sum(), l[0], l[1], l[2]};
+  }
   bool classify(const Vec3& x, int a, int b);
   bool solve(Vert& v) const;
   bool newton(Vert& v, const Vec3& origin, const Eigen::MatrixXd& E, std::span<const SiteId> g,

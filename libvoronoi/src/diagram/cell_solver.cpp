@@ -86,25 +86,27 @@ double Solver::phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
   return best;
 }
 
-double Solver::site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
+Vec3 Solver::carrier_foot(SiteId s, const Vec3& x) const {
   const Site& site = sites_.site(s);
-  const Vec3 c = sites_.closest_point(s, x);
   const Vec3& a = sites_.point(site.v[0]);
-  Vec3 f = a;  // foot on the carrier
   switch (site.kind) {
     case SiteKind::kVertex:
       break;
     case SiteKind::kEdge: {
       const Vec3 u = (sites_.point(site.v[1]) - a).normalized();
-      f = a + (x - a).dot(u) * u;
-      break;
+      return a + (x - a).dot(u) * u;
     }
     case SiteKind::kFace: {
       const Vec3 n = (sites_.point(site.v[1]) - a).cross(sites_.point(site.v[2]) - a).normalized();
-      f = x - (x - a).dot(n) * n;
-      break;
+      return x - (x - a).dot(n) * n;
     }
   }
+  return a;
+}
+
+double Solver::site_phi(SiteId s, const Vec3& x, Vec3* grad, double* gap) const {
+  const Vec3 c = sites_.closest_point(s, x);
+  const Vec3 f = carrier_foot(s, x);
   const Vec3 r = x - c;
   const Vec3 q = f - c;
   const double d = r.norm(), g = q.norm();

@@ -97,6 +97,10 @@ class Solver {
     return r;
   }
 
+  /// The foot of x on the site's affine carrier: its point, line or plane (of the site itself,
+  /// not of the facet or chain it lies in).
+  Vec3 carrier_foot(SiteId s, const Vec3& x) const;
+
   /// Squared distance to the site's carrier along x = p + t (q - p): coefficients of t^2, t, 1.
   std::array<double, 3> carrier_quadratic(SiteId s, const Vec3& p, const Vec3& q) const;
 

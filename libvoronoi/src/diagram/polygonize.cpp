@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <tbb/parallel_for.h>
 
@@ -299,8 +300,8 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
   auto add = block_add(out, local);
   const auto leaves = grid.leaves();
   const std::size_t first = cands.size();
-  std::unordered_map<std::uint32_t, char> seen;  // cell -> known (candidate or tried)
-  for (const Candidate& c : cands) seen.emplace(leaves[c.leaf], 1);
+  std::unordered_set<std::uint32_t> seen;  // cells known: candidates or tried
+  for (const Candidate& c : cands) seen.insert(leaves[c.leaf]);
   std::vector<std::size_t> work;
   for (std::size_t i = 0; i < cands.size(); ++i) {
     if (cands[i].incompatible) work.push_back(i);
@@ -316,7 +317,7 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
         cands[i].incompatible &= static_cast<unsigned char>(~(1u << f));
         continue;
       }
-      if (!seen.emplace(cell, 1).second) continue;
+      if (!seen.insert(cell).second) continue;
       const CellView w = grid.view(cell);
       const CellComplex complex(filter, solver, w.corners, w.labels);
       if (complex.status() != CellComplex::Status::kAccepted &&
@@ -379,8 +380,9 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   const std::size_t nblocks = (leaves.size() + kBlock - 1) / kBlock;
   // Per block of leaves: what their corner labels give, and what the complexes of the candidates
   // among them give (kept or not once their neighbours are known); then what the candidates
-  // grown from them give, and the corner labels of the candidates that are not kept. Welded in
-  // that order, each in leaf order: the numbering depends only on the grid.
+  // grown from them give (in the order the serial growth finds them), and the corner labels of
+  // the candidates that are not kept. Welded in that order, the blocks in leaf order: the
+  // numbering depends only on the grid.
   std::vector<BlockOutput> blocks(2 * nblocks + 1);
   std::vector<std::vector<Candidate>> block_cands(nblocks);
   auto work = [&] {
