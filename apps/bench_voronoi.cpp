@@ -206,6 +206,7 @@ int run_child(const Options& o) {
              {"canonical_cells", std::to_string(stats.canonical_cells)},
              {"fallback_cells", std::to_string(stats.fallback_cells)},
              {"complex_cells", std::to_string(stats.complex_cells)},
+             {"patched_cells", std::to_string(stats.patched_cells)},
              {"failed_face_solves", std::to_string(stats.failed_face_solves)},
              {"failed_cell_solves", std::to_string(stats.failed_cell_solves)},
              {"triangles", std::to_string(stats.triangles)},

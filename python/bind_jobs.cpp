@@ -232,6 +232,7 @@ py::object voronoi_job(ReadResult rr, const std::string& filter, int resolution,
   stats["canonical_cells"] = s.canonical_cells;
   stats["fallback_cells"] = s.fallback_cells;
   stats["complex_cells"] = s.complex_cells;
+  stats["patched_cells"] = s.patched_cells;
   stats["failed_face_solves"] = s.failed_face_solves;
   stats["failed_cell_solves"] = s.failed_cell_solves;
   stats["points"] = r.surface.points.size();

@@ -73,6 +73,7 @@ std::string stats_json(const VoronoiArgs& a, const voronoi::Scene& scene,
       .value("canonical_cells", s.canonical_cells)
       .value("fallback_cells", s.fallback_cells)
       .value("complex_cells", s.complex_cells)
+      .value("patched_cells", s.patched_cells)
       .value("failed_face_solves", s.failed_face_solves)
       .value("failed_cell_solves", s.failed_cell_solves)
       .value("points", surface.points.size())

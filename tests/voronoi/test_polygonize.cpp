@@ -1007,11 +1007,17 @@ TEST(PolygonizePlanar, MergedSheetsKeepTheRegion) {
           << pair.first << " " << pair.second;
     }
     EXPECT_EQ(area_merged.size(), area_grid.size());
+    // Inside, on the bisector (a planar sheet is its plane), and no nearer site than the grid's
+    // own triangles have there: a planar sheet whose boundary is a curved Voronoi edge (a chord
+    // of it) enters the third region by the chord's sagitta, within the tolerance (4.6e-6 L on
+    // the L bracket's medial axis), and merging must not add to that.
     std::size_t samples = 0;
     const auto [gap, nearer] = planar_interior_errors(d, &samples);
+    const double grid_nearer = planar_interior_errors(grid, nullptr).second;
     EXPECT_GT(samples, 0u);
     EXPECT_LE(gap, 1e-9);
-    EXPECT_LE(nearer, 1e-9);
+    EXPECT_LE(nearer, std::max(1e-9, grid_nearer + 1e-12));
+    EXPECT_LE(grid_nearer, c.options.tolerance);
     std::vector<char> used(d.surface.points.size(), 0);
     for (const auto& t : d.surface.triangles)
       for (auto v : t.v) used[v] = 1;

@@ -220,6 +220,9 @@ struct PolygonizeStats {
   std::uint64_t canonical_cells = 0;  ///< of those, canonical (exact output)
   std::uint64_t fallback_cells = 0;   ///< of those, polygonized by corner labels at the depth limit
   std::uint64_t complex_cells = 0;    ///< of the canonical ones, by their in-cell complex (exact)
+  std::uint64_t patched_cells = 0;    ///< of the fallback ones, estimated from their faces by a
+                                      ///< patch (diagram/leaf_patch.h) where a neighbour's
+                                      ///< complex needs it
   std::uint64_t failed_face_solves = 0;  ///< face points estimated (no solution on the face)
   std::uint64_t failed_cell_solves = 0;  ///< cell points estimated
   std::uint64_t triangles = 0;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Dense>
@@ -13,12 +14,6 @@
 namespace voronoi::diagram {
 namespace {
 
-// Facets, and edges (or chains) and vertices whose domains meet T, past which the complex is
-// not built: its pieces multiply (tessellated hole rims). bench_voronoi's parts at N = 48: 8 and
-// 8 left 54.8k (bracket) and 48.6k (flange) fallback leaves where 4 and 3 leave 62.1k and 57.8k,
-// for 1.7x and 1.5x the time (8.2 s against 4.8 s, 5.5 s against 3.7 s).
-constexpr int kMaxFacets = 4;
-constexpr int kMaxCurved = 3;
 // Pieces per leaf before the complex gives up (rejected).
 constexpr int kMaxPieces = 24;
 // Barycentric coordinates: at most kOn is on the element's boundary, at least kOff is off it;
@@ -36,10 +31,10 @@ Halfspace minus(const Halfspace& a, const Halfspace& b) { return {a.n - b.n, a.c
 
 CellComplex::CellComplex(const PairFilter& filter, const Solver& solver,
                          const std::array<const Corner*, 4>& corners,
-                         std::span<const SiteId> labels)
+                         std::span<const SiteId> labels, Limits limits)
     : filter_(filter), solver_(solver.scoped(labels)), labels_(labels), tol_(solver.tol()) {
   // The cheap refusals first (most leaves the corner labels fail are refused here): under the
-  // `all` filter an edge or vertex nearest at a corner, and more than kMaxFacets facets.
+  // `all` filter an edge or vertex nearest at a corner, and more facets than the limits take.
   const Carriers& carriers = filter.carriers();
   const bool keeps_all = filter.kind() == VoronoiFilter::kAll;
   if (keeps_all) {
@@ -48,13 +43,13 @@ CellComplex::CellComplex(const PairFilter& filter, const Solver& solver,
     }
   }
   {
-    std::array<SiteId, kMaxFacets> seen{};
+    std::array<SiteId, Limits::kWide.facets> seen{};
     int n = 0;
     for (SiteId s : labels) {
       if (filter.flat(s) || filter.sites().kind(s) != SiteKind::kFace) continue;
       const SiteId r = carriers.representative(s);
       if (std::find(seen.begin(), seen.begin() + n, r) != seen.begin() + n) continue;
-      if (n == kMaxFacets) return;
+      if (n == std::min(limits.facets, Limits::kWide.facets)) return;
       seen[n++] = r;
     }
   }
@@ -118,7 +113,7 @@ CellComplex::CellComplex(const PairFilter& filter, const Solver& solver,
   for (std::size_t i = 0; i < curved.size(); ++i) {
     ncurved += i == 0 || curved[i].first != curved[i - 1].first;
   }
-  if (ncurved > kMaxCurved) return;  // kNotExact
+  if (ncurved > limits.curved) return;  // kNotExact
   std::vector<SiteId> group;
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i;
@@ -199,14 +194,70 @@ CellComplex::CellComplex(const PairFilter& filter, const Solver& solver,
 }
 
 unsigned CellComplex::compare_faces() const {
+  // The kept sheets' traces on each face (boundary edges of a pair's triangles with both ends on
+  // it), as (pair, point key, point key) with the keys in order.
+  using Trace = std::tuple<SiteId, SiteId, PointKey, PointKey>;
+  auto ordered = [](SiteId a, SiteId b, const PointKey& p, const PointKey& q) {
+    auto key_less = [](const PointKey& x, const PointKey& y) {
+      return std::tie(x.dim, x.k, x.g) < std::tie(y.dim, y.k, y.g);
+    };
+    return key_less(q, p) ? Trace{std::min(a, b), std::max(a, b), q, p}
+                          : Trace{std::min(a, b), std::max(a, b), p, q};
+  };
+  auto trace_less = [](const Trace& x, const Trace& y) {
+    const auto& [xa, xb, xp, xq] = x;
+    const auto& [ya, yb, yp, yq] = y;
+    return std::tie(xa, xb, xp.dim, xp.k, xp.g, xq.dim, xq.k, xq.g) <
+           std::tie(ya, yb, yp.dim, yp.k, yp.g, yq.dim, yq.k, yq.g);
+  };
+  std::array<std::vector<Trace>, 4> found;
+  {
+    std::vector<std::tuple<SiteId, SiteId, std::uint32_t, std::uint32_t>> edges;
+    for (const LocalTriangle& t : triangles_) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t u = std::min(t.v[k], t.v[(k + 1) % 3]);
+        const std::uint32_t w = std::max(t.v[k], t.v[(k + 1) % 3]);
+        edges.emplace_back(t.a, t.b, u, w);
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+      std::size_t j = i;
+      while (j < edges.size() && edges[j] == edges[i]) ++j;
+      const auto& [a, b, u, w] = edges[i];
+      const bool boundary = j == i + 1;
+      i = j;
+      if (!boundary) continue;
+      const PointKey& p = points_[u].key;
+      const PointKey& q = points_[w].key;
+      for (int f = 0; f < 4; ++f) {
+        const PointKey face = face_key(f);
+        auto on = [&](const PointKey& x) {
+          if (x.dim > 2) return false;
+          for (int k = 0; k <= x.dim; ++k) {
+            if (std::find(face.k.begin(), face.k.begin() + 3, x.k[k]) == face.k.begin() + 3) {
+              return false;
+            }
+          }
+          return true;
+        };
+        if (on(p) && on(q)) found[f].push_back(ordered(a, b, p, q));
+      }
+    }
+  }
   unsigned mask = 0;
   for (int f = 0; f < 4; ++f) {
     const int* fc = kFaces[f];
     // What a corner-label cell puts on the face for the kept sheets: a point on each edge whose
     // corner labels are a kept pair, and with three labels their face point when one of their
-    // pairs is kept; all with plain keys.
+    // pairs is kept; all with plain keys. Each pair's trace joins its edge points, or with three
+    // labels each edge point to the face point.
     std::vector<PointKey> expected;
+    std::vector<Trace> traces;
     const SiteId A = lab_[fc[0]], B = lab_[fc[1]], C = lab_[fc[2]];
+    const bool three = A != B && A != C && B != C &&
+                       (filter_.keep(A, B) || filter_.keep(A, C) || filter_.keep(B, C));
+    std::vector<std::pair<SiteId, SiteId>> edge_pairs;
     for (int e = 0; e < 3; ++e) {
       const int i = fc[e == 2 ? 1 : 0], j = fc[e == 0 ? 1 : 2];
       if (lab_[i] != lab_[j] && filter_.keep(lab_[i], lab_[j])) {
@@ -214,24 +265,38 @@ unsigned CellComplex::compare_faces() const {
         k.dim = 1;
         k.k = {c_[i]->key, c_[j]->key, 0, 0};
         expected.push_back(k);
+        edge_pairs.emplace_back(lab_[i], lab_[j]);
       }
     }
-    if (A != B && A != C && B != C &&
-        (filter_.keep(A, B) || filter_.keep(A, C) || filter_.keep(B, C))) {
+    if (three) {
       expected.push_back(face_key(f));
+      for (std::size_t e = 0; e < edge_pairs.size(); ++e) {
+        traces.push_back(
+            ordered(edge_pairs[e].first, edge_pairs[e].second, expected[e], face_key(f)));
+      }
+    } else if (edge_pairs.size() == 2) {
+      traces.push_back(
+          ordered(edge_pairs[0].first, edge_pairs[0].second, expected[0], expected[1]));
     }
-    std::size_t found = 0;
+    std::size_t on_face = 0;
     bool same = true;
     for (const Vert& v : verts_) {
-      bool on_face = v.dim <= 2;
-      for (int k = 0; k <= v.dim && on_face; ++k) {
-        on_face = v.corner[k] == fc[0] || v.corner[k] == fc[1] || v.corner[k] == fc[2];
+      bool on = v.dim <= 2;
+      for (int k = 0; k <= v.dim && on; ++k) {
+        on = v.corner[k] == fc[0] || v.corner[k] == fc[1] || v.corner[k] == fc[2];
       }
-      if (!on_face) continue;
-      ++found;
+      if (!on) continue;
+      ++on_face;
       same = same && std::find(expected.begin(), expected.end(), v.key) != expected.end();
     }
-    if (!same || found != expected.size()) mask |= 1u << f;
+    // The traces too: the same points can be joined otherwise (a sheet that passes the face
+    // point by, where the corner labels' sheet goes through it).
+    std::sort(traces.begin(), traces.end(), trace_less);
+    std::sort(found[f].begin(), found[f].end(), trace_less);
+    const bool same_traces = std::equal(
+        traces.begin(), traces.end(), found[f].begin(), found[f].end(),
+        [&](const Trace& x, const Trace& y) { return !trace_less(x, y) && !trace_less(y, x); });
+    if (!same || on_face != expected.size() || !same_traces) mask |= 1u << f;
   }
   return mask;
 }
@@ -597,9 +662,10 @@ bool CellComplex::classify(const Vec3& x, int a, int b) {
   std::sort(reps.begin(), reps.begin() + v.count);
   v.sites = static_cast<int>(std::unique(reps.begin(), reps.begin() + v.count) - reps.begin());
   if (v.sites < v.dim + 1) return true;  // inside a sheet's side or a Voronoi edge: not a vertex
-  // On T's boundary only general position: a corner-label neighbour names such a point by its
-  // own element and corner labels, which a degenerate vertex does not match.
-  if (v.sites > kMaxGenerators || (v.dim < 3 && v.sites > v.dim + 1)) return ok_ = false;
+  // On T's boundary a degenerate vertex carries its generators in its key, which a corner-label
+  // neighbour does not match: the faces it lies on are incompatible (compare_faces), so the
+  // neighbours there polygonize by their complexes, which find the same point.
+  if (v.sites > kMaxGenerators) return ok_ = false;
   v.reps.fill(kNoSite);
   std::copy(reps.begin(), reps.begin() + v.sites, v.reps.begin());
   // The element's key; the generators join it unless they are its corner labels.
@@ -818,6 +884,79 @@ bool CellComplex::assemble() {
   auto has = [](const Vert& v, int c) {
     return std::find(v.gen.begin(), v.gen.begin() + v.count, c) != v.gen.begin() + v.count;
   };
+  // A planar sheet's triangle is on the diagram inside too, not only at its corners: a curved
+  // model (an interpolant, above its distance inside T) can miss a thin region of an edge or a
+  // vertex that none of the sheet's vertices sees, and a facet's model ends at its labelled
+  // faces' prisms. On the triangle the sheet's distance D is affine, and the squared distance to
+  // a site's line or point (a lower bound of its distance) a quadratic: q = d^2 - D^2 is exact
+  // from its values at the corners and edge midpoints, and the site is nowhere nearer where q's
+  // minimum over the triangle (corners, edges, inside) is not below zero. A facet is sampled (a
+  // check, not a proof). A curved site that generates a vertex of the sheet bounds it along a
+  // curved Voronoi edge, whose chords are the tolerance's business, not this test's.
+  auto clear_of_others = [&](const LocalTriangle& t, const std::vector<SiteId>& bounding) {
+    const std::array<Vec3, 3> P{points_[t.v[0]].position, points_[t.v[1]].position,
+                                points_[t.v[2]].position};
+    const std::array<double, 3> D{points_[t.v[0]].distance, points_[t.v[1]].distance,
+                                  points_[t.v[2]].distance};
+    const double slack = 2.0 * (std::max({D[0], D[1], D[2]}) + tol_) * tol_;
+    for (const Carrier& r : carriers_) {
+      if (r.rep == t.a || r.rep == t.b) continue;
+      if (r.curved && std::find(bounding.begin(), bounding.end(), r.rep) != bounding.end()) {
+        continue;
+      }
+      if (!r.curved) {
+        // A facet is exact only on the prisms of its faces among the labels; its distance
+        // beyond them (to its boundary) is checked at the triangle's centroid and near its
+        // corners (a sample, not a proof).
+        for (const Vec3& w : {Vec3(1 / 3.0, 1 / 3.0, 1 / 3.0), Vec3(0.8, 0.1, 0.1),
+                              Vec3(0.1, 0.8, 0.1), Vec3(0.1, 0.1, 0.8)}) {
+          const Vec3 x = w[0] * P[0] + w[1] * P[1] + w[2] * P[2];
+          if (solver_.dist(r.rep, x) < w[0] * D[0] + w[1] * D[1] + w[2] * D[2] - tol_) {
+            return false;
+          }
+        }
+        continue;
+      }
+      // q at the nodes (s, t): corners (0,0) (1,0) (0,1), midpoints (.5,0) (.5,.5) (0,.5).
+      auto q = [&](double u, double w) {
+        const Vec3 x = P[0] + u * (P[1] - P[0]) + w * (P[2] - P[0]);
+        const double d = D[0] + u * (D[1] - D[0]) + w * (D[2] - D[0]);
+        return (x - solver_.carrier_foot(r.rep, x)).squaredNorm() - d * d;
+      };
+      const double q0 = q(0, 0), q1 = q(1, 0), q2 = q(0, 1);
+      const double q01 = q(0.5, 0), q12 = q(0.5, 0.5), q02 = q(0, 0.5);
+      double lo = std::min({q0, q1, q2});
+      // q(s, t) = c + bs s + bt t + ass s^2 + att t^2 + ast s t.
+      const double c = q0;
+      const double ass = 2.0 * (q1 + q0 - 2.0 * q01), att = 2.0 * (q2 + q0 - 2.0 * q02);
+      const double bs = q1 - q0 - ass, bt = q2 - q0 - att;
+      const double ast = 4.0 * (q12 - q01 - q02 + q0) - 0.0;
+      auto at = [&](double u, double w) {
+        return c + bs * u + bt * w + ass * u * u + att * w * w + ast * u * w;
+      };
+      // Each edge: x(tau) = A + tau (B - A) in (s, t).
+      const std::array<std::array<double, 4>, 3> edges{{{0, 0, 1, 0}, {1, 0, 0, 1}, {0, 1, 0, 0}}};
+      for (const auto& e : edges) {
+        const double du = e[2] - e[0], dw = e[3] - e[1];
+        const double a2 = ass * du * du + att * dw * dw + ast * du * dw;
+        const double a1 = bs * du + bt * dw + 2.0 * ass * e[0] * du + 2.0 * att * e[1] * dw +
+                          ast * (e[0] * dw + e[1] * du);
+        if (a2 > 0.0) {
+          const double tau = -a1 / (2.0 * a2);
+          if (tau > 0.0 && tau < 1.0) lo = std::min(lo, at(e[0] + tau * du, e[1] + tau * dw));
+        }
+      }
+      // Inside: the gradient's zero, when q is convex there.
+      const double det = 4.0 * ass * att - ast * ast;
+      if (ass > 0.0 && det > 0.0) {
+        const double u = (-2.0 * att * bs + ast * bt) / det;
+        const double w = (-2.0 * ass * bt + ast * bs) / det;
+        if (u > 0.0 && w > 0.0 && u + w < 1.0) lo = std::min(lo, at(u, w));
+      }
+      if (lo < -slack) return false;
+    }
+    return true;
+  };
   // Sheets: the vertices of each kept pair's convex polygon, in order around its normal.
   for (const auto& [a, b] : pairs_) {
     const SiteId sa = carriers_[a].rep, sb = carriers_[b].rep;
@@ -851,8 +990,34 @@ bool CellComplex::assemble() {
     for (std::size_t k = 1; k < by_angle.size(); ++k) {
       if (!(by_angle[k].first > by_angle[k - 1].first)) return false;
     }
+    // The sheet closes: each side of its polygon lies on a face of T or on a Voronoi edge (a
+    // third site generates both ends). A side through T between two others is a piece of the
+    // sheet the ring missed.
+    for (std::size_t k = 0; k < by_angle.size(); ++k) {
+      const Vert& u = verts_[by_angle[k].second];
+      const Vert& w = verts_[by_angle[(k + 1) % by_angle.size()].second];
+      unsigned corners = 0;
+      for (int i = 0; i <= u.dim; ++i) corners |= 1u << u.corner[i];
+      for (int i = 0; i <= w.dim; ++i) corners |= 1u << w.corner[i];
+      if (corners != 0xFu) continue;
+      bool third = false;
+      for (int i = 0; i < u.sites && !third; ++i) {
+        const SiteId s = u.reps[i];
+        third = s != sa && s != sb &&
+                std::find(w.reps.begin(), w.reps.begin() + w.sites, s) != w.reps.begin() + w.sites;
+      }
+      if (!third) return false;
+    }
     const std::uint32_t first = point(by_angle[0].second);
     const bool curved = carriers_[a].curved || carriers_[b].curved;
+    std::vector<SiteId> bounding;  // the sites the model ties at the sheet's vertices (not
+                                   // those a shared wall ties)
+    for (const auto& [angle, w] : by_angle) {
+      const Vert& v = verts_[w];
+      for (int k = 0; k < v.count; ++k) {
+        if (v.partner[k] < 0) bounding.push_back(carriers_[v.gen[k]].rep);
+      }
+    }
     for (std::size_t k = 1; k + 1 < by_angle.size(); ++k) {
       LocalTriangle t;
       t.v = {first, point(by_angle[k].second), point(by_angle[k + 1].second)};
@@ -861,10 +1026,18 @@ bool CellComplex::assemble() {
       // The solved points keep the model's order around the sheet: a fan triangle turned over
       // (a point on T's edge moved along it past its neighbours) is not the sheet.
       const Vec3& x0 = points_[t.v[0]].position;
-      if (!((points_[t.v[1]].position - x0).cross(points_[t.v[2]].position - x0).dot(normal) >
-            0.0)) {
-        return false;
+      const Vec3 n = (points_[t.v[1]].position - x0).cross(points_[t.v[2]].position - x0);
+      if (!(n.dot(normal) > 0.0)) return false;
+      if (curved) {
+        // And the true sheet's: the model's normal is off where a curved sheet nearly touches
+        // the other side of its bisector (distances' gradients nearly equal).
+        const Vec3 c = (x0 + points_[t.v[1]].position + points_[t.v[2]].position) / 3.0;
+        Vec3 ga, gb;
+        solver_.phi(t.a, c, &ga);
+        solver_.phi(t.b, c, &gb);
+        if (!(n.dot(ga - gb) > 0.0)) return false;
       }
+      if (!curved && !clear_of_others(t, bounding)) return false;
       triangles_.push_back(t);
       if (curved) {
         deviation_ =

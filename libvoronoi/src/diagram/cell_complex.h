@@ -22,11 +22,16 @@
 // its true surface, and deviation() says how far (the refinement's tolerance test).
 //
 // A complex with a vertex that is not in general position (within 1e-7 of a lower element than
-// its generators call for, more generators than its element takes, a site within 1e-6 h of tying
-// it) is rejected, and so is one whose sheets or Voronoi edges do not close; the caller then
-// polygonizes the leaf by its corner labels as before. A point whose generators are the corner
+// its generators call for, a site within 1e-6 h of tying it) is rejected, and so is one whose
+// sheets or Voronoi edges do not close (a sheet's side through T off every Voronoi edge), a fan
+// triangle turned against the true sheet, or a planar sheet's triangle that another site
+// undercuts inside (a region the model missed); the caller then polygonizes the leaf by its
+// corner labels, or by a patch (diagram/leaf_patch.h). A point whose generators are the corner
 // labels of its element gets that element's plain key, so it welds with the point a corner-label
-// neighbour computes there; any other point carries its generators in its key. The `all` filter
+// neighbour computes there; any other point carries its generators in its key (a degenerate one
+// on T's boundary too: its faces are then incompatible, so the neighbours use their complexes,
+// which find it). incompatible_faces() compares each face's points and the sheets' traces
+// between them with what corner labels put there. The `all` filter
 // keeps the sheet between a site and its own edge (a domain wall, which the curved model does
 // not put where it is), so under it the complex is built only where faces alone own T.
 #pragma once
@@ -59,9 +64,21 @@ class CellComplex {
     std::array<SiteId, 4> sites{};
   };
 
+  /// Facets, and edges (or chains) and vertices whose domains meet T, past which the complex
+  /// is not built (kNotExact): its pieces multiply (tessellated hole rims). bench_voronoi's
+  /// parts at N = 48: 8 and 8 everywhere left 54.8k (bracket) and 48.6k (flange) fallback
+  /// leaves where 4 and 3 leave 62.1k and 57.8k, for 1.7x and 1.5x the time (8.2 s against
+  /// 4.8 s, 5.5 s against 3.7 s); so the extraction asks for kWide only where kDefault refused.
+  struct Limits {
+    int facets = 4;
+    int curved = 3;
+    static const Limits kDefault, kWide;
+  };
+
   /// `solver`'s tolerance is the residual (absolute) a solved point must meet.
   CellComplex(const PairFilter& filter, const Solver& solver,
-              const std::array<const Corner*, 4>& corners, std::span<const SiteId> labels);
+              const std::array<const Corner*, 4>& corners, std::span<const SiteId> labels,
+              Limits limits = Limits::kDefault);
 
   Status status() const { return status_; }
   const std::vector<CellPoint>& points() const { return points_; }
@@ -112,7 +129,7 @@ class CellComplex {
   };
   static constexpr int kMaxGenerators = 6;  // sites (a face's corner below a sheet: its face,
                                             // two edges and vertex with the site across)
-  static constexpr int kMaxTies = 8;        // carriers (a facet's two sides count twice)
+  static constexpr int kMaxTies = 12;       // carriers (a facet's two sides count twice)
   struct Vert {
     PointKey key;
     int dim = 0;                            // 1 edge, 2 face, 3 cell
@@ -177,5 +194,8 @@ class CellComplex {
   std::vector<Segment> segments_;
   std::vector<Vertex> vertices_;
 };
+
+inline constexpr CellComplex::Limits CellComplex::Limits::kDefault{4, 3};
+inline constexpr CellComplex::Limits CellComplex::Limits::kWide{8, 8};
 
 }  // namespace voronoi::diagram

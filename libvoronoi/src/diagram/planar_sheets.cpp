@@ -452,8 +452,14 @@ void weld_coincident(VoronoiSurface& s) {
   std::vector<std::uint32_t> rep(s.points.size());
   for (std::uint32_t i = 0; i < rep.size(); ++i) rep[i] = i;
   bool any = false;
+  // At one position, only points at one distance: an exact point of a fallback leaf may lie on
+  // its own bisector where another site is nearer (a corner-label estimate), at a position an
+  // exact neighbour also reaches; welding them would give one of them the other's distance.
   for (std::size_t k = 1; k < order.size(); ++k) {
-    if (s.points[order[k]].position == s.points[order[k - 1]].position) {
+    const auto& p = s.points[order[k]];
+    const auto& q = s.points[order[k - 1]];
+    if (p.position == q.position &&
+        std::abs(p.distance - q.distance) <= 1e-12 * std::max(1.0, std::abs(q.distance))) {
       rep[order[k]] = rep[order[k - 1]];
       any = true;
     }

@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -15,6 +17,7 @@
 
 #include "diagram/cell_analysis.h"
 #include "diagram/cell_complex.h"
+#include "diagram/leaf_patch.h"
 #include "diagram/planar_sheets.h"
 #include "voronoi/detail/no_throw.h"
 #include "voronoi/detail/threads.h"
@@ -30,11 +33,13 @@ using diagram::CellComplex;
 using diagram::CellPoint;
 using diagram::CellStatus;
 using diagram::ElementCache;
+using diagram::LeafPatch;
 using diagram::LocalTriangle;
 using diagram::PointKey;
 using diagram::PointKeyHash;
 using diagram::scene_diagonal;
 using diagram::Solver;
+using diagram::TraceEdge;
 
 double elapsed(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -48,13 +53,15 @@ struct BlockOutput {
   std::vector<VoronoiSurface::Vertex> vertices;
   std::uint64_t surface = 0, canonical = 0, fallback = 0, failed_faces = 0, failed_cells = 0;
   std::uint64_t complex = 0;  // of the canonical ones, polygonized by their in-cell complex
+  std::uint64_t patched = 0;  // of the fallback ones, by a patch
   // Per leaf polygonized by its corner labels, where its records end: a leaf whose complex
   // replaces them after (a neighbour's complex asked for it) is skipped when welding.
   struct Leaf {
     std::uint32_t leaf = 0;
     std::uint32_t triangles = 0, segments = 0, vertices = 0;  // ends
     bool fallback = false;
-    bool complex = false;  // polygonized by its in-cell complex
+    bool complex = false;  // polygonized by its in-cell complex (or a patch)
+    bool patch = false;
     int failed_faces = 0, failed_cells = 0;
   };
   std::vector<Leaf> leaves;
@@ -155,34 +162,6 @@ Candidate candidate(std::uint32_t leaf, const CellComplex& complex) {
   return c;
 }
 
-// Which candidates polygonize by their complex: all, except one with a face where its complex
-// differs from what its corner labels call for that no other such candidate shares (a corner-
-// label neighbour would crack along it). Dropping one can drop a neighbour in turn, so the rule
-// runs to its fixpoint (the largest set that satisfies it, whatever the order).
-std::vector<char> usable_complexes(const std::vector<Candidate>& cands) {
-  std::vector<char> usable(cands.size(), 1);
-  std::unordered_map<PointKey, int, PointKeyHash> on_face;
-  for (const Candidate& c : cands) {
-    for (const auto& f : c.faces) ++on_face[f];
-  }
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (std::size_t i = 0; i < cands.size(); ++i) {
-      const Candidate& c = cands[i];
-      if (!usable[i] || c.incompatible == 0) continue;
-      bool ok = true;
-      for (int f = 0; f < 4 && ok; ++f) {
-        if ((c.incompatible >> f & 1u) && on_face[c.faces[f]] < 2) ok = false;
-      }
-      if (ok) continue;
-      usable[i] = 0;
-      for (const auto& f : c.faces) --on_face[f];
-      changed = true;
-    }
-  }
-  return usable;
-}
-
 // A leaf polygonized by its corner labels into its block.
 template <typename Add>
 void emit_cell(std::uint32_t leaf, const CellAnalysis& cell, CellStatus status, int failed_faces,
@@ -239,37 +218,50 @@ void emit_cell(std::uint32_t leaf, const CellAnalysis& cell, CellStatus status, 
   out.end_leaf(record);
 }
 
-// A leaf's in-cell complex into its block: the same records a canonical cell gives.
-template <typename Add>
-void emit_complex(std::uint32_t leaf, const CellComplex& complex, const PairFilter& filter,
-                  Add& add, BlockOutput& out) {
+// A leaf's in-cell complex or patch into its block: the same records a canonical cell gives.
+// A patch is a fallback leaf, all its records fallback.
+template <typename Add, typename Segments, typename Vertices>
+void emit_polygons(std::uint32_t leaf, bool fallback, bool patch, const std::vector<CellPoint>& pts,
+                   const std::vector<LocalTriangle>& tris, const Segments& segments,
+                   const Vertices& vertices, const PairFilter& filter, Add& add, BlockOutput& out) {
   ++out.surface;
-  ++out.canonical;
-  ++out.complex;
+  ++(fallback ? out.fallback : out.canonical);
+  if (!fallback) ++out.complex;
+  if (patch) ++out.patched;
   BlockOutput::Leaf record;
   record.leaf = leaf;
   record.complex = true;
-  const auto& pts = complex.points();
-  for (const LocalTriangle& t : complex.triangles()) {
+  record.patch = patch;
+  record.fallback = fallback;
+  for (const LocalTriangle& t : tris) {
     VoronoiSurface::Triangle T;
     for (int k = 0; k < 3; ++k) T.v[k] = add(pts[t.v[k]]);
     T.a = t.a;
     T.b = t.b;
+    T.fallback = fallback || !pts[t.v[0]].exact || !pts[t.v[1]].exact || !pts[t.v[2]].exact;
     out.triangles.push_back(T);
   }
   const bool medial = filter.kind() == VoronoiFilter::kMedial;
-  for (const CellComplex::Segment& s : complex.segments()) {
+  for (const auto& s : segments) {
     if (medial && !filter.inside(0.5 * (pts[s.a].position + pts[s.b].position))) continue;
     VoronoiSurface::Segment seg;
     seg.v = {add(pts[s.a]), add(pts[s.b])};
     seg.sites = s.sites;
+    seg.fallback = fallback || !pts[s.a].exact || !pts[s.b].exact;
     out.segments.push_back(seg);
   }
-  for (const CellComplex::Vertex& v : complex.vertices()) {
+  for (const auto& v : vertices) {
     if (medial && !filter.inside(pts[v.v].position)) continue;
-    out.vertices.push_back({add(pts[v.v]), v.sites, false});
+    out.vertices.push_back({add(pts[v.v]), v.sites, fallback || !pts[v.v].exact});
   }
   out.end_leaf(record);
+}
+
+template <typename Add>
+void emit_complex(std::uint32_t leaf, const CellComplex& complex, const PairFilter& filter,
+                  Add& add, BlockOutput& out) {
+  emit_polygons(leaf, false, false, complex.points(), complex.triangles(), complex.segments(),
+                complex.vertices(), filter, add, out);
 }
 
 // The leaf across face f of a leaf (faces in kFaces order over its corners in ascending keys),
@@ -286,6 +278,21 @@ std::uint32_t leaf_across(const TetGrid& grid, const CellView& v, int f) {
   if (n.dot(c[opposite]->position - a) > 0.0) n = -n;
   const double edge = std::min({(b - a).norm(), (d - b).norm(), (a - d).norm()});
   return grid.locate((a + b + d) / 3.0 + 1e-3 * edge * n.normalized());
+}
+
+// A leaf's complex, and where the default limits refuse it, its complex under the wide ones:
+// the extraction gets only leaves the refinement did not split, so few pay for that.
+CellComplex leaf_complex(const PairFilter& filter, const Solver& solver, const CellView& v) {
+  CellComplex complex(filter, solver, v.corners, v.labels);
+  if (complex.status() != CellComplex::Status::kNotExact) return complex;
+  return CellComplex(filter, solver, v.corners, v.labels, CellComplex::Limits::kWide);
+}
+
+// A complex the extraction polygonizes the leaf by (when its neighbours let it): accepted, or
+// with no kept sheet.
+bool kept(const CellComplex& complex) {
+  return complex.status() == CellComplex::Status::kAccepted ||
+         complex.status() == CellComplex::Status::kNoSurface;
 }
 
 // Candidates whose complex differs from the corner labels on a face ask the leaf across it to
@@ -319,15 +326,12 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
       }
       if (!seen.insert(cell).second) continue;
       const CellView w = grid.view(cell);
-      const CellComplex complex(filter, solver, w.corners, w.labels);
-      if (complex.status() != CellComplex::Status::kAccepted &&
-          complex.status() != CellComplex::Status::kNoSurface) {
-        continue;
-      }
+      const CellComplex complex = leaf_complex(filter, solver, w);
+      if (!kept(complex)) continue;
       const auto li = static_cast<std::uint32_t>(
           std::lower_bound(leaves.begin(), leaves.end(), cell) - leaves.begin());
       cands.push_back(candidate(li, complex));
-      if (complex.status() == CellComplex::Status::kAccepted) {
+      if (complex.status() != CellComplex::Status::kNoSurface) {
         emit_complex(li, complex, filter, add, out);
       }
       if (cands.back().incompatible) work.push_back(cands.size() - 1);
@@ -335,6 +339,145 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
   }
   std::sort(cands.begin() + static_cast<std::ptrdiff_t>(first), cands.end(),
             [](const Candidate& a, const Candidate& b) { return a.leaf < b.leaf; });
+}
+
+// A leaf's patch (diagram/leaf_patch.h): on each face what the leaf across puts there, its
+// complex's sheets where `complex_across` has the face's bit (a neighbour that polygonizes by
+// its complex), else the leaf's own corner labels'.
+bool patch_of(const TetGrid& grid, const PairFilter& filter, const Solver& solver,
+              std::uint32_t cell, const std::array<std::uint32_t, 4>& across,
+              unsigned complex_across, LeafPatch& out) {
+  const CellView v = grid.view(cell);
+  std::array<const Corner*, 4> c = v.corners;
+  std::sort(c.begin(), c.end(), [](const Corner* x, const Corner* y) { return x->key < y->key; });
+  std::vector<CellPoint> own;
+  std::vector<LocalTriangle> own_tris;
+  if (complex_across != 0xFu) {
+    CellAnalysis analysis(solver, filter, v.corners, v.labels);
+    analysis.solve();
+    own.resize(CellAnalysis::kCellIndex + 1);
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      own[i] = analysis.point(static_cast<int>(i));
+      own[i].exact = own[i].exact && own[i].valid;  // a fallback leaf's point is an estimate
+    }
+    analysis.triangles(own_tris);
+  }
+  std::vector<TraceEdge> traces;
+  for (int f = 0; f < 4; ++f) {
+    const int* fc = diagram::kFaces[f];
+    const std::array<CornerKey, 3> face{c[fc[0]]->key, c[fc[1]]->key, c[fc[2]]->key};
+    if (complex_across >> f & 1u) {
+      const CellComplex complex = leaf_complex(filter, solver, grid.view(across[f]));
+      face_traces(complex.points(), complex.triangles(), face, traces);
+    } else {
+      face_traces(own, own_tris, face, traces);
+    }
+  }
+  std::array<SiteId, 4> labels;
+  for (int i = 0; i < 4; ++i) labels[i] = filter.carriers().representative(v.corners[i]->site);
+  return build_patch(solver, filter, v.corners, labels, traces, out);
+}
+
+// Which candidates polygonize by their complex, and the patches that let them. A candidate's
+// complex that differs from the corner labels on a face needs the leaf across to use its
+// complex too, or a patch taking the complex's sheets there. Where a patch does not close,
+// its leaf keeps its corner labels and the complexes that needed it are not used: their leaves
+// in turn get patches where other complexes need them. Run to its fixpoint (complexes are only
+// taken out, so it ends), every round over the whole set: the result does not depend on the
+// order. Returns per candidate whether its complex is used; `patches` gets (cell, patch) in
+// cell order.
+std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
+                                 const Solver& solver, int threads,
+                                 const std::vector<Candidate>& cands,
+                                 std::vector<std::pair<std::uint32_t, LeafPatch>>& patches) {
+  const auto leaves = grid.leaves();
+  std::vector<char> used(cands.size(), 1);
+  std::unordered_map<std::uint32_t, std::size_t> of;  // cell -> candidate
+  for (std::size_t i = 0; i < cands.size(); ++i) of.emplace(leaves[cands[i].leaf], i);
+  struct Need {
+    std::array<std::uint32_t, 4> across{};
+    std::array<PointKey, 4> faces{};  // as Candidate::faces
+    unsigned mask = 0;                // faces whose neighbour uses its complex
+    bool built = false, closed = false;
+    LeafPatch patch;
+  };
+  std::map<std::uint32_t, Need> needs;  // by cell
+  // The leaves across the candidates' incompatible faces, found once.
+  std::vector<std::pair<std::size_t, std::uint32_t>> across_incompatible;
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    if (cands[i].incompatible == 0) continue;
+    const CellView v = grid.view(leaves[cands[i].leaf]);
+    for (int f = 0; f < 4; ++f) {
+      if (!(cands[i].incompatible >> f & 1u)) continue;
+      const std::uint32_t cell = leaf_across(grid, v, f);
+      if (cell != Cell::kNone) across_incompatible.emplace_back(i, cell);
+    }
+  }
+  for (;;) {
+    // The leaves a used complex needs: across its incompatible faces, not using their own.
+    std::set<std::uint32_t> needed;
+    for (const auto& [i, cell] : across_incompatible) {
+      if (!used[i]) continue;
+      const auto it = of.find(cell);
+      if (it == of.end() || !used[it->second]) needed.insert(cell);
+    }
+    std::vector<std::uint32_t> build;
+    for (std::uint32_t cell : needed) {
+      auto [it, fresh] = needs.try_emplace(cell);
+      Need& n = it->second;
+      if (fresh) {
+        const CellView v = grid.view(cell);
+        std::array<const Corner*, 4> c = v.corners;
+        std::sort(c.begin(), c.end(),
+                  [](const Corner* x, const Corner* y) { return x->key < y->key; });
+        for (int f = 0; f < 4; ++f) {
+          n.across[f] = leaf_across(grid, v, f);
+          const int* fc = diagram::kFaces[f];
+          n.faces[f].dim = 2;
+          n.faces[f].k = {c[fc[0]]->key, c[fc[1]]->key, c[fc[2]]->key, 0};
+        }
+      }
+      unsigned mask = 0;
+      for (int f = 0; f < 4; ++f) {
+        const auto c = n.across[f] == Cell::kNone ? of.end() : of.find(n.across[f]);
+        if (c != of.end() && used[c->second]) mask |= 1u << f;
+      }
+      if (!n.built || n.mask != mask) {
+        n.mask = mask;
+        build.push_back(cell);
+      }
+    }
+    auto work = [&] {
+      tbb::parallel_for(std::size_t(0), build.size(), [&](std::size_t k) {
+        Need& n = needs.at(build[k]);
+        n.closed = patch_of(grid, filter, solver, build[k], n.across, n.mask, n.patch);
+        n.built = true;
+      });
+    };
+    run_with_threads(threads, work);
+    // A patch that does not close: the complexes that needed it are not used.
+    bool changed = false;
+    for (std::uint32_t cell : needed) {
+      const Need& n = needs.at(cell);
+      if (n.closed) continue;
+      for (int f = 0; f < 4; ++f) {
+        if (!(n.mask >> f & 1u)) continue;
+        // The neighbour's face toward it, by key: one where the complex matches the corner
+        // labels needs nothing.
+        const std::size_t i = of.at(n.across[f]);
+        for (int g = 0; g < 4; ++g) {
+          if ((cands[i].incompatible >> g & 1u) && cands[i].faces[g] == n.faces[f]) {
+            used[i] = 0;
+            changed = true;
+          }
+        }
+      }
+    }
+    if (!changed) {
+      for (std::uint32_t cell : needed) patches.emplace_back(cell, std::move(needs.at(cell).patch));
+      return used;
+    }
+  }
 }
 
 }  // namespace
@@ -383,7 +526,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   // grown from them give (in the order the serial growth finds them), and the corner labels of
   // the candidates that are not kept. Welded in that order, the blocks in leaf order: the
   // numbering depends only on the grid.
-  std::vector<BlockOutput> blocks(2 * nblocks + 1);
+  std::vector<BlockOutput> blocks(2 * nblocks + 2);
   std::vector<std::vector<Candidate>> block_cands(nblocks);
   auto work = [&] {
     tbb::parallel_for(std::size_t(0), nblocks, [&](std::size_t bi) {
@@ -401,11 +544,10 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
         int ff = 0, fc = 0;
         const CellStatus status = cell.solve(&ff, &fc);
         if (corners_fail(cell, status)) {
-          const CellComplex complex(filter, solver, v.corners, v.labels);
-          if (complex.status() == CellComplex::Status::kAccepted ||
-              complex.status() == CellComplex::Status::kNoSurface) {
+          const CellComplex complex = leaf_complex(filter, solver, v);
+          if (kept(complex)) {
             block_cands[bi].push_back(candidate(static_cast<std::uint32_t>(li), complex));
-            if (complex.status() == CellComplex::Status::kAccepted) {
+            if (complex.status() != CellComplex::Status::kNoSurface) {
               emit_complex(static_cast<std::uint32_t>(li), complex, filter, add_complex, complexes);
             }
             continue;
@@ -421,22 +563,45 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   for (auto& bc : block_cands) cands.insert(cands.end(), bc.begin(), bc.end());
   const std::size_t first_pass = cands.size();
   grow_candidates(grid, filter, solver, cands, blocks[2 * nblocks]);
-  const std::vector<char> usable = usable_complexes(cands);
-  // Leaves whose complex is not kept; grown leaves whose complex replaces their corner labels.
+  std::vector<std::pair<std::uint32_t, LeafPatch>> patches;
+  const std::vector<char> usable =
+      plan_complexes(grid, filter, solver, options.threads, cands, patches);
+  // Leaves whose complex is not used; leaves whose corner labels are replaced (grown
+  // candidates whose complex is used, patched leaves).
   std::vector<std::uint32_t> dropped, replaced;
   std::vector<std::size_t> redo;  // first-pass candidates to polygonize by corner labels
+  std::vector<std::uint32_t> patched;
+  {
+    // The patches, after the grown candidates.
+    BlockOutput& out = blocks[2 * nblocks + 1];
+    LocalKeys local;
+    auto add = block_add(out, local);
+    for (const auto& [cell, p] : patches) {
+      const auto li = static_cast<std::uint32_t>(
+          std::lower_bound(leaves.begin(), leaves.end(), cell) - leaves.begin());
+      emit_polygons(li, true, true, p.points, p.triangles, p.segments, p.vertices, filter, add,
+                    out);
+      replaced.push_back(li);
+      patched.push_back(li);
+    }
+  }
   for (std::size_t i = 0; i < cands.size(); ++i) {
-    if (!usable[i]) dropped.push_back(cands[i].leaf);
-    if (!usable[i] && i < first_pass) redo.push_back(i);
-    if (usable[i] && i >= first_pass) replaced.push_back(cands[i].leaf);
+    if (usable[i]) {
+      if (i >= first_pass) replaced.push_back(cands[i].leaf);
+      continue;
+    }
+    dropped.push_back(cands[i].leaf);
+    if (i < first_pass && !std::binary_search(patched.begin(), patched.end(), cands[i].leaf)) {
+      redo.push_back(i);
+    }
   }
   std::sort(dropped.begin(), dropped.end());
   std::sort(replaced.begin(), replaced.end());
   const std::size_t nredo = (redo.size() + kBlock - 1) / kBlock;
-  blocks.resize(2 * nblocks + 1 + nredo);
+  blocks.resize(2 * nblocks + 2 + nredo);
   auto deferred = [&] {
     tbb::parallel_for(std::size_t(0), nredo, [&](std::size_t bi) {
-      BlockOutput& out = blocks[2 * nblocks + 1 + bi];
+      BlockOutput& out = blocks[2 * nblocks + 2 + bi];
       LocalKeys local;
       auto add = block_add(out, local);
       std::vector<LocalTriangle> tris;
@@ -460,6 +625,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
   PolygonizeStats st;
   std::vector<std::uint32_t> remap;
   auto skipped = [&](const BlockOutput::Leaf& r) {
+    if (r.patch) return false;
     const auto& set = r.complex ? dropped : replaced;
     return std::binary_search(set.begin(), set.end(), r.leaf);
   };
@@ -480,7 +646,8 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
         } else {
           --b.surface;
           --(r.fallback ? b.fallback : b.canonical);
-          if (r.complex) --b.complex;
+          if (r.complex && !r.fallback) --b.complex;
+          if (r.patch) --b.patched;
           b.failed_faces -= r.failed_faces;
           b.failed_cells -= r.failed_cells;
         }
@@ -519,6 +686,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
     st.surface_cells += b.surface;
     st.canonical_cells += b.canonical;
     st.complex_cells += b.complex;
+    st.patched_cells += b.patched;
     st.fallback_cells += b.fallback;
     st.failed_face_solves += b.failed_faces;
     st.failed_cell_solves += b.failed_cells;
