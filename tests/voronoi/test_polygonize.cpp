@@ -768,6 +768,11 @@ TEST(PolygonizeFacets, LBracketFacetIsOneSite) {
   std::cout << "[l_bracket] fallback area share " << fallback_area / area << ", " << stats_line(d)
             << "\n";
   EXPECT_LE(fallback_area, 0.02 * area) << stats_line(d);
+  // The share of surface cells that fall back (patches are fallback leaves too): 70 of 5,073
+  // measured with patches (1.4%, the cells outside the solid included), 2,269 of 21,061 before
+  // them, when one refused complex dropped the candidates around it.
+  EXPECT_GT(d.stats.patched_cells, 0u) << stats_line(d);
+  EXPECT_LE(d.stats.fallback_cells, d.stats.surface_cells / 50) << stats_line(d);
   const DiagramReport r = d.check();
   const std::string why = stats_line(d) + "\n" + vorotet_test::summary(r);
   EXPECT_EQ(r.bisectors.violations, 0u) << why;

@@ -166,15 +166,11 @@ inline constexpr double kDefaultSheetTolerance = 1e-3;
 /// cell point is missing, leaves its element or has another site of L nearer), or is canonical
 /// with a sheet triangle farther than `tolerance` L from its bisector (at its edge midpoints and
 /// centroid; planar sheets never refine for it). Pure function of the cell view. `filter` must
-/// outlive it.
-/// A leaf whose in-cell complex is accepted but differs from its corner labels on a face (a
-/// region crossing it with no corner there) refines while its depth is below `settle_depth`:
-/// the extraction keeps such a complex only where the neighbour across uses its complex too, and
-/// one that falls back should be a small estimate, not a large one.
+/// outlive it. A leaf the corner labels fail stops refining once its in-cell complex is accepted
+/// and its curved sheets' chords are within the tolerance.
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol = {},
-                                                        double tolerance = kDefaultSheetTolerance,
-                                                        int settle_depth = 0);
+                                                        double tolerance = kDefaultSheetTolerance);
 
 /// Where a welded output point came from.
 enum class PointOrigin : std::uint8_t {

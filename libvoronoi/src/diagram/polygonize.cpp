@@ -344,9 +344,16 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
 // A leaf's patch (diagram/leaf_patch.h): on each face what the leaf across puts there, its
 // complex's sheets where `complex_across` has the face's bit (a neighbour that polygonizes by
 // its complex), else the leaf's own corner labels'.
+// A used complex's sheets, kept for the patches beside it.
+struct Sheets {
+  std::vector<CellPoint> points;
+  std::vector<LocalTriangle> triangles;
+};
+using SheetCache = std::unordered_map<std::uint32_t, Sheets>;  // by cell
+
 bool patch_of(const TetGrid& grid, const PairFilter& filter, const Solver& solver,
               std::uint32_t cell, const std::array<std::uint32_t, 4>& across,
-              unsigned complex_across, LeafPatch& out) {
+              unsigned complex_across, const SheetCache& complexes, LeafPatch& out) {
   const CellView v = grid.view(cell);
   std::array<const Corner*, 4> c = v.corners;
   std::sort(c.begin(), c.end(), [](const Corner* x, const Corner* y) { return x->key < y->key; });
@@ -367,8 +374,8 @@ bool patch_of(const TetGrid& grid, const PairFilter& filter, const Solver& solve
     const int* fc = diagram::kFaces[f];
     const std::array<CornerKey, 3> face{c[fc[0]]->key, c[fc[1]]->key, c[fc[2]]->key};
     if (complex_across >> f & 1u) {
-      const CellComplex complex = leaf_complex(filter, solver, grid.view(across[f]));
-      face_traces(complex.points(), complex.triangles(), face, traces);
+      const Sheets& n = complexes.at(across[f]);
+      face_traces(n.points, n.triangles, face, traces);
     } else {
       face_traces(own, own_tris, face, traces);
     }
@@ -402,6 +409,7 @@ std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
     LeafPatch patch;
   };
   std::map<std::uint32_t, Need> needs;  // by cell
+  SheetCache complexes;
   // The leaves across the candidates' incompatible faces, found once.
   std::vector<std::pair<std::size_t, std::uint32_t>> across_incompatible;
   for (std::size_t i = 0; i < cands.size(); ++i) {
@@ -447,10 +455,27 @@ std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
         build.push_back(cell);
       }
     }
+    // The complexes beside them, each built once.
+    std::vector<std::uint32_t> fresh;
+    for (std::uint32_t cell : build) {
+      const Need& n = needs.at(cell);
+      for (int f = 0; f < 4; ++f) {
+        if ((n.mask >> f & 1u) && !complexes.contains(n.across[f])) fresh.push_back(n.across[f]);
+      }
+    }
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    std::vector<Sheets> sheets(fresh.size());
     auto work = [&] {
+      tbb::parallel_for(std::size_t(0), fresh.size(), [&](std::size_t k) {
+        const CellComplex complex = leaf_complex(filter, solver, grid.view(fresh[k]));
+        sheets[k] = {complex.points(), complex.triangles()};
+      });
+      for (std::size_t k = 0; k < fresh.size(); ++k)
+        complexes.emplace(fresh[k], std::move(sheets[k]));
       tbb::parallel_for(std::size_t(0), build.size(), [&](std::size_t k) {
         Need& n = needs.at(build[k]);
-        n.closed = patch_of(grid, filter, solver, build[k], n.across, n.mask, n.patch);
+        n.closed = patch_of(grid, filter, solver, build[k], n.across, n.mask, complexes, n.patch);
         n.built = true;
       });
     };
@@ -484,11 +509,11 @@ std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
 
 std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter,
                                                         const PolygonizeTolerances& tol,
-                                                        double tolerance, int settle_depth) {
+                                                        double tolerance) {
   const double L = scene_diagonal(filter.sites());
   const double abs_tol = tol.residual * L;
   const double sheet_tol = tolerance * L;
-  return [&filter, abs_tol, sheet_tol, settle_depth](const CellView& v) {
+  return [&filter, abs_tol, sheet_tol](const CellView& v) {
     if (v.labels.size() < 2 || !filter.keeps_any(v.labels)) return false;
     if (!filter.cell_may_hold(v)) return false;
     Solver solver(filter.sites(), abs_tol, &filter.carriers());
@@ -501,11 +526,9 @@ std::function<bool(const CellView&)> voronoi_refinement(const PairFilter& filter
     }
     // The corner labels fail the cell: its in-cell complex, when accepted, has every point
     // exact, and refines only while a curved sheet's chords are off by more than the tolerance.
-    // A complex that differs from the corner labels on a face refines all the same: the
-    // extraction keeps it only if the neighbour there uses its complex too, and a large leaf
-    // that falls back to its corner labels is a large estimate.
+    // (One that differs from the corner labels on a face needs no more: where the leaf across
+    // cannot use its own complex, it gets a patch.)
     const CellComplex complex(filter, solver, v.corners, v.labels);
-    if (complex.incompatible_faces() != 0 && v.cell.depth < settle_depth) return true;
     if (complex.status() == CellComplex::Status::kNoSurface) return false;
     return complex.status() != CellComplex::Status::kAccepted || complex.deviation() > sheet_tol;
   };
@@ -744,10 +767,7 @@ VoronoiResult diagram_of(const SiteSet& sites, const VoronoiOptions& options) {
   if (options.uniform) {
     g.refine = [](const CellView&) { return true; };
   } else {
-    // Leaves whose complex differs from their corner labels on a face settle within one halving
-    // of the depth limit (voronoi_refinement).
-    const int settle = std::max(0, grid_layout(sites, g).max_depth - 3);
-    g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance, settle);
+    g.refine = voronoi_refinement(filter, options.polygonize.tolerances, options.tolerance);
   }
   g.max_cells = options.max_cells;
   const TetGrid grid(sites, g);
