@@ -7,10 +7,12 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <tuple>
 #include <vector>
 
 #include "diagram/cell_analysis.h"
 #include "diagram/cell_complex.h"
+#include "diagram/leaf_patch.h"
 #include "shapes/shapes.h"
 #include "voronoi/polygonize.h"
 #include "voronoi/tet_grid.h"
@@ -72,6 +74,73 @@ bool in_tet(const std::array<Vec3, 4>& t, const Vec3& p) {
 // around (0.54, 0.05, 0.5) (1 - x < min(z, 1 - z) there), so the leaf holds the sheets (A, C) on
 // z = 1 - x and (B, C) on z = x and no (A, B) sheet. The corner labels cannot see it (the
 // polygonizer's corner-label analysis finds the cell not canonical); the complex draws it.
+// A patch (diagram/leaf_patch.h) built from a complex's own traces on its four faces, as a leaf
+// whose neighbours all use their complexes would build it: it closes, uses every trace edge once
+// (watertight against its faces), and where the sheets are planar disks bounded by the faces
+// (C's region without a corner, between the planes A and B) it is the complex's sheets again:
+// every point, fan centres included, on its pair's bisector, the same area per pair, the same
+// orientation.
+TEST(LeafPatch, FromItsFacesIsTheComplexWherePlanar) {
+  const voronoi::Scene scene = three_planes();
+  const voronoi::SiteSet sites(scene);
+  const voronoi::PairFilter filter(sites, voronoi::VoronoiFilter::kAll);
+  const std::array<Vec3, 4> p{Vec3(0.55, 0, 0.40), Vec3(0.55, 0.1, 0.40), Vec3(0.55, 0.05, 0.60),
+                              Vec3(0.50, 0.05, 0.60)};
+  const Leaf l = leaf(sites, p);
+  const double L = voronoi::diagram::scene_diagonal(sites);
+  const Solver solver(sites, 1e-11 * L, &filter.carriers());
+  const CellComplex complex(filter, solver, l.ptr, l.labels);
+  ASSERT_EQ(complex.status(), CellComplex::Status::kAccepted);
+  std::vector<voronoi::diagram::TraceEdge> traces;
+  for (int f = 0; f < 4; ++f) {
+    const auto k = complex.face_key(f);
+    voronoi::diagram::face_traces(complex.points(), complex.triangles(), {k.k[0], k.k[1], k.k[2]},
+                                  traces);
+  }
+  ASSERT_GE(traces.size(), 6u);
+  std::array<SiteId, 4> labels;
+  for (int i = 0; i < 4; ++i) labels[i] = filter.carriers().representative(l.corner[i].site);
+  voronoi::diagram::LeafPatch patch;
+  ASSERT_TRUE(voronoi::diagram::build_patch(solver, filter, l.ptr, labels, traces, patch));
+  // Every trace edge in exactly one triangle of its pair.
+  using Key = std::tuple<int, std::array<voronoi::CornerKey, 4>, std::array<SiteId, 4>>;
+  auto key = [](const voronoi::diagram::CellPoint& q) { return Key{q.key.dim, q.key.k, q.key.g}; };
+  std::map<std::tuple<SiteId, SiteId, Key, Key>, int> used;
+  for (const auto& t : patch.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      Key u = key(patch.points[t.v[k]]), w = key(patch.points[t.v[(k + 1) % 3]]);
+      if (w < u) std::swap(u, w);
+      ++used[{t.a, t.b, u, w}];
+    }
+  }
+  for (const auto& e : traces) {
+    Key u = key(e.p), w = key(e.q);
+    if (w < u) std::swap(u, w);
+    EXPECT_EQ((used[{e.a, e.b, u, w}]), 1);
+  }
+  std::map<std::pair<SiteId, SiteId>, double> area_complex, area_patch;
+  auto area_of = [](const auto& pts, const auto& tris, auto& area) {
+    for (const auto& t : tris) {
+      const Vec3& a = pts[t.v[0]].position;
+      area[{t.a, t.b}] += 0.5 * (pts[t.v[1]].position - a).cross(pts[t.v[2]].position - a).norm();
+    }
+  };
+  area_of(complex.points(), complex.triangles(), area_complex);
+  area_of(patch.points, patch.triangles, area_patch);
+  ASSERT_EQ(area_patch.size(), area_complex.size());
+  for (const auto& [pair, a] : area_complex) EXPECT_NEAR(area_patch[pair], a, 1e-12 * a);
+  for (const auto& t : patch.triangles) {
+    const Vec3& a = patch.points[t.v[0]].position;
+    const Vec3 n = (patch.points[t.v[1]].position - a).cross(patch.points[t.v[2]].position - a);
+    const Vec3 c = (a + patch.points[t.v[1]].position + patch.points[t.v[2]].position) / 3.0;
+    auto f = [&](const Vec3& x) {
+      return std::sqrt(sites.squared_distance(t.a, x)) - std::sqrt(sites.squared_distance(t.b, x));
+    };
+    for (auto v : t.v) EXPECT_LE(std::abs(f(patch.points[v].position)), 1e-12 * L);
+    EXPECT_GT(f(c + 1e-4 * n.normalized()), f(c - 1e-4 * n.normalized()));
+  }
+}
+
 TEST(CellComplex, DrawsARegionWithoutACorner) {
   const voronoi::Scene scene = three_planes();
   const voronoi::SiteSet sites(scene);
