@@ -986,7 +986,7 @@ TEST(PolygonizePlanar, MergedSheetsKeepTheRegion) {
   cases.push_back({"box medial", vorotet_shapes::box(Vec3(0, 0, 0), Vec3(1.3, 0.7, 0.45)),
                    opts(VoronoiFilter::kMedial, 8, 9)});
   cases.push_back({"bracket non-incident", vorotet_shapes::bracket(4),
-                   opts(VoronoiFilter::kNonIncident, 8, 6)});
+                   opts(VoronoiFilter::kNonIncident, 8, 5)});
   VoronoiOptions lb;
   lb.filter = VoronoiFilter::kMedial;
   lb.polygonize.threads = 2;
