@@ -63,6 +63,21 @@ double nearest_distance(const voronoi::SiteSet& sites, const std::vector<SiteId>
   return std::sqrt(sites.nearest_among(all, p).sq);
 }
 
+// Each corner of a sheet triangle on its pair's bisector, no label nearer (brute force), with
+// its stored distance: all within tol.
+void expect_on_bisector(const voronoi::SiteSet& sites, const std::vector<SiteId>& labels,
+                        const std::vector<voronoi::diagram::CellPoint>& pts,
+                        const voronoi::diagram::LocalTriangle& t, double tol) {
+  for (auto v : t.v) {
+    const Vec3& x = pts[v].position;
+    const double da = std::sqrt(sites.squared_distance(t.a, x));
+    const double db = std::sqrt(sites.squared_distance(t.b, x));
+    EXPECT_LE(std::abs(da - db), tol);
+    EXPECT_GE(nearest_distance(sites, labels, x), da - tol);
+    EXPECT_NEAR(pts[v].distance, da, tol);
+  }
+}
+
 bool in_tet(const std::array<Vec3, 4>& t, const Vec3& p) {
   Eigen::Matrix3d E;
   for (int k = 0; k < 3; ++k) E.col(k) = t[k + 1] - t[0];
@@ -164,15 +179,8 @@ TEST(CellComplex, DrawsARegionWithoutACorner) {
   const auto& pts = complex.points();
   std::map<std::pair<SiteId, SiteId>, double> area;
   for (const auto& t : complex.triangles()) {
-    for (auto v : t.v) {
-      const Vec3& x = pts[v].position;
-      const double da = std::sqrt(sites.squared_distance(t.a, x));
-      const double db = std::sqrt(sites.squared_distance(t.b, x));
-      EXPECT_LE(std::abs(da - db), 1e-14 * L);
-      EXPECT_GE(nearest_distance(sites, l.labels, x), da - 1e-14 * L);
-      EXPECT_NEAR(pts[v].distance, da, 1e-14 * L);
-      EXPECT_TRUE(pts[v].exact);
-    }
+    expect_on_bisector(sites, l.labels, pts, t, 1e-14 * L);
+    for (auto v : t.v) EXPECT_TRUE(pts[v].exact);
     const Vec3& a = pts[t.v[0]].position;
     area[{t.a, t.b}] += 0.5 * (pts[t.v[1]].position - a).cross(pts[t.v[2]].position - a).norm();
   }
@@ -270,14 +278,7 @@ TEST(CellComplex, CurvedSheetMeetsAPlaneOnAWall) {
   double chord = 0.0;  // the farthest the (A, E) triangles get from the cylinder
   for (const auto& t : complex.triangles()) {
     pairs.insert({t.a, t.b});
-    for (auto v : t.v) {
-      const Vec3& x = pts[v].position;
-      const double da = std::sqrt(sites.squared_distance(t.a, x));
-      const double db = std::sqrt(sites.squared_distance(t.b, x));
-      EXPECT_LE(std::abs(da - db), 1e-12 * L);
-      EXPECT_GE(nearest_distance(sites, l.labels, x), da - 1e-12 * L);
-      EXPECT_NEAR(pts[v].distance, da, 1e-12 * L);
-    }
+    expect_on_bisector(sites, l.labels, pts, t, 1e-12 * L);
     if (t.b != E && t.a != E) continue;
     const Vec3 &a = pts[t.v[0]].position, &b = pts[t.v[1]].position, &c = pts[t.v[2]].position;
     for (const Vec3& q :

@@ -39,6 +39,21 @@ struct CachedPoint {
 };
 using ElementCache = std::unordered_map<PointKey, CachedPoint, PointKeyHash>;
 
+/// Points by key, as a block of output or a patch gathers them.
+using PointIndex = std::unordered_map<PointKey, std::uint32_t, PointKeyHash>;
+/// Adds p to `points` once per key and returns its index; an exact point replaces an estimate
+/// of the same key (a fallback neighbour's).
+inline std::uint32_t add_by_key(std::vector<CellPoint>& points, PointIndex& index,
+                                const CellPoint& p) {
+  auto [it, inserted] = index.try_emplace(p.key, static_cast<std::uint32_t>(points.size()));
+  if (inserted) {
+    points.push_back(p);
+  } else if (p.exact && !points[it->second].exact) {
+    points[it->second] = p;
+  }
+  return it->second;
+}
+
 struct LocalTriangle {
   std::array<std::uint32_t, 3> v;  // indices into the cell's points (0..3 corners, 4..9 edges,
                                    // 10..13 faces, 14 cell)

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <map>
 #include <tuple>
-#include <unordered_map>
 #include <utility>
 
 namespace voronoi::diagram {
@@ -50,16 +49,8 @@ bool build_patch(const Solver& solver, const PairFilter& filter,
   std::sort(sorted.begin(), sorted.end());
   Vec3 centre_of_t = Vec3::Zero();
   for (const Corner* c : corners) centre_of_t += 0.25 * c->position;
-  std::unordered_map<PointKey, std::uint32_t, PointKeyHash> index;
-  auto add = [&](const CellPoint& p) {
-    auto [it, inserted] = index.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
-    if (inserted) {
-      out.points.push_back(p);
-    } else if (p.exact && !out.points[it->second].exact) {
-      out.points[it->second] = p;
-    }
-    return it->second;
-  };
+  PointIndex index;
+  auto add = [&](const CellPoint& p) { return add_by_key(out.points, index, p); };
   // The patch's own points (estimates inside T, named by T and a serial number) and the sites
   // they stand between.
   std::map<std::uint32_t, Sites> own_sites;

@@ -74,20 +74,12 @@ struct BlockOutput {
   }
 };
 
-using LocalKeys = std::unordered_map<PointKey, std::uint32_t, PointKeyHash>;
+using LocalKeys = diagram::PointIndex;
 
 // Adds points to a block by key, returning their block-local indices; an exact point replaces
 // a neighbour's estimate of the same key.
 auto block_add(BlockOutput& out, LocalKeys& local) {
-  return [&out, &local](const CellPoint& p) {
-    auto [it, inserted] = local.try_emplace(p.key, static_cast<std::uint32_t>(out.points.size()));
-    if (inserted) {
-      out.points.push_back(p);
-    } else if (p.exact && !out.points[it->second].exact) {
-      out.points[it->second] = p;
-    }
-    return it->second;
-  };
+  return [&out, &local](const CellPoint& p) { return diagram::add_by_key(out.points, local, p); };
 }
 
 // The medial filter's inside test, sheet component by sheet component. A true sheet never
@@ -221,24 +213,23 @@ void emit_cell(std::uint32_t leaf, const CellAnalysis& cell, CellStatus status, 
 // A leaf's in-cell complex or patch into its block: the same records a canonical cell gives.
 // A patch is a fallback leaf, all its records fallback.
 template <typename Add, typename Segments, typename Vertices>
-void emit_polygons(std::uint32_t leaf, bool fallback, bool patch, const std::vector<CellPoint>& pts,
+void emit_polygons(std::uint32_t leaf, bool patch, const std::vector<CellPoint>& pts,
                    const std::vector<LocalTriangle>& tris, const Segments& segments,
                    const Vertices& vertices, const PairFilter& filter, Add& add, BlockOutput& out) {
   ++out.surface;
-  ++(fallback ? out.fallback : out.canonical);
-  if (!fallback) ++out.complex;
-  if (patch) ++out.patched;
+  ++(patch ? out.fallback : out.canonical);
+  ++(patch ? out.patched : out.complex);
   BlockOutput::Leaf record;
   record.leaf = leaf;
   record.complex = true;
   record.patch = patch;
-  record.fallback = fallback;
+  record.fallback = patch;
   for (const LocalTriangle& t : tris) {
     VoronoiSurface::Triangle T;
     for (int k = 0; k < 3; ++k) T.v[k] = add(pts[t.v[k]]);
     T.a = t.a;
     T.b = t.b;
-    T.fallback = fallback || !pts[t.v[0]].exact || !pts[t.v[1]].exact || !pts[t.v[2]].exact;
+    T.fallback = patch || !pts[t.v[0]].exact || !pts[t.v[1]].exact || !pts[t.v[2]].exact;
     out.triangles.push_back(T);
   }
   const bool medial = filter.kind() == VoronoiFilter::kMedial;
@@ -247,12 +238,12 @@ void emit_polygons(std::uint32_t leaf, bool fallback, bool patch, const std::vec
     VoronoiSurface::Segment seg;
     seg.v = {add(pts[s.a]), add(pts[s.b])};
     seg.sites = s.sites;
-    seg.fallback = fallback || !pts[s.a].exact || !pts[s.b].exact;
+    seg.fallback = patch || !pts[s.a].exact || !pts[s.b].exact;
     out.segments.push_back(seg);
   }
   for (const auto& v : vertices) {
     if (medial && !filter.inside(pts[v.v].position)) continue;
-    out.vertices.push_back({add(pts[v.v]), v.sites, fallback || !pts[v.v].exact});
+    out.vertices.push_back({add(pts[v.v]), v.sites, patch || !pts[v.v].exact});
   }
   out.end_leaf(record);
 }
@@ -260,15 +251,22 @@ void emit_polygons(std::uint32_t leaf, bool fallback, bool patch, const std::vec
 template <typename Add>
 void emit_complex(std::uint32_t leaf, const CellComplex& complex, const PairFilter& filter,
                   Add& add, BlockOutput& out) {
-  emit_polygons(leaf, false, false, complex.points(), complex.triangles(), complex.segments(),
+  emit_polygons(leaf, false, complex.points(), complex.triangles(), complex.segments(),
                 complex.vertices(), filter, add, out);
+}
+
+// A leaf's corners in ascending keys: the order faces are numbered in (kFaces), as CellComplex
+// orders them.
+std::array<const Corner*, 4> corners_by_key(const CellView& v) {
+  std::array<const Corner*, 4> c = v.corners;
+  std::sort(c.begin(), c.end(), [](const Corner* a, const Corner* b) { return a->key < b->key; });
+  return c;
 }
 
 // The leaf across face f of a leaf (faces in kFaces order over its corners in ascending keys),
 // or Cell::kNone outside the domain.
 std::uint32_t leaf_across(const TetGrid& grid, const CellView& v, int f) {
-  std::array<const Corner*, 4> c = v.corners;
-  std::sort(c.begin(), c.end(), [](const Corner* a, const Corner* b) { return a->key < b->key; });
+  const std::array<const Corner*, 4> c = corners_by_key(v);
   const int* fc = diagram::kFaces[f];
   const int opposite = 6 - fc[0] - fc[1] - fc[2];
   const Vec3& a = c[fc[0]]->position;
@@ -341,9 +339,6 @@ void grow_candidates(const TetGrid& grid, const PairFilter& filter, const Solver
             [](const Candidate& a, const Candidate& b) { return a.leaf < b.leaf; });
 }
 
-// A leaf's patch (diagram/leaf_patch.h): on each face what the leaf across puts there, its
-// complex's sheets where `complex_across` has the face's bit (a neighbour that polygonizes by
-// its complex), else the leaf's own corner labels'.
 // A used complex's sheets, kept for the patches beside it.
 struct Sheets {
   std::vector<CellPoint> points;
@@ -351,12 +346,14 @@ struct Sheets {
 };
 using SheetCache = std::unordered_map<std::uint32_t, Sheets>;  // by cell
 
+// A leaf's patch (diagram/leaf_patch.h): on each face what the leaf across puts there, its
+// complex's sheets (from `complexes`) where `complex_across` has the face's bit (a neighbour
+// that polygonizes by its complex), else the leaf's own corner labels'.
 bool patch_of(const TetGrid& grid, const PairFilter& filter, const Solver& solver,
               std::uint32_t cell, const std::array<std::uint32_t, 4>& across,
               unsigned complex_across, const SheetCache& complexes, LeafPatch& out) {
   const CellView v = grid.view(cell);
-  std::array<const Corner*, 4> c = v.corners;
-  std::sort(c.begin(), c.end(), [](const Corner* x, const Corner* y) { return x->key < y->key; });
+  const std::array<const Corner*, 4> c = corners_by_key(v);
   std::vector<CellPoint> own;
   std::vector<LocalTriangle> own_tris;
   if (complex_across != 0xFu) {
@@ -435,9 +432,7 @@ std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
       Need& n = it->second;
       if (fresh) {
         const CellView v = grid.view(cell);
-        std::array<const Corner*, 4> c = v.corners;
-        std::sort(c.begin(), c.end(),
-                  [](const Corner* x, const Corner* y) { return x->key < y->key; });
+        const std::array<const Corner*, 4> c = corners_by_key(v);
         for (int f = 0; f < 4; ++f) {
           n.across[f] = leaf_across(grid, v, f);
           const int* fc = diagram::kFaces[f];
@@ -602,8 +597,7 @@ VoronoiResult extract(const TetGrid& grid, const PairFilter& filter,
     for (const auto& [cell, p] : patches) {
       const auto li = static_cast<std::uint32_t>(
           std::lower_bound(leaves.begin(), leaves.end(), cell) - leaves.begin());
-      emit_polygons(li, true, true, p.points, p.triangles, p.segments, p.vertices, filter, add,
-                    out);
+      emit_polygons(li, true, p.points, p.triangles, p.segments, p.vertices, filter, add, out);
       replaced.push_back(li);
       patched.push_back(li);
     }
