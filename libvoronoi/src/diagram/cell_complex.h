@@ -98,12 +98,14 @@ class CellComplex {
   /// corner on it): a neighbour across it must then use its complex too, or the sheets crack.
   unsigned incompatible_faces() const { return incompatible_; }
   /// The element key of face f (its ascending corner keys), as a face point's plain key.
-  PointKey face_key(int f) const {
+  /// `by_key`: a leaf's corners in ascending keys.
+  static PointKey face_key(const std::array<const Corner*, 4>& by_key, int f) {
     PointKey k;
     k.dim = 2;
-    k.k = {c_[kFaces[f][0]]->key, c_[kFaces[f][1]]->key, c_[kFaces[f][2]]->key, 0};
+    k.k = {by_key[kFaces[f][0]]->key, by_key[kFaces[f][1]]->key, by_key[kFaces[f][2]]->key, 0};
     return k;
   }
+  PointKey face_key(int f) const { return face_key(c_, f); }
 
  private:
   // A facet (or lone face) on one side of its plane, or an edge, chain or vertex: one affine

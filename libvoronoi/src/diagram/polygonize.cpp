@@ -435,9 +435,7 @@ std::vector<char> plan_complexes(const TetGrid& grid, const PairFilter& filter,
         const std::array<const Corner*, 4> c = corners_by_key(v);
         for (int f = 0; f < 4; ++f) {
           n.across[f] = leaf_across(grid, v, f);
-          const int* fc = diagram::kFaces[f];
-          n.faces[f].dim = 2;
-          n.faces[f].k = {c[fc[0]]->key, c[fc[1]]->key, c[fc[2]]->key, 0};
+          n.faces[f] = CellComplex::face_key(c, f);
         }
       }
       unsigned mask = 0;
